@@ -1,0 +1,21 @@
+add_library(omnidwa_core
+  src/geometry.cpp
+  src/vehicle.cpp
+  src/mesh.cpp
+  src/mesh_sampling.cpp
+  src/voxel_grid.cpp
+  src/obstacle_map.cpp
+  src/local_map.cpp
+  src/collision.cpp
+  src/rollout.cpp
+)
+add_library(omnidwa::core ALIAS omnidwa_core)
+set_target_properties(omnidwa_core PROPERTIES EXPORT_NAME core OUTPUT_NAME omnidwa_core)
+target_include_directories(omnidwa_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(omnidwa_core PUBLIC Eigen3::Eigen nanoflann::nanoflann TBB::tbb)
+target_compile_features(omnidwa_core PUBLIC cxx_std_20)
+install(TARGETS omnidwa_core EXPORT omnidwaTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

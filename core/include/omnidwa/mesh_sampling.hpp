@@ -1,0 +1,26 @@
+#pragma once
+// Static map construction, paper section II-B: recursive densification of an STL mesh by
+// bisection of triangle edges, then voxelisation to centroids (the set O_obs).
+#include <vector>
+
+#include "omnidwa/mesh.hpp"
+
+namespace omnidwa {
+
+//! Densifies every non-degenerate triangle by recursive longest-edge bisection until
+//! every sub-triangle's longest edge is <= spacing_m, and returns the distinct vertices of
+//! all sub-triangles (exact duplicates removed, order deterministic).
+//!
+//! Bound: every point x of the original surface lies in some final sub-triangle T whose
+//! edges are all <= s. The distance from x to the nearest vertex of T is at most
+//! s / sqrt(3): for an acute (or right) T the farthest point from the vertices is the
+//! circumcentre, at the circumradius R = a / (2 sin A) taken at the largest angle A in
+//! [60, 90] deg, so R <= s / (2 sin 60) = s / sqrt(3); for an obtuse T the farthest point
+//! lies on the longest edge, within half that edge (<= s / 2 < s / sqrt(3)) of one of
+//! its end points or closer to the third vertex. See densification_bound().
+std::vector<Vec3> densify(const TriangleMesh& mesh, double spacing_m);
+
+//! The bound above: s / sqrt(3) [m].
+double densification_bound(double spacing_m);
+
+}  // namespace omnidwa

@@ -1,0 +1,63 @@
+#pragma once
+// Rollouts (paper section II-A/II-B): each sampled body twist held constant over the
+// horizon H, evaluated in closed form (geometry.hpp) at K evenly spaced times
+// t_k = (k + 1) H / K, k = 0..K-1 (t = 0 is the current pose and is not stored; the last
+// pose is the end pose p_S, q_S of the cost terms). Struct-of-arrays storage.
+#include <cstddef>
+#include <vector>
+
+#include "omnidwa/geometry.hpp"
+
+namespace omnidwa {
+
+//! N twists, struct-of-arrays (one array per axis vx, vy, vz, wx, wy, wz).
+struct TwistBatch {
+  std::vector<double> v[6];
+  std::size_t size() const { return v[0].size(); }
+  //! Resizes every axis; allocates only when growing past the capacity.
+  void resize(std::size_t n) {
+    for (auto& a : v) a.resize(n);
+  }
+  Twist get(std::size_t i) const {
+    return {Vec3(v[0][i], v[1][i], v[2][i]), Vec3(v[3][i], v[4][i], v[5][i])};
+  }
+  void set(std::size_t i, const Twist& t) {
+    const auto a = t.to_array();
+    for (int d = 0; d < 6; ++d) v[d][i] = a[d];
+  }
+};
+
+//! N rollouts of K poses each: index [i * K + k]. Positions and unit quaternions.
+struct RolloutBatch {
+  std::size_t count = 0;
+  std::size_t poses_per_rollout = 0;
+  double horizon_s = 0.0;
+  std::vector<double> px, py, pz, qw, qx, qy, qz;
+
+  //! Allocates only when n * K exceeds the capacity reached so far.
+  void resize(std::size_t n, std::size_t k);
+  std::size_t index(std::size_t i, std::size_t k) const { return i * poses_per_rollout + k; }
+  Vec3 position(std::size_t i, std::size_t k) const {
+    const std::size_t j = index(i, k);
+    return {px[j], py[j], pz[j]};
+  }
+  Quat orientation(std::size_t i, std::size_t k) const {
+    const std::size_t j = index(i, k);
+    return Quat(qw[j], qx[j], qy[j], qz[j]);
+  }
+  Pose pose(std::size_t i, std::size_t k) const { return {position(i, k), orientation(i, k)}; }
+  void set_pose(std::size_t i, std::size_t k, const Pose& T);
+  Pose end_pose(std::size_t i) const { return pose(i, poses_per_rollout - 1); }
+  //! Time of pose k [s].
+  double time(std::size_t k) const {
+    return horizon_s * static_cast<double>(k + 1) / static_cast<double>(poses_per_rollout);
+  }
+};
+
+//! Fills rollouts[first, last) from twists[first, last): the exact exponential of
+//! each twist over dt = H/K, composed K times from T_W_B0 (exp(k dt xi) = exp(dt xi)^k, so
+//! this is the closed form up to rounding). rollouts must be resized first. No allocation.
+void compute_rollouts(const Pose& T_W_B0, const TwistBatch& twists, double horizon_s,
+                      RolloutBatch& rollouts, std::size_t first, std::size_t last);
+
+}  // namespace omnidwa

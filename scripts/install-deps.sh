@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package omnidwa needs, and only those that are missing.
+# Idempotent and non-interactive; runs `apt-get update` at most once, and only when
+# something is missing. Needs root (or sudo). Usage: scripts/install-deps.sh [--ros]
+set -euo pipefail
+
+# The one list of the project's Debian packages (see docs/architecture.md).
+packages=(
+  # toolchain
+  g++ make cmake ninja-build pkg-config ca-certificates
+  # core
+  libeigen3-dev libnanoflann-dev
+  # io
+  libassimp-dev libyaml-cpp-dev nlohmann-json3-dev
+  # sim
+  libembree-dev libfcl-dev libccd-dev libtbb-dev
+  # apps
+  libcli11-dev libspdlog-dev libfmt-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # plots (run with Debian's /usr/bin/python3)
+  python3 python3-matplotlib python3-numpy
+)
+ros_packages=(
+  catkin libroscpp-dev libtf2-ros-dev libnav-msgs-dev libsensor-msgs-dev
+  libgeometry-msgs-dev libvisualization-msgs-dev python3-rostest rosout python3-rosmaster
+)
+if [[ "${1:-}" == "--ros" ]]; then packages+=("${ros_packages[@]}"); fi
+
+sudo_cmd=()
+if [[ "$(id -u)" != 0 ]]; then
+  if command -v sudo >/dev/null 2>&1; then sudo_cmd=(sudo); else
+    echo "install-deps: run as root or install sudo" >&2; exit 1; fi
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  [[ "$status" == "install ok installed" ]] || missing+=("$p")
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${#missing[@]} missing package(s): ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -q
+"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,1 @@
+# simulator: added by the simulator issue

@@ -1,0 +1,34 @@
+#pragma once
+// Shared helpers for the tests: seeded random draws and a unique temp directory.
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "omnidwa/geometry.hpp"
+
+namespace omnidwa::test {
+
+inline Vec3 random_vec(std::mt19937_64& rng, double lo, double hi) {
+  std::uniform_real_distribution<double> u(lo, hi);
+  return {u(rng), u(rng), u(rng)};
+}
+
+inline Quat random_quat(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Quat q(n(rng), n(rng), n(rng), n(rng));
+  q.normalize();
+  return q;
+}
+
+//! A fresh, empty directory under the system temp dir, unique per call.
+inline std::filesystem::path temp_dir(const std::string& tag) {
+  static int counter = 0;
+  std::random_device rd;
+  auto p = std::filesystem::temp_directory_path() /
+           ("omnidwa-test-" + tag + "-" + std::to_string(rd()) + "-" + std::to_string(counter++));
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+}  // namespace omnidwa::test
