@@ -8,6 +8,11 @@ add_library(omnidwa_core
   src/local_map.cpp
   src/collision.cpp
   src/rollout.cpp
+  src/dynamic_window.cpp
+  src/sampler.cpp
+  src/global_path.cpp
+  src/cost_terms.cpp
+  src/planner.cpp
 )
 add_library(omnidwa::core ALIAS omnidwa_core)
 set_target_properties(omnidwa_core PROPERTIES EXPORT_NAME core OUTPUT_NAME omnidwa_core)

@@ -1,0 +1,71 @@
+#pragma once
+// The six cost terms of the paper's objective (section II-C). Each term scores a batch of
+// rollouts at once and returns its RAW value; the weights live outside the terms
+// (CostWeights), so each term's weighted contribution can be reported separately.
+//   J = w_goal C_goal + w_path C_path + w_head C_head + w_look C_look
+//       + w_clear C_clear + w_face C_face                                 (eq. 2)
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "omnidwa/global_path.hpp"
+#include "omnidwa/obstacle_map.hpp"
+#include "omnidwa/rollout.hpp"
+
+namespace omnidwa {
+
+enum class CostTermId : int { Goal = 0, Path, Head, Look, Clear, Face };
+inline constexpr int kCostTermCount = 6;
+const char* to_string(CostTermId id);
+
+struct CostWeights {
+  double goal = 40.0, path = 20.0, head = 30.0, look = 10.0, clear = 0.0, face = 0.0;
+  double operator[](CostTermId id) const;
+  std::array<double, kCostTermCount> as_array() const { return {goal, path, head, look, clear, face}; }
+  //! Paper baseline Standard weights (section III-C): 40, 20, 30, 10, 0, 0.
+  static CostWeights standard_baseline() { return {}; }
+  //! Agile default: w_path = 0 (section III-E) and clearance and facing on.
+  static CostWeights agile_default() { return {40.0, 0.0, 0.0, 10.0, 1.0, 10.0}; }
+  std::vector<std::string> validate(const std::string& prefix) const;
+};
+
+//! Everything the terms need besides the rollouts, fixed for one planning cycle.
+struct CostContext {
+  Vec3 p_goal_W = Vec3::Zero();      //!< local goal position
+  Quat q_goal_W = Quat::Identity();  //!< local goal orientation
+  Vec3 p_look_W = Vec3::Zero();      //!< look-ahead point
+  const GlobalPath* path = nullptr;
+  std::size_t path_segment_first = 0;  //!< local window of segments [first, last)
+  std::size_t path_segment_last = 0;
+  Vec3 camera_axis_B = Vec3::UnitX();  //!< optical axis in the body frame
+  const DistanceQuery* unknown = nullptr;  //!< O_u (may be null or empty)
+  double field_radius_m = 2.0;            //!< r_field of eq. 7
+  double clearance_min_distance_m = 0.05; //!< eq. 7 guard: d is taken as max(d, this)
+};
+
+class CostTerm {
+ public:
+  virtual ~CostTerm() = default;
+  virtual CostTermId id() const = 0;
+  //! out[i] = raw cost of rollout i, for every i in `indices`. Thread-safe (const), no
+  //! allocation; `out` is indexed by rollout index.
+  virtual void score(const CostContext& ctx, const RolloutBatch& rollouts,
+                     std::span<const std::uint32_t> indices, std::span<double> out) const = 0;
+};
+
+//! The six terms, in CostTermId order.
+std::vector<std::unique_ptr<CostTerm>> make_cost_terms();
+
+// Single-rollout forms (the same formulas; used by the terms and by tests).
+double cost_goal(const Vec3& p_S, const Vec3& p_goal);                                  // eq. 3
+double cost_path(const RolloutBatch& r, std::size_t i, const GlobalPath& path,
+                 std::size_t seg_first, std::size_t seg_last);                          // eq. 4
+double cost_head(const Quat& q_S, const Quat& q_goal);                                  // eq. 5
+double cost_look(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, const Vec3& p_look); // eq. 6
+double cost_clear(const Vec3& p_S, const DistanceQuery* unknown, double r_field, double d_min);     // eq. 7
+double cost_face(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, const DistanceQuery* unknown); // eq. 8
+
+}  // namespace omnidwa

@@ -1,0 +1,137 @@
+#pragma once
+// The 6D-DWA planner (paper section II): one call of plan() is one planning cycle.
+//   dynamic window -> sampler -> rollouts -> eq. 1 collision (O_obs, then O_u) ->
+//   cost terms x weights (Standard | Agile, eq. 9) -> best twist + diagnostics.
+// No files, YAML, ROS or simulator here: plain structs in, plain structs out.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "omnidwa/collision.hpp"
+#include "omnidwa/cost_terms.hpp"
+#include "omnidwa/dynamic_window.hpp"
+#include "omnidwa/global_path.hpp"
+#include "omnidwa/sampler.hpp"
+#include "omnidwa/vehicle.hpp"
+
+namespace omnidwa {
+
+struct PlannerConfig {
+  double period_s = 0.2;       //!< planning period = dynamic-window dt (5 Hz, paper)
+  double horizon_s = 1.0;      //!< rollout horizon H
+  int poses_per_rollout = 10;  //!< K evenly spaced poses per rollout
+  SamplerConfig sampler;
+  CostWeights standard = CostWeights::standard_baseline();
+  CostWeights agile = CostWeights::agile_default();
+  bool agile_mode_enabled = true;         //!< eq. 9; off = always Standard weights
+  bool unknown_as_hard_constraint = true; //!< O_u points also invalidate rollouts (eq. 1)
+  double field_radius_m = 2.0;            //!< r_field of eq. 7
+  double clearance_min_distance_m = 0.05; //!< eq. 7 guard
+  double path_window_behind_m = 0.5;      //!< C_path segment window around the progress point
+  double path_window_ahead_m = 3.0;
+  PathTrackingParams path;
+  CollisionOptions collision;
+  int threads = 1;                 //!< evaluation threads (results identical for any count)
+  bool record_all_rollouts = false;  //!< keep every rollout's costs for visualisation
+  double max_quaternion_norm_error = 1e-3;  //!< state quaternion must have |norm - 1| <= this
+  std::vector<std::string> validate() const;
+};
+
+struct VehicleState {
+  Pose T_W_B;
+  Twist twist_B;  //!< current body twist
+};
+
+//! What the planner sees of the world this cycle. Either pointer may be null.
+struct Obstacles {
+  const DistanceQuery* static_map = nullptr;  //!< O_obs (the local map)
+  const DistanceQuery* unknown = nullptr;     //!< O_u
+};
+
+enum class PlanStatus { Ok, NoFeasibleTrajectory, GoalReached, InvalidInput };
+enum class PlannerMode { Standard, Agile };
+const char* to_string(PlanStatus s);
+const char* to_string(PlannerMode m);
+
+struct PlanCounts {
+  std::size_t sampled = 0;           //!< commands evaluated (N + 2)
+  std::size_t rejected_static = 0;   //!< invalid against O_obs (eq. 1)
+  std::size_t rejected_unknown = 0;  //!< valid against O_obs but invalid against O_u
+  std::size_t feasible = 0;
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::InvalidInput;
+  std::string message;            //!< why, for InvalidInput / NoFeasibleTrajectory
+  Twist command;                  //!< body twist to apply (braking command if none feasible)
+  PlannerMode mode = PlannerMode::Standard;
+  PlanCounts counts;
+  std::array<double, kCostTermCount> best_costs{};     //!< raw C of the best rollout
+  std::array<double, kCostTermCount> best_weighted{};  //!< w * C of the best rollout
+  double best_total = 0.0;        //!< J of the best rollout
+  std::vector<Pose> best_rollout; //!< its K poses
+  int best_index = -1;
+  SampleStage best_stage = SampleStage::Current;
+  DynamicWindow window;
+  Waypoint local_goal;
+  Vec3 lookahead_point = Vec3::Zero();
+  double progress_m = 0.0;
+  double cross_track_m = 0.0;
+  double compute_time_s = 0.0;    //!< wall time of the cycle (diagnostic only)
+};
+
+//! Every rollout of the last cycle, when PlannerConfig::record_all_rollouts is on. Views
+//! into the planner's buffers: valid until the next plan() call.
+struct RolloutRecord {
+  const TwistBatch* twists = nullptr;
+  const RolloutBatch* rollouts = nullptr;
+  std::span<const SampleStage> stages;
+  std::span<const int> first_collision_static;   //!< -1 valid, else first colliding pose
+  std::span<const int> first_collision_unknown;
+  std::span<const double> costs[kCostTermCount]; //!< raw; NaN for rejected rollouts
+  std::span<const double> total;                 //!< J; +inf for rejected rollouts
+};
+
+class Planner {
+ public:
+  Planner(VehicleModel vehicle, PlannerConfig config);
+  ~Planner();
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  //! One planning cycle. Never throws; checks its input and returns InvalidInput with a
+  //! message for non-finite or inconsistent input. After the first call (or reserve()) it
+  //! does not allocate unless the sample count grows or all rollouts are recorded.
+  PlanResult plan(const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles, Rng& rng);
+  //! The same, writing into `out` and reusing its buffers: no allocation per cycle.
+  void plan(const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles, Rng& rng,
+            PlanResult& out);
+
+  //! Preallocates every per-cycle buffer.
+  void reserve();
+  //! Forgets the previous best command and the path progress.
+  void reset();
+
+  const VehicleModel& vehicle() const { return vehicle_; }
+  const PlannerConfig& config() const { return config_; }
+  //! Problems of the vehicle and config found at construction (plan() then returns
+  //! InvalidInput); empty when usable.
+  const std::vector<std::string>& problems() const { return problems_; }
+  const PathTracker& tracker() const { return tracker_; }
+  RolloutRecord last_rollouts() const;
+
+ private:
+  struct Impl;
+  VehicleModel vehicle_;
+  PlannerConfig config_;
+  std::vector<std::string> problems_;
+  PathTracker tracker_;
+  std::uint64_t path_id_ = 0;
+  Twist previous_best_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace omnidwa

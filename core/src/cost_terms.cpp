@@ -1,0 +1,136 @@
+#include "omnidwa/cost_terms.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace omnidwa {
+
+const char* to_string(CostTermId id) {
+  switch (id) {
+    case CostTermId::Goal: return "goal";
+    case CostTermId::Path: return "path";
+    case CostTermId::Head: return "head";
+    case CostTermId::Look: return "look";
+    case CostTermId::Clear: return "clear";
+    case CostTermId::Face: return "face";
+  }
+  return "?";
+}
+
+double CostWeights::operator[](CostTermId id) const { return as_array()[static_cast<int>(id)]; }
+
+std::vector<std::string> CostWeights::validate(const std::string& prefix) const {
+  std::vector<std::string> p;
+  const auto a = as_array();
+  for (int i = 0; i < kCostTermCount; ++i)
+    if (!std::isfinite(a[i]) || a[i] < 0.0)
+      p.push_back(prefix + "." + to_string(static_cast<CostTermId>(i)) + " must be finite and >= 0, got " +
+                  std::to_string(a[i]));
+  return p;
+}
+
+// eq. 3 (eq:cost_goal): C_goal = ||p_S - p_goal||
+double cost_goal(const Vec3& p_S, const Vec3& p_goal) { return (p_S - p_goal).norm(); }
+
+// eq. 4 (eq:cost_distance): min over the rollout's positions p_j of the distance to the
+// path segments, restricted to the local window [seg_first, seg_last).
+double cost_path(const RolloutBatch& r, std::size_t i, const GlobalPath& path, std::size_t seg_first,
+                 std::size_t seg_last) {
+  double best = std::numeric_limits<double>::infinity();
+  if (path.segment_count() == 0) {
+    for (std::size_t k = 0; k < r.poses_per_rollout; ++k)
+      best = std::min(best, (r.position(i, k) - path.waypoints()[0].p_W).norm());
+    return best;
+  }
+  for (std::size_t k = 0; k < r.poses_per_rollout; ++k) {
+    const Vec3 p = r.position(i, k);
+    for (std::size_t s = seg_first; s < seg_last; ++s) best = std::min(best, path.project_on_segment(s, p, nullptr));
+  }
+  return best;
+}
+
+// eq. 5 (eq:heading_distance): C_head = 2 acos(|q_S . q_goal|), dot clamped to [0, 1].
+double cost_head(const Quat& q_S, const Quat& q_goal) {
+  return 2.0 * std::acos(std::clamp(std::abs(q_S.dot(q_goal)), 0.0, 1.0));
+}
+
+// eq. 6 (eq:cost_lookahead): C_look = 1 - n_fwd . t_path, n_fwd the camera axis rotated by
+// q_S, t_path the unit vector from p_S to p_look (0 when p_S is at p_look).
+double cost_look(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, const Vec3& p_look) {
+  const Vec3 d = p_look - p_S;
+  const double n = d.norm();
+  if (n < 1e-9) return 0.0;
+  return 1.0 - (q_S * camera_axis_B).dot(d / n);
+}
+
+// eq. 7 (eq:unified_clearance): sum over O_u points within r_field of p_S of 1/d^2,
+// with d guarded below by d_min (d -> 0 would be infinite).
+double cost_clear(const Vec3& p_S, const DistanceQuery* unknown, double r_field, double d_min) {
+  if (!unknown || unknown->size() == 0) return 0.0;
+  double sum = 0.0;
+  const double dmin2 = d_min * d_min;
+  unknown->for_each_within(p_S, r_field, [&](const Vec3& o) { sum += 1.0 / std::max(squared_distance(p_S, o), dmin2); });
+  return sum;
+}
+
+// eq. 8 (eq:cost_face): C_face = 1 - n_fwd,face . v_obs,face, v_obs the unit vector from
+// p_S to the nearest O_u point o_min (0 when O_u is empty or o_min is at p_S).
+double cost_face(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, const DistanceQuery* unknown) {
+  if (!unknown || unknown->size() == 0) return 0.0;
+  std::size_t idx = 0;
+  const double d2 = unknown->nearest_squared(p_S, &idx);
+  if (!(d2 > 1e-18)) return 0.0;
+  const Vec3 v = (unknown->points()[idx] - p_S) / std::sqrt(d2);
+  return 1.0 - (q_S * camera_axis_B).dot(v);
+}
+
+namespace {
+
+template <CostTermId Id, class F>
+class Term final : public CostTerm {
+ public:
+  explicit Term(F f) : f_(f) {}
+  CostTermId id() const override { return Id; }
+  void score(const CostContext& ctx, const RolloutBatch& r, std::span<const std::uint32_t> indices,
+             std::span<double> out) const override {
+    for (const std::uint32_t i : indices) out[i] = f_(ctx, r, i);
+  }
+
+ private:
+  F f_;
+};
+
+template <CostTermId Id, class F>
+std::unique_ptr<CostTerm> make_term(F f) {
+  return std::make_unique<Term<Id, F>>(f);
+}
+
+}  // namespace
+
+std::vector<std::unique_ptr<CostTerm>> make_cost_terms() {
+  std::vector<std::unique_ptr<CostTerm>> t;
+  t.push_back(make_term<CostTermId::Goal>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
+    return cost_goal(r.position(i, r.poses_per_rollout - 1), c.p_goal_W);
+  }));
+  t.push_back(make_term<CostTermId::Path>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
+    return c.path ? cost_path(r, i, *c.path, c.path_segment_first, c.path_segment_last) : 0.0;
+  }));
+  t.push_back(make_term<CostTermId::Head>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
+    return cost_head(r.orientation(i, r.poses_per_rollout - 1), c.q_goal_W);
+  }));
+  t.push_back(make_term<CostTermId::Look>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
+    const std::size_t k = r.poses_per_rollout - 1;
+    return cost_look(r.position(i, k), r.orientation(i, k), c.camera_axis_B, c.p_look_W);
+  }));
+  t.push_back(make_term<CostTermId::Clear>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
+    return cost_clear(r.position(i, r.poses_per_rollout - 1), c.unknown, c.field_radius_m, c.clearance_min_distance_m);
+  }));
+  t.push_back(make_term<CostTermId::Face>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
+    const std::size_t k = r.poses_per_rollout - 1;
+    return cost_face(r.position(i, k), r.orientation(i, k), c.camera_axis_B, c.unknown);
+  }));
+  return t;
+}
+
+}  // namespace omnidwa

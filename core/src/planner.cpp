@@ -1,0 +1,288 @@
+#include "omnidwa/planner.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace omnidwa {
+
+const char* to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::Ok: return "ok";
+    case PlanStatus::NoFeasibleTrajectory: return "no_feasible_trajectory";
+    case PlanStatus::GoalReached: return "goal_reached";
+    case PlanStatus::InvalidInput: return "invalid_input";
+  }
+  return "?";
+}
+
+const char* to_string(PlannerMode m) { return m == PlannerMode::Agile ? "agile" : "standard"; }
+
+std::vector<std::string> PlannerConfig::validate() const {
+  std::vector<std::string> p;
+  auto positive = [&](const char* n, double v) {
+    if (!std::isfinite(v) || v <= 0.0) p.push_back(std::string("planner.") + n + " must be finite and > 0, got " + std::to_string(v));
+  };
+  positive("period_s", period_s);
+  positive("horizon_s", horizon_s);
+  positive("field_radius_m", field_radius_m);
+  positive("clearance_min_distance_m", clearance_min_distance_m);
+  positive("max_quaternion_norm_error", max_quaternion_norm_error);
+  if (!std::isfinite(path_window_behind_m) || path_window_behind_m < 0.0)
+    p.push_back("planner.path_window_behind_m must be finite and >= 0, got " + std::to_string(path_window_behind_m));
+  positive("path_window_ahead_m", path_window_ahead_m);
+  if (poses_per_rollout < 1 || poses_per_rollout > 1000)
+    p.push_back("planner.poses_per_rollout must be in [1, 1000], got " + std::to_string(poses_per_rollout));
+  if (threads < 1) p.push_back("planner.threads must be >= 1, got " + std::to_string(threads));
+  for (auto& e : sampler.validate()) p.push_back(std::move(e));
+  for (auto& e : standard.validate("planner.weights.standard")) p.push_back(std::move(e));
+  for (auto& e : agile.validate("planner.weights.agile")) p.push_back(std::move(e));
+  for (auto& e : path.validate()) p.push_back(std::move(e));
+  return p;
+}
+
+namespace {
+// Rollouts are evaluated in fixed chunks so the work split never depends on the thread
+// count (each rollout's result depends only on its own inputs anyway).
+constexpr std::size_t kChunk = 256;
+}  // namespace
+
+struct Planner::Impl {
+  CollisionChecker checker;
+  std::vector<std::unique_ptr<CostTerm>> terms;
+  tbb::task_arena arena;
+  TwistBatch twists;
+  std::vector<SampleStage> stages;
+  RolloutBatch rollouts;
+  std::vector<int> hit_static, hit_unknown;
+  std::vector<double> costs[kCostTermCount];
+  std::vector<double> total;
+  std::vector<std::uint32_t> feasible_idx;   // per chunk, written at the chunk's offset
+  std::vector<std::uint32_t> feasible_count; // per chunk
+  bool recorded = false;
+
+  Impl(const VehicleModel& v, const PlannerConfig& c)
+      : checker(v, c.collision), terms(make_cost_terms()), arena(std::max(1, c.threads)) {}
+
+  void resize(std::size_t n, std::size_t k) {
+    twists.resize(n);
+    stages.resize(n);
+    rollouts.resize(n, k);
+    hit_static.resize(n);
+    hit_unknown.resize(n);
+    for (auto& c : costs) c.resize(n);
+    total.resize(n);
+    feasible_idx.resize(n);
+    feasible_count.resize((n + kChunk - 1) / kChunk);
+  }
+};
+
+Planner::Planner(VehicleModel vehicle, PlannerConfig config)
+    : vehicle_(std::move(vehicle)), config_(std::move(config)) {
+  problems_ = vehicle_.validate();
+  for (auto& e : config_.validate()) problems_.push_back(std::move(e));
+  impl_ = std::make_unique<Impl>(vehicle_, config_);
+}
+
+Planner::~Planner() = default;
+
+void Planner::reserve() {
+  if (!problems_.empty()) return;
+  impl_->resize(static_cast<std::size_t>(config_.sampler.samples) + 2,
+                static_cast<std::size_t>(config_.poses_per_rollout));
+}
+
+void Planner::reset() {
+  previous_best_ = Twist{};
+  path_id_ = 0;
+  tracker_ = PathTracker{};
+}
+
+PlanResult Planner::plan(const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles, Rng& rng) {
+  PlanResult r;
+  plan(state, path, obstacles, rng, r);
+  return r;
+}
+
+void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const Obstacles& obstacles, Rng& rng,
+                   PlanResult& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto finish = [&] { out.compute_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  out.message.clear();
+  out.counts = {};
+  out.best_index = -1;
+  out.best_costs.fill(0.0);
+  out.best_weighted.fill(0.0);
+  out.best_total = 0.0;
+  out.best_rollout.clear();
+  out.command = Twist{};
+  impl_->recorded = false;
+
+  auto invalid = [&](const std::string& why) {
+    out.status = PlanStatus::InvalidInput;
+    out.message = why;
+    out.command = Twist{};
+    finish();
+  };
+  if (!problems_.empty()) return invalid("invalid planner configuration: " + problems_.front());
+  if (!all_finite(state_in.T_W_B) || !all_finite(state_in.twist_B)) return invalid("state is not finite");
+  const double qn = state_in.T_W_B.q_W_B.norm();
+  if (std::abs(qn - 1.0) > config_.max_quaternion_norm_error)
+    return invalid("state quaternion norm " + std::to_string(qn) + " is not 1");
+  if (path.empty()) return invalid("global path is empty");
+
+  VehicleState state = state_in;
+  state.T_W_B.q_W_B.normalize();
+
+  if (path.id() != path_id_) {
+    tracker_ = PathTracker(&path, config_.path);
+    path_id_ = path.id();
+    previous_best_ = Twist{};
+  }
+  tracker_.rebind(&path);
+  tracker_.update(state.T_W_B.p_W);
+  out.progress_m = tracker_.progress_m();
+  out.cross_track_m = tracker_.cross_track_m();
+  out.local_goal = tracker_.local_goal();
+  out.lookahead_point = tracker_.lookahead_point();
+
+  const DynamicWindow window = compute_dynamic_window(state.twist_B, vehicle_.limits, config_.period_s);
+  out.window = window;
+  const bool has_unknown = obstacles.unknown && obstacles.unknown->size() > 0;
+  out.mode = (config_.agile_mode_enabled && has_unknown) ? PlannerMode::Agile : PlannerMode::Standard;  // eq. 9
+
+  if (tracker_.goal_reached(state.T_W_B)) {
+    out.status = PlanStatus::GoalReached;
+    out.command = window.closest_to_zero();
+    previous_best_ = out.command;
+    return finish();
+  }
+
+  Impl& m = *impl_;
+  const std::size_t n = static_cast<std::size_t>(config_.sampler.samples) + 2;
+  const std::size_t K = static_cast<std::size_t>(config_.poses_per_rollout);
+  m.resize(n, K);
+  sample_twists(config_.sampler, window, state.twist_B, previous_best_, rng, m.twists, m.stages);
+
+  CostContext ctx;
+  ctx.p_goal_W = out.local_goal.p_W;
+  ctx.q_goal_W = out.local_goal.q_W_B;
+  ctx.p_look_W = out.lookahead_point;
+  ctx.path = &path;
+  if (path.segment_count() > 0) {
+    ctx.path_segment_first = path.segment_at(tracker_.progress_m() - config_.path_window_behind_m);
+    ctx.path_segment_last = path.segment_at(tracker_.progress_m() + config_.path_window_ahead_m) + 1;
+  }
+  ctx.camera_axis_B = vehicle_.camera.optical_axis_B();
+  ctx.unknown = has_unknown ? obstacles.unknown : nullptr;
+  ctx.field_radius_m = config_.field_radius_m;
+  ctx.clearance_min_distance_m = config_.clearance_min_distance_m;
+  const auto w = (out.mode == PlannerMode::Agile ? config_.agile : config_.standard).as_array();
+
+  const DistanceQuery* stat = obstacles.static_map;
+  const DistanceQuery* unk = (has_unknown && config_.unknown_as_hard_constraint) ? obstacles.unknown : nullptr;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+
+  auto eval_chunk = [&](std::size_t c) {
+    const std::size_t first = c * kChunk, last = std::min(n, first + kChunk);
+    compute_rollouts(state.T_W_B, m.twists, config_.horizon_s, m.rollouts, first, last);
+    std::uint32_t nf = 0;
+    for (std::size_t i = first; i < last; ++i) {
+      m.hit_static[i] = stat ? m.checker.first_collision(m.rollouts, i, *stat) : -1;  // eq. 1, O_obs
+      m.hit_unknown[i] = (m.hit_static[i] < 0 && unk) ? m.checker.first_collision(m.rollouts, i, *unk) : -1;  // eq. 1, O_u
+      if (m.hit_static[i] < 0 && m.hit_unknown[i] < 0) m.feasible_idx[first + nf++] = static_cast<std::uint32_t>(i);
+      else {
+        for (auto& cc : m.costs) cc[i] = nan;
+        m.total[i] = inf;
+      }
+    }
+    m.feasible_count[c] = nf;
+    const std::span<const std::uint32_t> idx(m.feasible_idx.data() + first, nf);
+    for (const auto& term : m.terms) {
+      const int t = static_cast<int>(term->id());
+      if (w[t] == 0.0 && !config_.record_all_rollouts) {
+        for (auto i : idx) m.costs[t][i] = 0.0;  // weight 0: not evaluated, contributes 0
+        continue;
+      }
+      term->score(ctx, m.rollouts, idx, m.costs[t]);
+    }
+    for (auto i : idx) {
+      double J = 0.0;  // eq. 2, summed in CostTermId order
+      for (int t = 0; t < kCostTermCount; ++t) J += w[t] * m.costs[t][i];
+      m.total[i] = J;
+    }
+  };
+
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  if (config_.threads > 1) {
+    m.arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t c = r.begin(); c != r.end(); ++c) eval_chunk(c);
+      });
+    });
+  } else {
+    for (std::size_t c = 0; c < chunks; ++c) eval_chunk(c);
+  }
+
+  // Deterministic reduction: lowest J, ties to the lowest index.
+  std::size_t best = n;
+  double best_J = inf;
+  for (std::size_t c = 0; c < chunks; ++c)
+    for (std::uint32_t j = 0; j < m.feasible_count[c]; ++j) {
+      const std::uint32_t i = m.feasible_idx[c * kChunk + j];
+      if (m.total[i] < best_J || (m.total[i] == best_J && i < best)) best_J = m.total[i], best = i;
+    }
+  out.counts.sampled = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    out.counts.rejected_static += m.hit_static[i] >= 0;
+    out.counts.rejected_unknown += m.hit_unknown[i] >= 0;
+  }
+  out.counts.feasible = n - out.counts.rejected_static - out.counts.rejected_unknown;
+  m.recorded = config_.record_all_rollouts;
+
+  if (best == n) {
+    out.status = PlanStatus::NoFeasibleTrajectory;
+    out.message = "no sampled command is collision-free; braking";
+    out.command = window.closest_to_zero();
+    previous_best_ = out.command;
+    return finish();
+  }
+  out.status = PlanStatus::Ok;
+  out.best_index = static_cast<int>(best);
+  out.best_stage = m.stages[best];
+  out.command = m.twists.get(best);
+  out.best_total = best_J;
+  // Terms skipped for weight 0 are scored for the best rollout alone, for diagnostics.
+  const std::uint32_t best_u = static_cast<std::uint32_t>(best);
+  for (const auto& term : m.terms)
+    if (w[static_cast<int>(term->id())] == 0.0) term->score(ctx, m.rollouts, std::span<const std::uint32_t>(&best_u, 1), m.costs[static_cast<int>(term->id())]);
+  for (int t = 0; t < kCostTermCount; ++t) {
+    out.best_costs[t] = m.costs[t][best];
+    out.best_weighted[t] = w[t] * m.costs[t][best];
+  }
+  out.best_rollout.resize(K);
+  for (std::size_t k = 0; k < K; ++k) out.best_rollout[k] = m.rollouts.pose(best, k);
+  previous_best_ = out.command;
+  finish();
+}
+
+RolloutRecord Planner::last_rollouts() const {
+  RolloutRecord r;
+  if (!impl_->recorded) return r;
+  const auto& m = *impl_;
+  r.twists = &m.twists;
+  r.rollouts = &m.rollouts;
+  r.stages = m.stages;
+  r.first_collision_static = m.hit_static;
+  r.first_collision_unknown = m.hit_unknown;
+  for (int t = 0; t < kCostTermCount; ++t) r.costs[t] = m.costs[t];
+  r.total = m.total;
+  return r;
+}
+
+}  // namespace omnidwa

@@ -1,0 +1,28 @@
+#pragma once
+// The default vehicle's sphere model built in code (same numbers as vehicles/omnicopter.yaml),
+// for core tests that must not read files.
+#include <cmath>
+
+#include "omnidwa/vehicle.hpp"
+
+namespace omnidwa::test {
+
+inline VehicleModel omnicopter() {
+  VehicleModel v;
+  v.name = "omnicopter";
+  for (int k = 0; k < 8; ++k) {
+    const double a = (22.5 + 45.0 * k) * M_PI / 180.0;
+    v.spheres.push_back({Vec3(0.43875 * std::cos(a), 0.43875 * std::sin(a), k % 2 ? -0.1 : 0.1), 0.12});
+  }
+  v.spheres.push_back({Vec3(0, 0.1175, 0), 0.291});
+  v.spheres.push_back({Vec3(0, -0.1175, 0), 0.291});
+  v.inflation_m = 0.05;
+  Eigen::Matrix3d R;
+  R.col(0) = Vec3(0, -1, 0);
+  R.col(1) = Vec3(0, 0, -1);
+  R.col(2) = Vec3(1, 0, 0);
+  v.camera.T_B_C = {Vec3(0.25, 0, 0), Quat(R)};
+  return v;
+}
+
+}  // namespace omnidwa::test

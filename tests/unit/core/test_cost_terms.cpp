@@ -1,0 +1,104 @@
+#include <gtest/gtest.h>
+
+#include "omnidwa/cost_terms.hpp"
+
+using namespace omnidwa;
+
+TEST(CostTerms, GoalIsEuclideanDistance) {
+  // eq. 3: |(1,2,2) - 0| = 3
+  EXPECT_DOUBLE_EQ(cost_goal(Vec3(1, 2, 2), Vec3::Zero()), 3.0);
+}
+
+TEST(CostTerms, PathIsMinDistanceOverPosesAndWindow) {
+  GlobalPath path({{Vec3(0, 0, 0), Quat::Identity()}, {Vec3(2, 0, 0), Quat::Identity()},
+                   {Vec3(2, 2, 0), Quat::Identity()}});
+  RolloutBatch r;
+  r.resize(1, 2);
+  r.set_pose(0, 0, {Vec3(1, 0.5, 0), Quat::Identity()});  // 0.5 from segment 0
+  r.set_pose(0, 1, {Vec3(1.7, 1, 0), Quat::Identity()});  // 0.3 from segment 1, 1.0 from segment 0
+  // eq. 4 over both segments: min(0.5, 0.3) = 0.3; over segment 0 only: min(0.5, 1.0) = 0.5
+  EXPECT_NEAR(cost_path(r, 0, path, 0, 2), 0.3, 1e-15);
+  EXPECT_NEAR(cost_path(r, 0, path, 0, 1), 0.5, 1e-15);
+}
+
+TEST(CostTerms, HeadIsRotationAngle) {
+  const Quat a(Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
+  // eq. 5: 2 acos(|cos(0.2)|) = 0.4; double cover: -q gives the same.
+  EXPECT_NEAR(cost_head(Quat::Identity(), a), 0.4, 1e-12);
+  const Quat neg(-a.w(), -a.x(), -a.y(), -a.z());
+  EXPECT_NEAR(cost_head(Quat::Identity(), neg), 0.4, 1e-12);
+  // Dot product rounding above 1 is clamped: no NaN.
+  EXPECT_EQ(cost_head(a, a), 0.0);
+}
+
+TEST(CostTerms, LookIsOneMinusCosine) {
+  // Camera along body x; vehicle yawed 90 deg -> camera points along world +y.
+  const Quat yaw90(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()));
+  // Look-ahead point straight along +y: cost 0; along +x: 1 - cos 90 = 1; along -y: 2.
+  EXPECT_NEAR(cost_look(Vec3::Zero(), yaw90, Vec3::UnitX(), Vec3(0, 5, 0)), 0.0, 1e-15);
+  EXPECT_NEAR(cost_look(Vec3::Zero(), yaw90, Vec3::UnitX(), Vec3(5, 0, 0)), 1.0, 1e-15);
+  EXPECT_NEAR(cost_look(Vec3::Zero(), yaw90, Vec3::UnitX(), Vec3(0, -5, 0)), 2.0, 1e-15);
+  // 45 deg: 1 - cos(pi/4) = 0.29289...
+  EXPECT_NEAR(cost_look(Vec3::Zero(), Quat::Identity(), Vec3::UnitX(), Vec3(1, 1, 0)), 1.0 - std::sqrt(0.5), 1e-15);
+}
+
+TEST(CostTerms, ClearSumsInverseSquaresWithinField) {
+  BruteForceMap ou({Vec3(1, 0, 0), Vec3(0, 2, 0), Vec3(0, 0, 3), Vec3(0.01, 0, 0)});
+  // r_field 2.5: points at d = 1, 2 count, d = 3 does not; d = 0.01 is guarded to 0.05:
+  // 1/1 + 1/4 + 1/0.0025 = 1 + 0.25 + 400 = 401.25
+  EXPECT_NEAR(cost_clear(Vec3::Zero(), &ou, 2.5, 0.05), 401.25, 1e-9);
+  EXPECT_EQ(cost_clear(Vec3::Zero(), nullptr, 2.5, 0.05), 0.0);
+}
+
+TEST(CostTerms, FaceUsesNearestUnknownPoint) {
+  BruteForceMap ou({Vec3(0, 3, 0), Vec3(0, -1, 0)});
+  // Nearest is (0,-1,0): camera along +x -> 1 - 0 = 1; yawed -90 deg -> camera along -y -> 0.
+  EXPECT_NEAR(cost_face(Vec3::Zero(), Quat::Identity(), Vec3::UnitX(), &ou), 1.0, 1e-15);
+  const Quat yawm90(Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitZ()));
+  EXPECT_NEAR(cost_face(Vec3::Zero(), yawm90, Vec3::UnitX(), &ou), 0.0, 1e-15);
+  EXPECT_EQ(cost_face(Vec3::Zero(), Quat::Identity(), Vec3::UnitX(), nullptr), 0.0);
+}
+
+TEST(CostTerms, BatchInterfaceMatchesSingleForms) {
+  auto terms = make_cost_terms();
+  ASSERT_EQ(terms.size(), 6u);
+  GlobalPath path({{Vec3(0, 0, 0), Quat::Identity()}, {Vec3(4, 0, 0), Quat::Identity()}});
+  BruteForceMap ou({Vec3(1, 1, 0)});
+  CostContext ctx;
+  ctx.p_goal_W = Vec3(2, 0, 0);
+  ctx.q_goal_W = Quat(Eigen::AngleAxisd(0.5, Vec3::UnitZ()));
+  ctx.p_look_W = Vec3(3, 1, 0);
+  ctx.path = &path;
+  ctx.path_segment_first = 0;
+  ctx.path_segment_last = 1;
+  ctx.unknown = &ou;
+  RolloutBatch r;
+  r.resize(3, 2);
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t k = 0; k < 2; ++k)
+      r.set_pose(i, k, {Vec3(0.5 * i + k, 0.2 * i, 0), Quat(Eigen::AngleAxisd(0.1 * i, Vec3::UnitZ()))});
+  std::vector<std::uint32_t> idx{0, 2};
+  for (const auto& t : terms) {
+    std::vector<double> out(3, -1.0);
+    t->score(ctx, r, idx, out);
+    EXPECT_EQ(out[1], -1.0);  // not in indices: untouched
+    const Pose e = r.end_pose(2);
+    double expect = 0;
+    switch (t->id()) {
+      case CostTermId::Goal: expect = cost_goal(e.p_W, ctx.p_goal_W); break;
+      case CostTermId::Path: expect = cost_path(r, 2, path, 0, 1); break;
+      case CostTermId::Head: expect = cost_head(e.q_W_B, ctx.q_goal_W); break;
+      case CostTermId::Look: expect = cost_look(e.p_W, e.q_W_B, ctx.camera_axis_B, ctx.p_look_W); break;
+      case CostTermId::Clear: expect = cost_clear(e.p_W, &ou, ctx.field_radius_m, ctx.clearance_min_distance_m); break;
+      case CostTermId::Face: expect = cost_face(e.p_W, e.q_W_B, ctx.camera_axis_B, &ou); break;
+    }
+    EXPECT_EQ(out[2], expect) << to_string(t->id());
+  }
+  // Weights: the paper's baseline 40/20/30/10/0/0.
+  const auto w = CostWeights::standard_baseline();
+  EXPECT_EQ(w[CostTermId::Goal], 40);
+  EXPECT_EQ(w[CostTermId::Head], 30);
+  EXPECT_EQ(w[CostTermId::Path], 20);
+  EXPECT_EQ(w[CostTermId::Look], 10);
+  EXPECT_EQ(CostWeights::agile_default().path, 0.0);
+}
