@@ -1,18 +1,18 @@
 #include "omnidwa/vehicle.hpp"
 
+#include <charconv>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace omnidwa {
 namespace {
 const char* const kAxis[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
 
+// Shortest text that reads back as the same double.
 std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 }  // namespace
 

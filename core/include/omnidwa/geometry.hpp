@@ -2,7 +2,7 @@
 // Poses, twists and the exact constant-twist motion used by every rollout.
 //
 // Frame convention (the one place it is stated): the world frame W is z-up; the body frame B
-// is the vehicle's. A commanded twist is a BODY-FRAME twist (v_B, omega_B): v_B is the
+// is the vehicle's: x forward (the camera side), y left, z up. A commanded twist is a BODY-FRAME twist (v_B, omega_B): v_B is the
 // velocity of the body origin expressed in B, omega_B the angular velocity expressed in B.
 // Held constant, it moves the vehicle as T_W_B(t) = T_W_B(0) * exp(t * [omega_B, v_B]^),
 // i.e. dp_W/dt = R_W_B v_B and dR_W_B/dt = R_W_B [omega_B]x.

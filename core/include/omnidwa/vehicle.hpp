@@ -25,8 +25,9 @@ struct Limits {
 
 //! A pinhole depth camera mounted on the body. T_B_C maps camera-frame points into the
 //! body frame; the camera frame is x right, y down, z along the optical axis.
+//! Default: at the body origin looking along body +x (camera x = body -y, y = body -z).
 struct CameraMount {
-  Pose T_B_C;
+  Pose T_B_C{Vec3::Zero(), Quat(0.5, -0.5, 0.5, -0.5)};
   Vec3 optical_axis_B() const { return T_B_C.q_W_B * Vec3::UnitZ(); }
 };
 

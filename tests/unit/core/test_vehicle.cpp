@@ -58,7 +58,7 @@ TEST(VehicleModel, NonFiniteCenter) {
   VehicleModel m = two_sphere_model();
   m.spheres[0].center_B.y() = std::numeric_limits<double>::infinity();
   EXPECT_THAT(only_problem(m), HasSubstr("spheres[0].center"));
-  EXPECT_THAT(only_problem(m), HasSubstr("(0.10000000000000001, inf, 0)"));
+  EXPECT_THAT(only_problem(m), HasSubstr("(0.1, inf, 0)"));
 }
 
 TEST(VehicleModel, NegativeOrNonFiniteInflation) {
