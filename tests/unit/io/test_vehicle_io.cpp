@@ -135,7 +135,8 @@ TEST(VehicleIo, ValidTextParsesAndOptionalKeysKeepDefaults) {
   EXPECT_TRUE(m.spheres[1].center_B.isApprox(Vec3(-0.1, 0, 0)));
   EXPECT_DOUBLE_EQ(m.spheres[1].radius_m, 0.1);
   EXPECT_TRUE(m.camera.T_B_C.p_W.isZero());
-  EXPECT_TRUE(m.camera.T_B_C.q_W_B.isApprox(Quat::Identity()));
+  EXPECT_TRUE(m.camera.T_B_C.q_W_B.isApprox(CameraMount{}.T_B_C.q_W_B));
+  EXPECT_TRUE(m.camera.optical_axis_B().isApprox(Vec3::UnitX()));  // default: looking forward
 }
 
 TEST(VehicleIo, SimulationAndBodySectionsAreAcceptedAndIgnored) {

@@ -1,0 +1,102 @@
+// `omnidwa make-world KIND --out FILE.stl`: writes one of the procedural test worlds
+// (omnidwa/io/worlds.hpp) as a byte-for-byte reproducible binary STL.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "command.hpp"
+#include "omnidwa/io/mesh_io.hpp"
+#include "omnidwa/io/worlds.hpp"
+
+namespace {
+
+struct MakeWorldOptions {
+  std::string kind;
+  std::filesystem::path out;
+  double distance_m = 0.0;
+  double offset_m = 0.0;
+  double slot_height_m = 0.0;
+  double slot_length_m = 0.0;
+  std::vector<double> size_m;
+  bool floor = false;
+};
+
+// The floor reaches at least 3 m past the last obstacle.
+void extend_floor(omnidwa::io::FloorParams& f, double last_x_m) { f.x_max_m = std::max(f.x_max_m, last_x_m + 3.0); }
+
+std::function<int()> setup(CLI::App& sub) {
+  auto o = std::make_shared<MakeWorldOptions>();
+  sub.add_option("kind", o->kind, "world kind: wall | box | gaps | room | default")
+      ->required()
+      ->check(CLI::IsMember(omnidwa::io::world_kinds()));
+  sub.add_option("--out,-o", o->out, "output binary STL file")->required();
+  auto* distance = sub.add_option("--distance", o->distance_m, "wall: x of the wall [m] (4); box: x of the box [m] (4)");
+  auto* offset = sub.add_option("--offset", o->offset_m, "box: y of the box centre [m] (0 = on the path; 0.8 = beside)");
+  auto* size = sub.add_option("--size", o->size_m, "box: full extents X Y Z [m] (0.6 0.6 3)")->expected(3);
+  auto* slot_h = sub.add_option("--slot-height", o->slot_height_m, "gaps: short side of each slot [m] (0.75)");
+  auto* slot_l = sub.add_option("--slot-length", o->slot_length_m, "gaps: long side of each slot [m] (1.3)");
+  auto* floor = sub.add_flag("--floor", o->floor, "wall, box, gaps: add a floor slab (top at z = 0)");
+
+  return [o, distance, offset, size, slot_h, slot_l, floor]() -> int {
+    namespace io = omnidwa::io;
+    const std::string& k = o->kind;
+    // An option the kind does not use is an error, not silently ignored.
+    const auto only_for = [&](CLI::Option* opt, std::initializer_list<const char*> kinds) {
+      if (opt->count() == 0) return;
+      for (const char* ok : kinds)
+        if (k == ok) return;
+      std::string list;
+      for (const char* ok : kinds) list += (list.empty() ? "" : ", ") + std::string(ok);
+      throw std::invalid_argument("make-world: option " + opt->get_name() + " does not apply to kind '" + k +
+                                  "' (only to: " + list + ")");
+    };
+    only_for(distance, {"wall", "box"});
+    only_for(offset, {"box"});
+    only_for(size, {"box"});
+    only_for(slot_h, {"gaps"});
+    only_for(slot_l, {"gaps"});
+    only_for(floor, {"wall", "box", "gaps"});
+
+    std::vector<io::BoxPiece> boxes;
+    if (k == "wall") {
+      io::WallWorldParams p;
+      if (distance->count()) p.distance_m = o->distance_m;
+      p.floor.enabled = o->floor;
+      extend_floor(p.floor, p.distance_m);
+      boxes = io::wall_world_boxes(p);
+    } else if (k == "box") {
+      io::BoxWorldParams p;
+      if (distance->count()) p.x_m = o->distance_m;
+      if (offset->count()) p.offset_m = o->offset_m;
+      if (size->count()) p.size_m = omnidwa::Vec3(o->size_m[0], o->size_m[1], o->size_m[2]);
+      p.floor.enabled = o->floor;
+      extend_floor(p.floor, p.x_m);
+      boxes = io::box_world_boxes(p);
+    } else if (k == "gaps") {
+      io::GapsWorldParams p;
+      if (slot_h->count()) p.slot_height_m = o->slot_height_m;
+      if (slot_l->count()) p.slot_length_m = o->slot_length_m;
+      p.floor.enabled = o->floor;
+      p.floor.half_width_m = 0.5 * p.width_m;
+      extend_floor(p.floor, std::max(p.wall_x_m[0], p.wall_x_m[1]));
+      boxes = io::gaps_world_boxes(p);
+    } else {
+      boxes = io::world_boxes(k);
+    }
+    const omnidwa::TriangleMesh mesh = io::to_mesh(boxes);
+    io::write_stl_binary(mesh, o->out, "omnidwa make-world " + k);
+    const auto b = mesh.bounds();
+    fmt::print("wrote {}: world '{}', {} boxes, {} triangles, bounds [{:.3f}, {:.3f}, {:.3f}] .. [{:.3f}, {:.3f}, {:.3f}] m\n",
+               o->out.string(), k, boxes.size(), mesh.size(), b[0].x(), b[0].y(), b[0].z(), b[1].x(), b[1].y(),
+               b[1].z());
+    return 0;
+  };
+}
+
+static omnidwa::cli::Registrar reg{{"make-world", "write a procedural test world (wall, box, gaps, room, default) as binary STL", setup}};
+
+}  // namespace
