@@ -1,11 +1,14 @@
 #include "omnidwa/local_map.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "omnidwa/vehicle.hpp"
 
 namespace omnidwa {
+
+const char* to_string(StaticBackend b) { return b == StaticBackend::KdTree ? "kdtree" : "distance-field"; }
 
 std::vector<std::string> LocalMapParams::validate() const {
   std::vector<std::string> p;
@@ -14,16 +17,26 @@ std::vector<std::string> LocalMapParams::validate() const {
   if (!std::isfinite(refresh_distance_m) || refresh_distance_m < 0.0 || refresh_distance_m >= radius_m)
     p.push_back("local_map.refresh_distance_m must be finite, >= 0 and < radius_m, got " +
                 std::to_string(refresh_distance_m));
+  if (!std::isfinite(field_cell_m) || field_cell_m <= 0.0)
+    p.push_back("local_map.field_cell_m must be finite and > 0, got " + std::to_string(field_cell_m));
+  if (background && (!std::isfinite(background_slack_m) || background_slack_m < 0.0 ||
+                     refresh_distance_m + background_slack_m >= radius_m))
+    p.push_back("local_map.background_slack_m must be >= 0 with refresh_distance_m + background_slack_m < radius_m, got " +
+                std::to_string(background_slack_m));
   return p;
 }
 
 LocalMap::LocalMap(std::vector<Vec3> static_points_W, LocalMapParams params) : params_(params) {
   throw_if_invalid(params_.validate(), "LocalMap");
-  global_ = std::make_unique<KdTreeMap>(std::move(static_points_W));
-  local_ = std::make_unique<KdTreeMap>(std::vector<Vec3>{});
+  global_ = std::make_shared<KdTreeMap>(std::move(static_points_W));
+  local_ = std::make_shared<KdTreeMap>(std::vector<Vec3>{});
 }
 
-void LocalMap::rebuild(const Vec3& p_W) {
+LocalMap::~LocalMap() {
+  if (pending_.valid()) pending_.wait();
+}
+
+LocalMap::Built LocalMap::build(const Vec3& p_W) const {
   std::vector<Vec3> pts;
   global_->for_each_within(p_W, params_.radius_m, [&](const Vec3& o) { pts.push_back(o); });
   // Deterministic order whatever the tree's traversal: sort lexicographically.
@@ -32,16 +45,50 @@ void LocalMap::rebuild(const Vec3& p_W) {
     if (a.y() != b.y()) return a.y() < b.y();
     return a.z() < b.z();
   });
-  local_ = std::make_unique<KdTreeMap>(std::move(pts));
-  center_W_ = p_W;
+  Built b{p_W, nullptr};
+  if (params_.backend == StaticBackend::DistanceField)
+    b.map = std::make_shared<FieldBackedMap>(std::move(pts), p_W, DistanceFieldParams{params_.field_cell_m, params_.radius_m});
+  else
+    b.map = std::make_shared<KdTreeMap>(std::move(pts));
+  return b;
+}
+
+void LocalMap::swap_in(Built b) {
+  local_ = std::move(b.map);
+  center_W_ = b.center;
   initialised_ = true;
   ++rebuilds_;
 }
 
+void LocalMap::rebuild(const Vec3& p_W) {
+  if (pending_.valid()) pending_.wait(), pending_ = {};
+  swap_in(build(p_W));
+}
+
 bool LocalMap::update(const Vec3& p_W) {
-  if (initialised_ && (p_W - center_W_).norm() <= params_.refresh_distance_m) return false;
-  rebuild(p_W);
-  return true;
+  if (!initialised_) {
+    rebuild(p_W);
+    return true;
+  }
+  bool swapped = false;
+  if (pending_.valid() && pending_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    swap_in(pending_.get());
+    swapped = true;
+  }
+  const double moved = (p_W - center_W_).norm();
+  if (moved <= params_.refresh_distance_m) return swapped;
+  if (!params_.background) {
+    swap_in(build(p_W));
+    return true;
+  }
+  if (!pending_.valid()) pending_ = std::async(std::launch::async, [this, p_W] { return build(p_W); });
+  if (moved > params_.refresh_distance_m + params_.background_slack_m) {
+    ++waits_;  // beyond the slack: the old set is no longer exact enough, wait for the new one
+    swap_in(pending_.get());
+    swapped = true;
+    if ((p_W - center_W_).norm() > params_.refresh_distance_m) rebuild(p_W);
+  }
+  return swapped;
 }
 
 }  // namespace omnidwa

@@ -1,0 +1,80 @@
+// `omnidwa run [SCENARIO] [--seed N] [--out DIR] [--json]`: one closed-loop trial.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "command.hpp"
+#include "omnidwa/io/map_cache.hpp"
+#include "omnidwa/sim/scenario_io.hpp"
+#include "omnidwa/sim/scenario_runner.hpp"
+#include "paths.hpp"
+
+namespace omnidwa::cli {
+namespace {
+
+struct RunArgs {
+  std::string scenario;
+  std::optional<std::uint64_t> seed;
+  std::string out;
+  std::string cache_dir;
+  bool no_cache = false;
+  bool json = false;
+};
+
+int run(const RunArgs& a) {
+  const std::filesystem::path file = a.scenario.empty() ? default_scenario_path() : std::filesystem::path(a.scenario);
+  const sim::ScenarioSpec spec = sim::load_scenario(file);
+  const std::uint64_t seed = a.seed.value_or(spec.seed);
+  sim::TrialOptions opt;
+  opt.out_dir = a.out.empty() ? std::filesystem::path("results") / "run" / spec.name : std::filesystem::path(a.out);
+  if (!a.no_cache) opt.cache_dir = a.cache_dir.empty() ? io::default_cache_dir() : std::filesystem::path(a.cache_dir);
+  const bool live = !a.json && ::isatty(STDOUT_FILENO);
+  if (!a.json) fmt::print("omnidwa run: scenario '{}' ({}), seed {}\n", spec.name, file.string(), seed);
+  if (live) {
+    opt.on_cycle = [](const sim::TrialProgress& p) {
+      fmt::print("\r  t {:6.1f} s  progress {:5.1f}/{:.1f} m  {:8s}  {:22s}  plan {:6.2f} ms ", p.time_s, p.progress_m,
+                 p.path_length_m, to_string(p.mode), to_string(p.status), p.planning_time_ms);
+      std::fflush(stdout);
+    };
+  }
+  const sim::TrialResult r = sim::run_trial(spec, seed, opt);
+  if (live) fmt::print("\n");
+  if (a.json) {
+    std::cout << sim::summary_json(r).dump(2) << "\n";
+  } else {
+    const auto& m = r.metrics;
+    fmt::print("\n  {:<28} {}\n", "outcome", to_string(r.outcome));
+    fmt::print("  {:<28} {}\n", "ground-truth collisions", r.collisions);
+    fmt::print("  {:<28} {:.3f} m (max {:.3f} m)\n", "mean cross-track error", m.cross_track_mean_m, m.cross_track_max_m);
+    fmt::print("  {:<28} {:.2f} deg\n", "mean heading error", m.heading_error_mean_deg);
+    fmt::print("  {:<28} {:.2f} deg\n", "mean look-ahead error", m.lookahead_error_mean_deg);
+    fmt::print("  {:<28} {:.2f} m in {:.1f} s\n", "distance flown", m.distance_m, m.flight_time_s);
+    fmt::print("  {:<28} {:.3f} m\n", "min ground-truth clearance", m.min_clearance_m);
+    fmt::print("  {:<28} mean {:.2f}, p99 {:.2f}, max {:.2f} ms ({} cycles)\n", "planning time", m.planning_time_mean_ms,
+               m.planning_time_p99_ms, m.planning_time_max_ms, m.planning_cycles);
+    fmt::print("  {:<28} {:.2f} s ({:.0f}x real time)\n", "wall time", r.wall_time_s,
+               r.wall_time_s > 0 ? m.flight_time_s / r.wall_time_s : 0.0);
+    fmt::print("  {:<28} {}\n", "log and summary", opt.out_dir.string());
+  }
+  return r.outcome == sim::Outcome::Success ? 0 : 2;
+}
+
+Registrar reg{{"run", "Fly one closed-loop trial of a scenario (default: the shipped default scenario)",
+               [](CLI::App& sub) -> std::function<int()> {
+                 auto a = std::make_shared<RunArgs>();
+                 sub.add_option("scenario", a->scenario, "Scenario YAML file (default: scenarios/default.yaml)");
+                 sub.add_option("--seed", a->seed, "Random seed (default: the scenario's)");
+                 sub.add_option("--out", a->out, "Output folder for log.jsonl and summary.json (default results/run/NAME)");
+                 sub.add_option("--cache-dir", a->cache_dir, "Static-map cache folder");
+                 sub.add_flag("--no-cache", a->no_cache, "Do not read or write the static-map cache");
+                 sub.add_flag("--json", a->json, "Print summary.json to stdout and nothing else");
+                 return [a] { return run(*a); };
+               }}};
+
+}  // namespace
+}  // namespace omnidwa::cli

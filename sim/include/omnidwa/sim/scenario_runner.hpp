@@ -1,0 +1,61 @@
+#pragma once
+// One closed-loop trial: the simulated vehicle (dynamics, actuators, velocity controller)
+// flies the scenario's path under the 6D-DWA planner running at its period with compute
+// latency, the world's true geometry checked against the vehicle at every physics step.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "omnidwa/io/json.hpp"
+#include "omnidwa/sim/metrics.hpp"
+#include "omnidwa/sim/scenario.hpp"
+
+namespace omnidwa::sim {
+
+struct TrialProgress {
+  double time_s = 0;
+  double progress_m = 0;
+  double path_length_m = 0;
+  PlanStatus status = PlanStatus::Ok;
+  PlannerMode mode = PlannerMode::Standard;
+  double planning_time_ms = 0;
+};
+
+struct TrialOptions {
+  std::filesystem::path out_dir;      //!< log.jsonl and summary.json go here (empty: no files)
+  std::filesystem::path cache_dir;    //!< static-map cache (empty: no cache)
+  std::function<void(const TrialProgress&)> on_cycle;  //!< called after every planning cycle
+  bool keep_trajectory = false;       //!< fill TrialResult::trajectory (one pose per cycle)
+};
+
+struct TrialEvent {
+  double time_s = 0;
+  std::string what;
+};
+
+struct TrialResult {
+  Outcome outcome = Outcome::Timeout;
+  TrialMetrics metrics;
+  int collisions = 0;       //!< ground-truth contacts (the first one ends the trial)
+  double wall_time_s = 0;
+  std::uint64_t seed = 0;
+  std::string scenario;
+  std::size_t static_points = 0;  //!< |O_obs| of the whole map
+  std::vector<TrialEvent> events;
+  std::vector<Pose> trajectory;
+  std::vector<double> trajectory_time_s;
+  std::vector<PlannerMode> trajectory_mode;
+};
+
+//! Runs one trial of `spec` with `seed` (the scenario's own seed is ignored in favour of it).
+//! Deterministic for a given spec and seed when latency is Fixed. Throws for setup errors
+//! (unreadable meshes, invalid spec) with a message naming the file or field.
+TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialOptions& options = {});
+
+//! summary.json: outcome, collisions, metrics, planning_time_ms {mean, p99, max}, wall time,
+//! seed, scenario.
+io::Json summary_json(const TrialResult& r);
+
+}  // namespace omnidwa::sim

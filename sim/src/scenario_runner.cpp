@@ -1,0 +1,201 @@
+#include "omnidwa/sim/scenario_runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "omnidwa/io/mesh_io.hpp"
+#include "omnidwa/local_map.hpp"
+#include "omnidwa/sim/ground_truth.hpp"
+#include "omnidwa/sim/vehicle_sim.hpp"
+#include "omnidwa/sim/world.hpp"
+
+namespace omnidwa::sim {
+namespace {
+
+io::Json pose_json(const Pose& T) {
+  io::Json j;
+  j.set("p", std::vector<double>{T.p_W.x(), T.p_W.y(), T.p_W.z()});
+  j.set("q", std::vector<double>{T.q_W_B.w(), T.q_W_B.x(), T.q_W_B.y(), T.q_W_B.z()});
+  return j;
+}
+
+std::vector<double> twist_vec(const Twist& t) {
+  const auto a = t.to_array();
+  return {a.begin(), a.end()};
+}
+
+}  // namespace
+
+io::Json summary_json(const TrialResult& r) {
+  io::Json j;
+  const TrialMetrics& m = r.metrics;
+  j.set("outcome", to_string(r.outcome));
+  j.set("collisions", r.collisions);
+  j.set("cross_track_mean_m", m.cross_track_mean_m);
+  j.set("cross_track_max_m", m.cross_track_max_m);
+  j.set("heading_error_mean_deg", m.heading_error_mean_deg);
+  j.set("lookahead_error_mean_deg", m.lookahead_error_mean_deg);
+  j.set("distance_m", m.distance_m);
+  j.set("flight_time_s", m.flight_time_s);
+  j.set("min_clearance_m", m.min_clearance_m);
+  j.set("planning_time_ms.mean", m.planning_time_mean_ms);
+  j.set("planning_time_ms.p99", m.planning_time_p99_ms);
+  j.set("planning_time_ms.max", m.planning_time_max_ms);
+  j.set("planning_cycles", m.planning_cycles);
+  j.set("wall_time_s", r.wall_time_s);
+  j.set("realtime_factor", r.wall_time_s > 0 ? m.flight_time_s / r.wall_time_s : 0.0);
+  j.set("seed", static_cast<std::int64_t>(r.seed));
+  j.set("scenario", r.scenario);
+  j.set("static_points", r.static_points);
+  io::Json ev = io::Json::array();
+  for (const auto& e : r.events) ev.push(io::Json().set("t", e.time_s).set("what", e.what));
+  j.set("events", ev);
+  return j;
+}
+
+TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialOptions& opt) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  throw_if_invalid(spec.validate(), "scenario '" + spec.name + "'");
+  TrialResult res;
+  res.seed = seed;
+  res.scenario = spec.name;
+
+  // ---- world (truth) and the planner's static map (the known meshes only)
+  World world;
+  for (const auto& f : spec.world.known_meshes) world.add_static_mesh(io::load_mesh(f), true);
+  for (const auto& f : spec.world.unknown_meshes) world.add_static_mesh(io::load_mesh(f), false);
+  for (const auto& b : spec.world.unknown_boxes) world.add_box(b.center_W, b.size_m, b.q_W, false);
+  for (const auto& m : spec.world.moving) {
+    if (m.kind == MovingObstacleSpec::Sphere) world.add_moving_sphere(m.p0_W, m.v_W, m.radius_m, m.start_time_s);
+    else world.add_moving_box(m.p0_W, m.v_W, m.size_m, Quat::Identity(), m.start_time_s);
+  }
+  std::vector<Vec3> static_points;
+  if (!spec.world.known_meshes.empty()) {
+    io::MapCacheOptions cache{opt.cache_dir, spec.map_cache && !opt.cache_dir.empty()};
+    static_points = io::build_static_map(spec.world.known_meshes, spec.map, cache);
+  }
+  res.static_points = static_points.size();
+  LocalMap local_map(std::move(static_points), spec.local_map);
+
+  Planner planner(spec.vehicle, spec.planner);
+  throw_if_invalid(planner.problems(), "scenario '" + spec.name + "' planner");
+  planner.reserve();
+  GroundTruthChecker truth(spec.body, world, spec.sim.ground_truth_cap_m);
+
+  VehicleSimulator vehicle(spec.dynamics);
+  RigidBodyState s0;
+  const Waypoint& w0 = spec.path.waypoints().front();
+  s0.T_W_B = spec.start ? *spec.start : Pose{w0.p_W, w0.q_W_B};
+  vehicle.reset(s0);
+
+  std::unique_ptr<io::JsonLinesWriter> log;
+  if (!opt.out_dir.empty()) {
+    std::filesystem::create_directories(opt.out_dir);
+    log = std::make_unique<io::JsonLinesWriter>(opt.out_dir / "log.jsonl");
+  }
+
+  // ---- fixed-step loop on integer step counts (no drift): physics every step, planning
+  // every `plan_every` steps, commands applied `latency` after the state they came from.
+  const double dt = 1.0 / spec.dynamics.physics_rate_hz;
+  const auto plan_every = static_cast<std::int64_t>(std::llround(spec.planner.period_s / dt));
+  const auto max_steps = static_cast<std::int64_t>(std::ceil(spec.sim.timeout_s / dt));
+  Rng rng(seed);
+  MetricsAccumulator metrics;
+  std::deque<std::pair<std::int64_t, Twist>> pending;
+  PlanResult plan;
+  double best_progress = -1.0, best_progress_t = 0.0;
+  double clearance_since_cycle = 1e300;
+  const Vec3 camera_axis_B = spec.vehicle.camera.optical_axis_B();
+  bool done = false;
+  std::int64_t step = 0;
+  for (; step <= max_steps && !done; ++step) {
+    const double t = step * dt;
+    if (step % plan_every == 0) {
+      const RigidBodyState& st = vehicle.state();
+      local_map.update(st.T_W_B.p_W);
+      const VehicleState vs{st.T_W_B, Twist{st.v_B, st.omega_B}};
+      planner.plan(vs, spec.path, Obstacles{&local_map.local(), nullptr}, rng, plan);
+      metrics.add_planning_time(plan.compute_time_s);
+      const double latency = spec.sim.latency.mode == LatencySpec::Fixed ? spec.sim.latency.fixed_s : plan.compute_time_s;
+      pending.emplace_back(step + static_cast<std::int64_t>(std::ceil(latency / dt - 1e-9)), plan.command);
+      metrics.add_sample(spec.path, st.T_W_B, st.T_W_B.q_W_B * camera_axis_B, plan.lookahead_point);
+      if (opt.keep_trajectory) {
+        res.trajectory.push_back(st.T_W_B);
+        res.trajectory_time_s.push_back(t);
+        res.trajectory_mode.push_back(plan.mode);
+      }
+      if (log) {
+        io::Json r;
+        r.set("t", t);
+        r.set("pose", pose_json(st.T_W_B));
+        r.set("twist", twist_vec(vs.twist_B));
+        r.set("command", twist_vec(plan.command));
+        r.set("mode", to_string(plan.mode));
+        r.set("status", to_string(plan.status));
+        for (int k = 0; k < kCostTermCount; ++k) {
+          const std::string name = to_string(static_cast<CostTermId>(k));
+          r.set("costs." + name, plan.best_costs[k]);
+          r.set("weighted." + name, plan.best_weighted[k]);
+        }
+        r.set("total_cost", plan.best_total);
+        r.set("counts.sampled", plan.counts.sampled);
+        r.set("counts.rejected_static", plan.counts.rejected_static);
+        r.set("counts.rejected_unknown", plan.counts.rejected_unknown);
+        r.set("counts.feasible", plan.counts.feasible);
+        r.set("planning_time_ms", plan.compute_time_s * 1e3);
+        r.set("progress_m", plan.progress_m);
+        r.set("cross_track_m", distance_to_path(spec.path, st.T_W_B.p_W));
+        r.set("clearance_m", clearance_since_cycle > 1e299 ? spec.sim.ground_truth_cap_m : clearance_since_cycle);
+        r.set("local_map_points", local_map.local().size());
+        if (!plan.message.empty()) r.set("message", plan.message);
+        log->write(r);
+      }
+      clearance_since_cycle = 1e300;
+      if (opt.on_cycle)
+        opt.on_cycle({t, plan.progress_m, spec.path.length(), plan.status, plan.mode, plan.compute_time_s * 1e3});
+      if (plan.status == PlanStatus::GoalReached) {
+        res.outcome = Outcome::Success;
+        res.events.push_back({t, "goal reached"});
+        break;
+      }
+      if (plan.status == PlanStatus::InvalidInput) throw std::runtime_error("planner rejected its input: " + plan.message);
+      if (plan.progress_m > best_progress + spec.sim.stall_progress_m) best_progress = plan.progress_m, best_progress_t = t;
+      if (t - best_progress_t > spec.sim.stall_time_s) {
+        res.outcome = Outcome::Stalled;
+        res.events.push_back({t, "stalled: no progress for " + std::to_string(spec.sim.stall_time_s) + " s"});
+        break;
+      }
+    }
+    while (!pending.empty() && pending.front().first <= step) {
+      vehicle.set_command(pending.front().second);
+      pending.pop_front();
+    }
+    const Vec3 p_before = vehicle.state().T_W_B.p_W;
+    vehicle.advance(dt);
+    world.advance_to((step + 1) * dt);
+    metrics.add_distance((vehicle.state().T_W_B.p_W - p_before).norm());
+    const GroundTruthResult g = truth.check(vehicle.state().T_W_B);
+    metrics.add_clearance(g.min_distance_m);
+    clearance_since_cycle = std::min(clearance_since_cycle, g.min_distance_m);
+    if (g.contact) {
+      res.outcome = Outcome::Collision;
+      res.collisions = 1;
+      res.events.push_back({(step + 1) * dt, "collision with object " + std::to_string(g.closest_object_id)});
+      done = true;
+    }
+  }
+  if (!done && res.outcome != Outcome::Success && res.outcome != Outcome::Stalled) {
+    res.outcome = Outcome::Timeout;
+    res.events.push_back({spec.sim.timeout_s, "timeout"});
+  }
+  res.metrics = metrics.finish(vehicle.time_s());
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (!opt.out_dir.empty()) io::write_text_file(opt.out_dir / "summary.json", summary_json(res).dump(2) + "\n");
+  return res;
+}
+
+}  // namespace omnidwa::sim
