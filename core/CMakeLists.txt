@@ -15,6 +15,7 @@ add_library(omnidwa_core
   src/planner.cpp
   src/path_generation.cpp
   src/distance_field.cpp
+  src/path_distance.cpp
 )
 add_library(omnidwa::core ALIAS omnidwa_core)
 set_target_properties(omnidwa_core PROPERTIES EXPORT_NAME core OUTPUT_NAME omnidwa_core)

@@ -18,6 +18,12 @@ const char* to_string(CostTermId id) {
   return "?";
 }
 
+namespace {
+// O_u sets up to this size are scanned linearly by eqs. 7 and 8 (the result depends only on
+// the set, so it is deterministic either way).
+constexpr std::size_t kSmallUnknownSet = 256;
+}  // namespace
+
 double CostWeights::operator[](CostTermId id) const { return as_array()[static_cast<int>(id)]; }
 
 std::vector<std::string> CostWeights::validate(const std::string& prefix) const {
@@ -50,6 +56,18 @@ double cost_path(const RolloutBatch& r, std::size_t i, const GlobalPath& path, s
   return best;
 }
 
+double cost_path(const RolloutBatch& r, std::size_t i, const PathDistanceGrid& grid) {
+  // Poses whose lower bound cannot beat the running minimum are skipped: their distance is
+  // >= the bound >= the minimum, so the result equals the full minimum.
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < r.poses_per_rollout; ++k) {
+    const Vec3 p = r.position(i, k);
+    if (grid.lower_bound(p) >= best) continue;
+    best = std::min(best, grid.distance(p));
+  }
+  return best;
+}
+
 // eq. 5 (eq:heading_distance): C_head = 2 acos(|q_S . q_goal|), dot clamped to [0, 1].
 double cost_head(const Quat& q_S, const Quat& q_goal) {
   return 2.0 * std::acos(std::clamp(std::abs(q_S.dot(q_goal)), 0.0, 1.0));
@@ -70,6 +88,15 @@ double cost_clear(const Vec3& p_S, const DistanceQuery* unknown, double r_field,
   if (!unknown || unknown->size() == 0) return 0.0;
   double sum = 0.0;
   const double dmin2 = d_min * d_min;
+  if (unknown->size() <= kSmallUnknownSet) {
+    // Small O_u: a straight loop in point order beats any tree.
+    const double rf2 = r_field * r_field;
+    for (const Vec3& o : unknown->points()) {
+      const double d2 = squared_distance(p_S, o);
+      if (d2 < rf2) sum += 1.0 / std::max(d2, dmin2);
+    }
+    return sum;
+  }
   unknown->for_each_within(p_S, r_field, [&](const Vec3& o) { sum += 1.0 / std::max(squared_distance(p_S, o), dmin2); });
   return sum;
 }
@@ -79,7 +106,16 @@ double cost_clear(const Vec3& p_S, const DistanceQuery* unknown, double r_field,
 double cost_face(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, const DistanceQuery* unknown) {
   if (!unknown || unknown->size() == 0) return 0.0;
   std::size_t idx = 0;
-  const double d2 = unknown->nearest_squared(p_S, &idx);
+  double d2 = std::numeric_limits<double>::infinity();
+  if (unknown->size() <= kSmallUnknownSet) {
+    const auto& pts = unknown->points();
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const double dk = squared_distance(p_S, pts[k]);
+      if (dk < d2) d2 = dk, idx = k;
+    }
+  } else {
+    d2 = unknown->nearest_squared(p_S, &idx);
+  }
   if (!(d2 > 1e-18)) return 0.0;
   const Vec3 v = (unknown->points()[idx] - p_S) / std::sqrt(d2);
   return 1.0 - (q_S * camera_axis_B).dot(v);
@@ -114,7 +150,9 @@ std::vector<std::unique_ptr<CostTerm>> make_cost_terms() {
     return cost_goal(r.position(i, r.poses_per_rollout - 1), c.p_goal_W);
   }));
   t.push_back(make_term<CostTermId::Path>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
-    return c.path ? cost_path(r, i, *c.path, c.path_segment_first, c.path_segment_last) : 0.0;
+    if (!c.path) return 0.0;
+    if (c.path_grid && c.path->segment_count() > 0) return cost_path(r, i, *c.path_grid);
+    return cost_path(r, i, *c.path, c.path_segment_first, c.path_segment_last);
   }));
   t.push_back(make_term<CostTermId::Head>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
     return cost_head(r.orientation(i, r.poses_per_rollout - 1), c.q_goal_W);

@@ -32,6 +32,9 @@ std::vector<std::string> PlannerConfig::validate() const {
   positive("field_radius_m", field_radius_m);
   positive("clearance_min_distance_m", clearance_min_distance_m);
   positive("max_quaternion_norm_error", max_quaternion_norm_error);
+  if (!std::isfinite(deadline_s) || deadline_s < 0.0) p.push_back("planner.deadline_s must be finite and >= 0, got " + std::to_string(deadline_s));
+  if (!std::isfinite(path_grid_cell_m) || path_grid_cell_m < 0.0)
+    p.push_back("planner.path_grid_cell_m must be finite and >= 0, got " + std::to_string(path_grid_cell_m));
   if (!std::isfinite(path_window_behind_m) || path_window_behind_m < 0.0)
     p.push_back("planner.path_window_behind_m must be finite and >= 0, got " + std::to_string(path_window_behind_m));
   positive("path_window_ahead_m", path_window_ahead_m);
@@ -63,6 +66,7 @@ struct Planner::Impl {
   std::vector<double> total;
   std::vector<std::uint32_t> feasible_idx;   // per chunk, written at the chunk's offset
   std::vector<std::uint32_t> feasible_count; // per chunk
+  PathDistanceGrid path_grid;
   bool recorded = false;
 
   Impl(const VehicleModel& v, const PlannerConfig& c)
@@ -120,6 +124,7 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   out.best_total = 0.0;
   out.best_rollout.clear();
   out.command = Twist{};
+  out.deadline_hit = false;
   impl_->recorded = false;
 
   auto invalid = [&](const std::string& why) {
@@ -177,6 +182,15 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
     ctx.path_segment_first = path.segment_at(tracker_.progress_m() - config_.path_window_behind_m);
     ctx.path_segment_last = path.segment_at(tracker_.progress_m() + config_.path_window_ahead_m) + 1;
   }
+  if (path.segment_count() > 0 && config_.path_grid_cell_m > 0.0 &&
+      ((out.mode == PlannerMode::Agile ? config_.agile.path : config_.standard.path) != 0.0 || config_.record_all_rollouts)) {
+    // Rollout positions stay within |v_max| H of the vehicle (the body origin moves at most
+    // that fast); outside the grid the exact loop is used anyway.
+    const auto& vm = vehicle_.limits.velocity_max;
+    const double reach = std::sqrt(vm[0] * vm[0] + vm[1] * vm[1] + vm[2] * vm[2]) * config_.horizon_s + 0.05;
+    m.path_grid.build(path, ctx.path_segment_first, ctx.path_segment_last, state.T_W_B.p_W, reach, config_.path_grid_cell_m);
+    ctx.path_grid = &m.path_grid;
+  }
   ctx.camera_axis_B = vehicle_.camera.optical_axis_B();
   ctx.unknown = has_unknown ? obstacles.unknown : nullptr;
   ctx.field_radius_m = config_.field_radius_m;
@@ -219,35 +233,66 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   };
 
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  std::size_t done_chunks = chunks;
+  const bool deadline = config_.deadline_s > 0.0;
+  const auto t_stop = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(config_.deadline_s));
   if (config_.threads > 1) {
-    m.arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t c = r.begin(); c != r.end(); ++c) eval_chunk(c);
+    // Chunks in order, one wave of `threads` chunks at a time; with a deadline the wave in
+    // flight finishes and no further wave starts.
+    const std::size_t wave = static_cast<std::size_t>(config_.threads);
+    for (std::size_t c0 = 0; c0 < chunks; c0 += wave) {
+      if (deadline && c0 > 0 && std::chrono::steady_clock::now() >= t_stop) {
+        done_chunks = c0;
+        out.deadline_hit = true;
+        break;
+      }
+      const std::size_t c1 = std::min(chunks, c0 + (deadline ? wave : chunks));
+      m.arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(c0, c1, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t c = r.begin(); c != r.end(); ++c) eval_chunk(c);
+        });
       });
-    });
+      if (!deadline) break;
+      c0 = c1 - wave;
+    }
   } else {
-    for (std::size_t c = 0; c < chunks; ++c) eval_chunk(c);
+    for (std::size_t c = 0; c < chunks; ++c) {
+      if (deadline && c > 0 && std::chrono::steady_clock::now() >= t_stop) {
+        done_chunks = c;
+        out.deadline_hit = true;
+        break;
+      }
+      eval_chunk(c);
+    }
+  }
+  const std::size_t n_eval = std::min(n, done_chunks * kChunk);
+  for (std::size_t i = n_eval; i < n; ++i) {  // not evaluated (deadline): neither valid nor rejected
+    m.hit_static[i] = m.hit_unknown[i] = -1;
+    for (auto& cc : m.costs) cc[i] = nan;
+    m.total[i] = inf;
   }
 
   // Deterministic reduction: lowest J, ties to the lowest index.
   std::size_t best = n;
   double best_J = inf;
-  for (std::size_t c = 0; c < chunks; ++c)
+  for (std::size_t c = 0; c < done_chunks; ++c)
     for (std::uint32_t j = 0; j < m.feasible_count[c]; ++j) {
       const std::uint32_t i = m.feasible_idx[c * kChunk + j];
       if (m.total[i] < best_J || (m.total[i] == best_J && i < best)) best_J = m.total[i], best = i;
     }
   out.counts.sampled = n;
-  for (std::size_t i = 0; i < n; ++i) {
+  out.counts.evaluated = n_eval;
+  for (std::size_t i = 0; i < n_eval; ++i) {
     out.counts.rejected_static += m.hit_static[i] >= 0;
     out.counts.rejected_unknown += m.hit_unknown[i] >= 0;
   }
-  out.counts.feasible = n - out.counts.rejected_static - out.counts.rejected_unknown;
+  out.counts.feasible = n_eval - out.counts.rejected_static - out.counts.rejected_unknown;
   m.recorded = config_.record_all_rollouts;
 
   if (best == n) {
     out.status = PlanStatus::NoFeasibleTrajectory;
-    out.message = "no sampled command is collision-free; braking";
+    out.message = out.deadline_hit ? "deadline hit before a collision-free command was found; braking"
+                                   : "no sampled command is collision-free; braking";
     out.command = window.closest_to_zero();
     previous_best_ = out.command;
     return finish();

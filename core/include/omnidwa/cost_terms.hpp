@@ -13,6 +13,7 @@
 
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/obstacle_map.hpp"
+#include "omnidwa/path_distance.hpp"
 #include "omnidwa/rollout.hpp"
 
 namespace omnidwa {
@@ -40,6 +41,8 @@ struct CostContext {
   const GlobalPath* path = nullptr;
   std::size_t path_segment_first = 0;  //!< local window of segments [first, last)
   std::size_t path_segment_last = 0;
+  //! Optional accelerator for C_path over the same window (same values bit for bit).
+  const PathDistanceGrid* path_grid = nullptr;
   Vec3 camera_axis_B = Vec3::UnitX();  //!< optical axis in the body frame
   const DistanceQuery* unknown = nullptr;  //!< O_u (may be null or empty)
   double field_radius_m = 2.0;            //!< r_field of eq. 7
@@ -63,6 +66,8 @@ std::vector<std::unique_ptr<CostTerm>> make_cost_terms();
 double cost_goal(const Vec3& p_S, const Vec3& p_goal);                                  // eq. 3
 double cost_path(const RolloutBatch& r, std::size_t i, const GlobalPath& path,
                  std::size_t seg_first, std::size_t seg_last);                          // eq. 4
+//! eq. 4 through the grid: the same value as cost_path over the grid's window, bit for bit.
+double cost_path(const RolloutBatch& r, std::size_t i, const PathDistanceGrid& grid);
 double cost_head(const Quat& q_S, const Quat& q_goal);                                  // eq. 5
 double cost_look(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, const Vec3& p_look); // eq. 6
 double cost_clear(const Vec3& p_S, const DistanceQuery* unknown, double r_field, double d_min);     // eq. 7

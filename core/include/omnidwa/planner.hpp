@@ -32,9 +32,17 @@ struct PlannerConfig {
   double clearance_min_distance_m = 0.05; //!< eq. 7 guard
   double path_window_behind_m = 0.5;      //!< C_path segment window around the progress point
   double path_window_ahead_m = 3.0;
+  //! Cell of the C_path accelerator grid (path_distance.hpp; same costs bit for bit);
+  //! 0 = the plain per-segment loop.
+  double path_grid_cell_m = 0.3;
   PathTrackingParams path;
   CollisionOptions collision;
   int threads = 1;                 //!< evaluation threads (results identical for any count)
+  //! Anytime budget [s] for evaluating rollouts (0 = none): when it runs out the planner stops
+  //! and returns the best rollout found so far (PlanResult::deadline_hit, counts.evaluated).
+  //! The sampler interleaves its stages, so every prefix is a fair sample. Results then depend
+  //! on the machine's speed (not deterministic).
+  double deadline_s = 0.0;
   bool record_all_rollouts = false;  //!< keep every rollout's costs for visualisation
   double max_quaternion_norm_error = 1e-3;  //!< state quaternion must have |norm - 1| <= this
   std::vector<std::string> validate() const;
@@ -61,6 +69,7 @@ struct PlanCounts {
   std::size_t rejected_static = 0;   //!< invalid against O_obs (eq. 1)
   std::size_t rejected_unknown = 0;  //!< valid against O_obs but invalid against O_u
   std::size_t feasible = 0;
+  std::size_t evaluated = 0;         //!< commands evaluated before the deadline (= sampled without one)
 };
 
 struct PlanResult {
@@ -81,6 +90,7 @@ struct PlanResult {
   double progress_m = 0.0;
   double cross_track_m = 0.0;
   double compute_time_s = 0.0;    //!< wall time of the cycle (diagnostic only)
+  bool deadline_hit = false;      //!< the anytime budget ran out (config.deadline_s)
 };
 
 //! Every rollout of the last cycle, when PlannerConfig::record_all_rollouts is on. Views

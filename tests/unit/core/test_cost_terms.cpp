@@ -2,6 +2,8 @@
 
 #include "omnidwa/cost_terms.hpp"
 
+#include <random>
+
 using namespace omnidwa;
 
 TEST(CostTerms, GoalIsEuclideanDistance) {
@@ -101,4 +103,21 @@ TEST(CostTerms, BatchInterfaceMatchesSingleForms) {
   EXPECT_EQ(w[CostTermId::Path], 20);
   EXPECT_EQ(w[CostTermId::Look], 10);
   EXPECT_EQ(CostWeights::agile_default().path, 0.0);
+}
+
+TEST(CostTerms, PathGridGivesTheSameCostBitForBit) {
+  // A curved dense path; random rollouts around it; the grid-accelerated C_path must equal
+  // the plain loop over the same window exactly.
+  std::vector<Waypoint> w;
+  for (int i = 0; i <= 60; ++i) w.push_back({Vec3(0.1 * i, 0.5 * std::sin(0.2 * i), 1.0 + 0.1 * std::cos(0.3 * i)), Quat::Identity()});
+  GlobalPath path(w);
+  PathDistanceGrid grid;
+  grid.build(path, 5, 40, Vec3(2, 0, 1), 1.8, 0.3);
+  std::mt19937_64 g(3);
+  std::uniform_real_distribution<double> u(-2.2, 2.2);  // some positions outside the grid box
+  RolloutBatch r;
+  r.resize(2000, 10);
+  for (std::size_t i = 0; i < 2000; ++i)
+    for (std::size_t k = 0; k < 10; ++k) r.set_pose(i, k, {Vec3(2 + u(g), u(g) * 0.5, 1 + u(g) * 0.3), Quat::Identity()});
+  for (std::size_t i = 0; i < 2000; ++i) ASSERT_EQ(cost_path(r, i, grid), cost_path(r, i, path, 5, 40)) << i;
 }

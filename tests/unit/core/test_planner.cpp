@@ -205,3 +205,28 @@ TEST(Planner, OpenLoopKinematicPathFollowing) {
   EXPECT_LT(mean_ct, 0.1);
   EXPECT_LT(mean_head_deg, 13.0);
 }
+
+TEST(Planner, AnytimeDeadlineReturnsTheBestSoFar) {
+  PlannerConfig c;
+  c.sampler.samples = 5000;
+  c.deadline_s = 1e-9;  // expires at once: only the first chunk (256 commands) is evaluated
+  Planner planner(test::omnicopter(), c);
+  VehicleState s;
+  s.T_W_B.p_W = Vec3(0, 0, 1.5);
+  Rng rng(3);
+  const auto r = planner.plan(s, s_curve(), {}, rng);
+  EXPECT_EQ(r.status, PlanStatus::Ok);
+  EXPECT_TRUE(r.deadline_hit);
+  EXPECT_EQ(r.counts.sampled, 5002u);
+  EXPECT_EQ(r.counts.evaluated, 256u);
+  EXPECT_EQ(r.counts.feasible, 256u);
+  EXPECT_LT(r.best_index, 256);
+  // Without a deadline every command is evaluated.
+  PlannerConfig free_cfg = c;
+  free_cfg.deadline_s = 0;
+  Planner p2(test::omnicopter(), free_cfg);
+  Rng rng2(3);
+  const auto r2 = p2.plan(s, s_curve(), {}, rng2);
+  EXPECT_FALSE(r2.deadline_hit);
+  EXPECT_EQ(r2.counts.evaluated, 5002u);
+}

@@ -1,0 +1,87 @@
+// Full 6D-DWA cycle: samples x obstacle points x backend x scene, one thread unless stated.
+// Run: build/bin/omnidwa_bench_planner --benchmark_filter=... (see docs/performance.md).
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+
+#include "omnidwa/distance_field.hpp"
+#include "omnidwa/planner.hpp"
+#include "omnidwa/sim/bench_scenes.hpp"
+
+using namespace omnidwa;
+
+namespace {
+
+VehicleModel bench_vehicle() {
+  VehicleModel v;
+  for (int k = 0; k < 8; ++k) {
+    const double a = (22.5 + 45.0 * k) * M_PI / 180.0;
+    v.spheres.push_back({Vec3(0.43875 * std::cos(a), 0.43875 * std::sin(a), k % 2 ? -0.1 : 0.1), 0.12});
+  }
+  v.spheres.push_back({Vec3(0, 0.1175, 0), 0.291});
+  v.spheres.push_back({Vec3(0, -0.1175, 0), 0.291});
+  return v;
+}
+
+struct Prepared {
+  sim::BenchScene scene;
+  std::unique_ptr<DistanceQuery> map;
+  std::unique_ptr<KdTreeMap> unknown;
+};
+
+// Scenes are cached: building a distance field of 100k points takes a while.
+const Prepared& prepared(sim::SceneKind kind, std::size_t points, bool field) {
+  static std::map<std::tuple<int, std::size_t, bool>, std::unique_ptr<Prepared>> cache;
+  auto& slot = cache[{static_cast<int>(kind), points, field}];
+  if (!slot) {
+    slot = std::make_unique<Prepared>();
+    slot->scene = sim::make_bench_scene(kind, points);
+    const Vec3 c = slot->scene.state.T_W_B.p_W;
+    if (field) slot->map = std::make_unique<FieldBackedMap>(slot->scene.static_points_W, c, DistanceFieldParams{0.05, 4.0});
+    else slot->map = std::make_unique<KdTreeMap>(slot->scene.static_points_W);
+    slot->unknown = std::make_unique<KdTreeMap>(slot->scene.unknown_points_W);
+  }
+  return *slot;
+}
+
+// Args: samples, obstacle points, backend (0 kdtree paper-faithful, 1 distance field with
+// early-out), scene (0 room, 1 clutter), threads.
+void BM_PlanningCycle(benchmark::State& st) {
+  const int samples = static_cast<int>(st.range(0));
+  const auto points = static_cast<std::size_t>(st.range(1));
+  const bool field = st.range(2) == 1;
+  const auto kind = st.range(3) == 0 ? sim::SceneKind::Room : sim::SceneKind::Clutter;
+  const Prepared& p = prepared(kind, points, field);
+  PlannerConfig c;
+  c.sampler.samples = samples;
+  c.threads = static_cast<int>(st.range(4));
+  c.collision.bounding_sphere_early_out = field;
+  c.agile = {40, 20, 30, 10, 1, 10};  // all six terms on (O_u is non-empty: Agile mode)
+  Planner planner(bench_vehicle(), c);
+  Rng rng(1);
+  PlanResult r;
+  planner.plan(p.scene.state, p.scene.path, {p.map.get(), p.unknown.get()}, rng, r);
+  for (auto _ : st) {
+    planner.reset();
+    planner.plan(p.scene.state, p.scene.path, {p.map.get(), p.unknown.get()}, rng, r);
+    benchmark::DoNotOptimize(r.command);
+  }
+  st.counters["feasible"] = static_cast<double>(r.counts.feasible);
+  st.counters["rejected"] = static_cast<double>(r.counts.rejected_static + r.counts.rejected_unknown);
+  st.SetLabel(std::string(sim::to_string(kind)) + (field ? "/distance-field" : "/kdtree"));
+}
+
+void grid(benchmark::internal::Benchmark* b) {
+  for (int scene : {0, 1})
+    for (int backend : {0, 1})
+      for (int samples : {1000, 5000, 20000, 100000})
+        for (int points : {54, 1000, 10000, 100000}) b->Args({samples, points, backend, scene, 1});
+  for (int threads : {1, 2}) b->Args({20000, 100000, 1, 0, threads});
+}
+
+}  // namespace
+
+BENCHMARK(BM_PlanningCycle)->Apply(grid)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();

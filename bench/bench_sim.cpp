@@ -1,0 +1,77 @@
+// Simulator costs: a depth-camera frame (160 x 120) in a ~100k-triangle world, one
+// ground-truth check, one physics second of the vehicle.
+#include <benchmark/benchmark.h>
+
+#include "omnidwa/mesh.hpp"
+#include "omnidwa/sim/depth_camera.hpp"
+#include "omnidwa/sim/ground_truth.hpp"
+#include "omnidwa/sim/vehicle_sim.hpp"
+#include "omnidwa/sim/world.hpp"
+
+using namespace omnidwa;
+
+namespace {
+
+// A room (8 x 8 x 4 m) whose six faces are tessellated into a grid of triangles:
+// 6 faces x 2 x 130 x 65 = 101,400 triangles.
+TriangleMesh tessellated_room() {
+  TriangleMesh m;
+  const int n = 130, k = 65;
+  auto face = [&](const Vec3& o, const Vec3& du, const Vec3& dv) {
+    const auto base = static_cast<std::uint32_t>(m.vertices_W.size());
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= k; ++j) m.vertices_W.push_back(o + du * (double(i) / n) + dv * (double(j) / k));
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < k; ++j) {
+        const std::uint32_t a = base + i * (k + 1) + j, b = a + (k + 1);
+        m.triangles.push_back({a, b, a + 1});
+        m.triangles.push_back({a + 1, b, b + 1});
+      }
+  };
+  const Vec3 lo(-4, -4, 0);
+  face(lo, Vec3(8, 0, 0), Vec3(0, 8, 0));
+  face(lo + Vec3(0, 0, 4), Vec3(8, 0, 0), Vec3(0, 8, 0));
+  face(lo, Vec3(8, 0, 0), Vec3(0, 0, 4));
+  face(lo + Vec3(0, 8, 0), Vec3(8, 0, 0), Vec3(0, 0, 4));
+  face(lo, Vec3(0, 8, 0), Vec3(0, 0, 4));
+  face(lo + Vec3(8, 0, 0), Vec3(0, 8, 0), Vec3(0, 0, 4));
+  return m;
+}
+
+void BM_DepthCameraFrame(benchmark::State& st) {
+  sim::World world;
+  world.add_static_mesh(tessellated_room());
+  sim::DepthCamera cam({}, world);
+  Rng rng(1);
+  std::vector<Vec3> pts;
+  const Pose T_W_C{Vec3(0, 0, 1.5), Quat(0.5, -0.5, 0.5, -0.5)};  // looking along +x
+  for (auto _ : st) {
+    cam.capture(T_W_C, rng, pts);
+    benchmark::DoNotOptimize(pts.data());
+  }
+  st.counters["triangles"] = static_cast<double>(world.static_meshes()[0].mesh_W.size());
+  st.counters["points"] = static_cast<double>(pts.size());
+}
+BENCHMARK(BM_DepthCameraFrame)->Unit(benchmark::kMillisecond);
+
+void BM_GroundTruthCheck(benchmark::State& st) {
+  sim::World world;
+  world.add_static_mesh(tessellated_room());
+  world.add_box(Vec3(1.2, 0, 1.5), Vec3(0.4, 0.4, 3));
+  sim::GroundTruthChecker gt(sim::BodyGeometry::omnicopter_default(), world);
+  const Pose T{Vec3(0, 0, 1.5), Quat::Identity()};
+  for (auto _ : st) benchmark::DoNotOptimize(gt.check(T));
+}
+BENCHMARK(BM_GroundTruthCheck)->Unit(benchmark::kMicrosecond);
+
+void BM_VehicleOneSecond(benchmark::State& st) {
+  sim::VehicleSimulator v(sim::VehicleSimParams::omnicopter_default());
+  v.reset({});
+  v.set_command(Twist{Vec3(0.5, 0, 0), Vec3(0, 0, 0.2)});
+  for (auto _ : st) v.advance(1.0);
+}
+BENCHMARK(BM_VehicleOneSecond)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

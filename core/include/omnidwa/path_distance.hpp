@@ -1,0 +1,45 @@
+#pragma once
+// Exact, fast distance from points to a window of path segments, for C_path (eq. 4).
+// A grid over the region the rollouts can reach stores, per cell, the exact distance d_c from
+// the cell centre to the window and the candidate segments that can be nearest to ANY point
+// of the cell: those with dist(centre, s) <= d_c + 2 h (h = half the cell diagonal). For p in
+// the cell, the nearest segment s* satisfies dist(c, s*) <= dist(p, s*) + h <= dist(p, s_c) + h
+// <= d_c + 2 h, so it is a candidate and min over the candidates is the exact distance, bit
+// for bit the same double as the brute-force minimum over the whole window. The grid also gives
+// the lower bound d_c - |p - c| used to skip poses that cannot lower a running minimum.
+#include <cstdint>
+#include <vector>
+
+#include "omnidwa/global_path.hpp"
+
+namespace omnidwa {
+
+class PathDistanceGrid {
+ public:
+  //! Rebuilds for segments [first, last) of `path` over the box center +- half_extent.
+  //! Reuses its buffers: no allocation once they are large enough.
+  void build(const GlobalPath& path, std::size_t first, std::size_t last, const Vec3& center_W,
+             double half_extent_m, double cell_m);
+
+  //! Exact distance from p to the window (brute force outside the box).
+  double distance(const Vec3& p_W) const;
+  //! A lower bound of distance(p) (never above it); -inf outside the box.
+  double lower_bound(const Vec3& p_W) const;
+  bool valid() const { return path_ != nullptr; }
+
+ private:
+  int cell_index(const Vec3& p, Vec3* center) const;
+  double brute(const Vec3& p) const;
+
+  const GlobalPath* path_ = nullptr;
+  std::size_t first_ = 0, last_ = 0;
+  Vec3 lo_ = Vec3::Zero();
+  double cell_ = 0.25, inv_cell_ = 4.0, half_diag_ = 0.0;
+  int n_ = 0;
+  std::vector<double> d_center_;
+  std::vector<std::uint32_t> cand_begin_;  // per cell, offsets into cand_
+  std::vector<std::uint32_t> cand_;
+  std::vector<double> scratch_;
+};
+
+}  // namespace omnidwa

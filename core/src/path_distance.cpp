@@ -1,0 +1,80 @@
+#include "omnidwa/path_distance.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace omnidwa {
+
+void PathDistanceGrid::build(const GlobalPath& path, std::size_t first, std::size_t last, const Vec3& center,
+                             double half_extent, double cell) {
+  path_ = &path;
+  first_ = first;
+  last_ = std::max(first, std::min(last, path.segment_count()));
+  cell_ = cell;
+  inv_cell_ = 1.0 / cell;
+  n_ = std::max(1, static_cast<int>(std::ceil(2.0 * half_extent / cell)));
+  lo_ = center - Vec3::Constant(0.5 * n_ * cell);
+  half_diag_ = 0.5 * std::sqrt(3.0) * cell * (1.0 + 1e-12) + 1e-12;
+  const std::size_t cells = static_cast<std::size_t>(n_) * n_ * n_;
+  const std::size_t segs = last_ - first_;
+  if (d_center_.capacity() < cells) d_center_.reserve(2 * cells), cand_begin_.reserve(2 * cells + 1);
+  d_center_.resize(cells);
+  cand_begin_.resize(cells + 1);
+  cand_.clear();
+  // Worst case every segment is a candidate everywhere: reserving it once means later
+  // cycles never allocate (a few hundred kB for the default window and grid).
+  // Growing by 2x absorbs the window's length changing by a few segments from cycle to cycle.
+  if (cand_.capacity() < cells * segs) cand_.reserve(2 * cells * segs);
+  if (scratch_.capacity() < segs) scratch_.reserve(2 * segs);
+  scratch_.resize(segs);
+  std::size_t c = 0;
+  for (int iz = 0; iz < n_; ++iz)
+    for (int iy = 0; iy < n_; ++iy)
+      for (int ix = 0; ix < n_; ++ix, ++c) {
+        const Vec3 x = lo_ + cell * Vec3(ix + 0.5, iy + 0.5, iz + 0.5);
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t s = 0; s < segs; ++s) {
+          scratch_[s] = path.project_on_segment(first_ + s, x, nullptr);
+          best = std::min(best, scratch_[s]);
+        }
+        d_center_[c] = best;
+        cand_begin_[c] = static_cast<std::uint32_t>(cand_.size());
+        const double band = best + 2.0 * half_diag_;
+        for (std::size_t s = 0; s < segs; ++s)
+          if (scratch_[s] <= band) cand_.push_back(static_cast<std::uint32_t>(first_ + s));
+      }
+  cand_begin_[cells] = static_cast<std::uint32_t>(cand_.size());
+}
+
+int PathDistanceGrid::cell_index(const Vec3& p, Vec3* center) const {
+  const Vec3 f = (p - lo_) * inv_cell_;
+  if (!(f.x() >= 0 && f.y() >= 0 && f.z() >= 0 && f.x() < n_ && f.y() < n_ && f.z() < n_)) return -1;
+  const int ix = static_cast<int>(f.x()), iy = static_cast<int>(f.y()), iz = static_cast<int>(f.z());
+  if (center) *center = lo_ + cell_ * Vec3(ix + 0.5, iy + 0.5, iz + 0.5);
+  return (iz * n_ + iy) * n_ + ix;
+}
+
+double PathDistanceGrid::brute(const Vec3& p) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t s = first_; s < last_; ++s) best = std::min(best, path_->project_on_segment(s, p, nullptr));
+  return best;
+}
+
+double PathDistanceGrid::distance(const Vec3& p) const {
+  const int c = cell_index(p, nullptr);
+  if (c < 0) return brute(p);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::uint32_t k = cand_begin_[c]; k < cand_begin_[c + 1]; ++k)
+    best = std::min(best, path_->project_on_segment(cand_[k], p, nullptr));
+  return best;
+}
+
+double PathDistanceGrid::lower_bound(const Vec3& p) const {
+  Vec3 x;
+  const int c = cell_index(p, &x);
+  if (c < 0) return -std::numeric_limits<double>::infinity();
+  // 1-Lipschitz: d(p) >= d(x) - |p - x|; the margin covers rounding.
+  return d_center_[c] - (p - x).norm() - 1e-9;
+}
+
+}  // namespace omnidwa

@@ -1,0 +1,74 @@
+// The planning cycle does not touch the heap after the first cycle (one thread, reused
+// PlanResult). A counting global operator new proves it: this file replaces operator new
+// for the whole omnidwa_core_tests executable, counting only while `g_counting` is set.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "omnidwa/distance_field.hpp"
+#include "omnidwa/planner.hpp"
+#include "omnidwa_test_support.hpp"
+#include "omnidwa_test_vehicle.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace omnidwa;
+
+TEST(PlannerAllocation, NoHeapAllocationPerCycleAfterTheFirst) {
+  std::vector<Waypoint> w;
+  for (int i = 0; i <= 60; ++i) w.push_back({Vec3(0.1 * i, 0.3 * std::sin(0.1 * i), 1.5), Quat::Identity()});
+  const GlobalPath path(w);
+  std::mt19937_64 g(1);
+  std::vector<Vec3> pts, unk;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 p = test::random_vec(g, -3.5, 3.5) + Vec3(0, 0, 1.5);
+    if ((p - Vec3(0, 0, 1.5)).norm() > 1.0 && (p - Vec3(0, 0, 1.5)).norm() < 3.9) pts.push_back(p);
+  }
+  for (int i = 0; i < 40; ++i) unk.push_back(Vec3(1.5, 0.8, 1.5) + test::random_vec(g, 0, 0.3));
+  const FieldBackedMap field(pts, Vec3(0, 0, 1.5), {0.05, 4.0});
+  const KdTreeMap unknown(unk);
+  PlannerConfig c;
+  c.sampler.samples = 3000;
+  c.collision.bounding_sphere_early_out = true;
+  c.agile = {40, 20, 30, 10, 1, 10};  // every term evaluated
+  Planner planner(test::omnicopter(), c);
+  VehicleState s;
+  s.T_W_B.p_W = Vec3(0, 0, 1.5);
+  s.twist_B.v_B = Vec3(0.4, 0, 0);
+  Rng rng(5);
+  PlanResult r;
+  planner.plan(s, path, {&field, &unknown}, rng, r);  // first cycle: buffers grow
+  ASSERT_EQ(r.status, PlanStatus::Ok);
+  g_allocations = 0;
+  g_counting = true;
+  for (int cycle = 0; cycle < 5; ++cycle) {
+    s.T_W_B.p_W.x() += 0.05;
+    planner.plan(s, path, {&field, &unknown}, rng, r);
+  }
+  g_counting = false;
+  EXPECT_EQ(r.status, PlanStatus::Ok);
+  EXPECT_EQ(r.mode, PlannerMode::Agile);
+  EXPECT_EQ(g_allocations.load(), 0);
+  // The counter itself works: a vector allocation is seen.
+  g_counting = true;
+  std::vector<int>* v = new std::vector<int>(10);
+  g_counting = false;
+  EXPECT_GE(g_allocations.load(), 1);
+  delete v;
+}
