@@ -1,0 +1,161 @@
+// `omnidwa bench`: the paper's Fig. 1 (planning time per cycle against the number of
+// obstacle points in the local map, per sample count) on the real planner with a realistic
+// state and path, for each backend and thread count, side by side in one run.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "command.hpp"
+#include "omnidwa/distance_field.hpp"
+#include "omnidwa/io/json.hpp"
+#include "omnidwa/planner.hpp"
+#include "omnidwa/sim/bench_scenes.hpp"
+#include "omnidwa/sim/statistics.hpp"
+
+namespace omnidwa::cli {
+namespace {
+
+struct BenchArgs {
+  std::vector<int> samples{1000, 5000, 10000, 20000};
+  std::vector<int> obstacles{0, 25, 50, 100, 200, 400};
+  std::vector<std::string> backends{"kdtree", "distance-field"};
+  std::vector<int> threads{1};
+  std::string scene = "room";
+  int repeats = 5;
+  bool json = false;
+};
+
+VehicleModel default_vehicle() {
+  VehicleModel v;
+  for (int k = 0; k < 8; ++k) {
+    const double a = (22.5 + 45.0 * k) * M_PI / 180.0;
+    v.spheres.push_back({Vec3(0.43875 * std::cos(a), 0.43875 * std::sin(a), k % 2 ? -0.1 : 0.1), 0.12});
+  }
+  v.spheres.push_back({Vec3(0, 0.1175, 0), 0.291});
+  v.spheres.push_back({Vec3(0, -0.1175, 0), 0.291});
+  return v;
+}
+
+struct Record {
+  std::string backend;
+  int samples, obstacles, threads;
+  double median_ms, p99_ms;
+};
+
+int bench(const BenchArgs& a) {
+  const auto kind = a.scene == "clutter" ? sim::SceneKind::Clutter : sim::SceneKind::Room;
+  for (const auto& b : a.backends)
+    if (b != "kdtree" && b != "distance-field") throw std::invalid_argument("--backend: unknown backend '" + b + "' (kdtree, distance-field)");
+  if (a.repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
+  std::vector<Record> recs;
+  for (int n_obs : a.obstacles) {
+    if (n_obs < 0) throw std::invalid_argument("--obstacles: counts must be >= 0");
+    const sim::BenchScene scene = sim::make_bench_scene(kind, static_cast<std::size_t>(n_obs));
+    const Vec3 c = scene.state.T_W_B.p_W;
+    const KdTreeMap tree(scene.static_points_W);
+    const FieldBackedMap field(scene.static_points_W, c, {0.05, 4.0});
+    for (const auto& backend : a.backends)
+      for (int threads : a.threads)
+        for (int s : a.samples) {
+          PlannerConfig cfg;
+          cfg.sampler.samples = s;
+          cfg.threads = threads;
+          const bool fast = backend == "distance-field";
+          cfg.collision.bounding_sphere_early_out = fast;
+          if (!fast) cfg.path_grid_cell_m = 0.0;  // the paper-faithful loop everywhere
+          Planner planner(default_vehicle(), cfg);
+          const DistanceQuery* map = fast ? static_cast<const DistanceQuery*>(&field) : &tree;
+          Rng rng(1);
+          PlanResult r;
+          planner.plan(scene.state, scene.path, {map, nullptr}, rng, r);  // warm-up
+          std::vector<double> t;
+          for (int k = 0; k < a.repeats; ++k) {
+            planner.reset();
+            const auto t0 = std::chrono::steady_clock::now();
+            planner.plan(scene.state, scene.path, {map, nullptr}, rng, r);
+            t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+          }
+          recs.push_back({backend, s, n_obs, threads, sim::median(t), sim::percentile(t, 99.0)});
+          if (!a.json)
+            fmt::print(stderr, "  {:15s} S={:6d} N_o={:6d} threads={} median {:9.3f} ms\n", backend, s, n_obs, threads,
+                       recs.back().median_ms);
+        }
+  }
+  io::Json out = io::Json::array();
+  for (const auto& r : recs)
+    out.push(io::Json()
+                 .set("backend", r.backend)
+                 .set("samples", r.samples)
+                 .set("obstacles", r.obstacles)
+                 .set("threads", r.threads)
+                 .set("median_ms", r.median_ms)
+                 .set("p99_ms", r.p99_ms)
+                 .set("scene", a.scene));
+  // Fig. 1: t_loop = a N_o + b per backend, thread count and sample count; N_o at 0.2 s.
+  std::map<std::tuple<std::string, int, int>, std::pair<std::vector<double>, std::vector<double>>> groups;
+  for (const auto& r : recs) {
+    auto& g = groups[{r.backend, r.threads, r.samples}];
+    g.first.push_back(r.obstacles);
+    g.second.push_back(r.median_ms / 1e3);
+  }
+  if (!a.json) fmt::print("\n{:15s} {:>7s} {:>8s} {:>14s} {:>12s} {:>18s}\n", "backend", "threads", "samples", "a [ms/point]", "b [ms]", "N_o at 0.2 s");
+  for (const auto& [key, xy] : groups) {
+    if (xy.first.size() < 2) continue;
+    const sim::LineFit f = sim::fit_line(xy.first, xy.second);
+    out.push(io::Json()
+                 .set("fit", true)
+                 .set("backend", std::get<0>(key))
+                 .set("threads", std::get<1>(key))
+                 .set("samples", std::get<2>(key))
+                 .set("a", f.a)
+                 .set("b", f.b)
+                 .set("crossing_obstacles", f.crossing(0.2)));
+    if (!a.json)
+      fmt::print("{:15s} {:7d} {:8d} {:14.6f} {:12.3f} {:>18s}\n", std::get<0>(key), std::get<1>(key), std::get<2>(key), f.a * 1e3,
+                 f.b * 1e3, f.a > 0 && f.crossing(0.2) > 0 ? fmt::format("{:.0f}", f.crossing(0.2)) : "never (flat)");
+  }
+  if (a.json) {
+    std::cout << out.dump(1) << "\n";
+    return 0;
+  }
+  // Ratios measured side by side in this run.
+  fmt::print("\n{:>8s} {:>8s} {:>24s}\n", "samples", "N_o", "kdtree / distance-field");
+  for (const auto& r : recs) {
+    if (r.backend != "kdtree" || r.threads != a.threads.front()) continue;
+    for (const auto& q : recs)
+      if (q.backend == "distance-field" && q.samples == r.samples && q.obstacles == r.obstacles && q.threads == r.threads)
+        fmt::print("{:8d} {:8d} {:23.1f}x\n", r.samples, r.obstacles, r.median_ms / q.median_ms);
+  }
+  if (a.threads.size() > 1) {
+    fmt::print("\n{:15s} {:>8s} {:>8s} {:>20s}\n", "backend", "samples", "N_o", "speed-up vs 1 thread");
+    for (const auto& r : recs) {
+      if (r.threads == 1) continue;
+      for (const auto& q : recs)
+        if (q.threads == 1 && q.backend == r.backend && q.samples == r.samples && q.obstacles == r.obstacles)
+          fmt::print("{:15s} {:8d} {:8d} {:17.2f}x ({} threads)\n", r.backend, r.samples, r.obstacles, q.median_ms / r.median_ms, r.threads);
+    }
+  }
+  return 0;
+}
+
+Registrar reg{{"bench", "Planning time per cycle vs obstacle points (paper Fig. 1), per backend and thread count",
+               [](CLI::App& sub) -> std::function<int()> {
+                 auto a = std::make_shared<BenchArgs>();
+                 sub.add_option("--samples", a->samples, "Sample counts S")->delimiter(',');
+                 sub.add_option("--obstacles", a->obstacles, "Obstacle point counts N_o in the local map")->delimiter(',');
+                 sub.add_option("--backend", a->backends, "kdtree (paper-faithful), distance-field")->delimiter(',');
+                 sub.add_option("--threads", a->threads, "Thread counts (e.g. 1,2)")->delimiter(',');
+                 sub.add_option("--scene", a->scene, "room or clutter")->check(CLI::IsMember({"room", "clutter"}));
+                 sub.add_option("--repeats", a->repeats, "Cycles measured per configuration (median, p99)");
+                 sub.add_flag("--json", a->json, "Print the records and fits as JSON and nothing else");
+                 return [a] { return bench(*a); };
+               }}};
+
+}  // namespace
+}  // namespace omnidwa::cli

@@ -1,0 +1,91 @@
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include <fstream>
+
+#include "omnidwa/io/yaml_util.hpp"
+#include "omnidwa/sim/scenario_io.hpp"
+#include "omnidwa_test_support.hpp"
+
+using namespace omnidwa;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+namespace {
+
+const std::string kVehicle = std::string(OMNIDWA_SOURCE_DIR) + "/vehicles/omnicopter.yaml";
+
+std::string base_text() {
+  return "name: t\nvehicle: " + kVehicle +
+         "\npath:\n  waypoints:\n    - {position: [0, 0, 1.5]}\n    - {position: [2, 0, 1.5]}\n";
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    sim::parse_scenario_yaml(text, "bad.yaml", ".");
+  } catch (const io::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ScenarioIo, MinimalScenarioLoadsWithDefaults) {
+  const auto s = sim::parse_scenario_yaml(base_text(), "t.yaml", ".");
+  EXPECT_EQ(s.name, "t");
+  EXPECT_EQ(s.path.size(), 2u);
+  EXPECT_EQ(s.vehicle.spheres.size(), 10u);
+  EXPECT_EQ(s.planner.sampler.samples, PlannerConfig{}.sampler.samples);
+  EXPECT_EQ(s.body.parts.size(), 17u);  // default omnicopter body: box, 8 arms, 8 rotors
+}
+
+TEST(ScenarioIo, UnknownKeyNamesKeyFileAndLine) {
+  // 'planner' is on line 7; the typo 'horizon' on line 8.
+  const std::string e = error_of(base_text() + "planner:\n  horizon: 1.0\n");
+  EXPECT_THAT(e, AllOf(HasSubstr("bad.yaml:8"), HasSubstr("unknown key 'horizon'")));
+  EXPECT_THAT(error_of(base_text() + "colour: red\n"), AllOf(HasSubstr("bad.yaml:7"), HasSubstr("'colour'")));
+}
+
+TEST(ScenarioIo, BadValuesNameFieldAndValue) {
+  EXPECT_THAT(error_of(base_text() + "planner:\n  sampler: {samples: lots}\n"), AllOf(HasSubstr("samples"), HasSubstr("lots")));
+  EXPECT_THAT(error_of(base_text() + "planner:\n  horizon_s: -1\n"), HasSubstr("horizon_s"));
+  EXPECT_THAT(error_of(base_text() + "planner:\n  sampler: {exploration_ratio: 0.9}\n"), HasSubstr("must be 1"));
+  EXPECT_THAT(error_of(base_text() + "simulation:\n  latency: {mode: soon}\n"), HasSubstr("soon"));
+  // A local map too small for the rollouts' reach is rejected.
+  EXPECT_THAT(error_of(base_text() + "map: {local_radius_m: 2.0}\n"), HasSubstr("reach"));
+}
+
+TEST(ScenarioIo, RelativePathsResolveAgainstTheScenarioFolder) {
+  const auto dir = test::temp_dir("scenario");
+  std::filesystem::create_directories(dir / "paths");
+  {
+    std::ofstream f(dir / "paths" / "p.csv");
+    f << "# x,y,z,qw,qx,qy,qz\n0,0,1.5,1,0,0,0\n1,0,1.5,1,0,0,0\n2,0.5,1.5,1,0,0,0\n";
+  }
+  {
+    std::ofstream f(dir / "s.yaml");
+    f << "vehicle: " << kVehicle << "\npath: {file: paths/p.csv}\n";
+  }
+  const auto s = sim::load_scenario(dir / "s.yaml");
+  ASSERT_EQ(s.path.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.path.waypoints()[2].p_W.y(), 0.5);
+  {
+    std::ofstream f(dir / "paths" / "bad.csv");
+    f << "0,0,1.5,1,0,0,0\n1,0,nan,1,0,0,0\n";
+  }
+  try {
+    sim::load_path_file(dir / "paths" / "bad.csv");
+    FAIL();
+  } catch (const io::ConfigError& e) {
+    EXPECT_THAT(std::string(e.what()), AllOf(HasSubstr("bad.csv:2"), HasSubstr("finite")));
+  }
+}
+
+TEST(ScenarioIo, ShippedScenariosLoad) {
+  for (const char* f : {"scenarios/default.yaml", "scenarios/paper/e4_dense_path.yaml"}) {
+    const auto s = sim::load_scenario(std::filesystem::path(OMNIDWA_SOURCE_DIR) / f);
+    EXPECT_FALSE(s.path.empty()) << f;
+    EXPECT_TRUE(s.validate().empty()) << f;
+  }
+}
