@@ -16,6 +16,10 @@ add_library(omnidwa_core
   src/path_generation.cpp
   src/distance_field.cpp
   src/path_distance.cpp
+  src/unknown_obstacles.cpp
+  src/evasion.cpp
+  src/supervisor.cpp
+  src/tracking.cpp
 )
 add_library(omnidwa::core ALIAS omnidwa_core)
 set_target_properties(omnidwa_core PROPERTIES EXPORT_NAME core OUTPUT_NAME omnidwa_core)

@@ -1,0 +1,138 @@
+#pragma once
+// The supervisor state machine (paper sections II-D and III-F): path following with the
+// 6D-DWA (Standard / Agile weights as its sub-state, eq. 9) and the fast evasion pipeline,
+// which pre-empts path following whenever a threat shows a collision risk (eq. 10-11).
+//
+//            threat at risk (evasion plan Evade)         another threat at risk: re-plan
+//        +------------------------------------------+         +-----+
+//        |                                          v         v     |
+//   +--------------+   manoeuvre complete      +-----------------+  |
+//   |  FollowPath  |<--------------------------|      Evade      |--+
+//   |   sub-state  |<--------------------------|                 |
+//   | Standard |   |   re-plan Aborted (brake) +-----------------+
+//   | Agile (eq.9) |                              ^           ^
+//   +--------------+                              |           |
+//     |  ^    |  ^  \ all candidates blocked:     | threat    | threat
+//     |  |    |  |   \ brake, stay (self-loop)    | at risk   | at risk
+//     |  |    |  +-- new path ---- Stalled -------+           |
+//     |  |    +----- no progress --->                         |
+//     |  +---------- left goal ----- GoalReached -------------+
+//     +------------- goal reached ------>
+//
+// Transitions and their reason texts (numbers filled in):
+//   FollowPath|GoalReached|Stalled -> Evade  "threat id=I: t_cpa T s <= T_max s, d_miss D m <
+//                                             R m; evading along candidate K of N (A deg)"
+//   Evade -> Evade        "new threat id=I: t_cpa ...; re-planned along candidate K of N (A deg)"
+//   Evade -> FollowPath   "evasion complete after E s" | "evasion complete: no threat at risk
+//                          after E s" | "evasion aborted: all N candidates blocked (threat id=I, ...)"
+//   X -> X (no change)    "evasion aborted: all N candidates blocked (threat id=I, t_cpa T s)"
+//   FollowPath -> GoalReached  "goal reached: progress P m of L m"
+//   GoalReached -> FollowPath  "left the goal tolerance (planner status S)"
+//   FollowPath -> Stalled      "stalled: progress grew D m in T s (needs M m)"
+//   Stalled -> FollowPath      "new path"
+//
+// One step() = one control cycle. Per step, in order:
+//   1. Input check (finite time and state): on failure a zero twist, no transition, message.
+//   2. CPA of every valid threat (invalid messages are counted and skipped); the most urgent
+//      risky one is the smallest t_cpa (ties: smaller d_miss, then lower index).
+//   3. Evade: a risky threat with a different id re-plans (Evade -> Evade, or -> FollowPath
+//      with a brake if that plan is Aborted); otherwise the manoeuvre ends after duration_s
+//      (or after evasion_min_duration_s once no threat is at risk) -> FollowPath, the
+//      planner is reset (previous best and path progress: it samples fresh around the
+//      current twist), and step 4 runs in the same step; else the evasion command.
+//   4. Not Evade and a threat at risk: plan an evasion; Evade -> enter Evade (the plan is
+//      chosen once, at entry); Aborted -> braking command (the dynamic-window command
+//      closest to zero) this step, a self-transition with the reason, state unchanged.
+//   5. Stalled: brake, until a new path arrives.
+//   6. The DWA: its command; GoalReached when it says so; Stalled on no progress.
+// Every transition carries a reason text and the time. Equal threat ids are the same threat.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "omnidwa/evasion.hpp"
+#include "omnidwa/planner.hpp"
+
+namespace omnidwa {
+
+enum class SupervisorState { FollowPath, Evade, GoalReached, Stalled };
+const char* to_string(SupervisorState s);
+
+struct SupervisorParams {
+  double stall_time_s = 15.0;          //!< Stalled if progress grew less than ...
+  double stall_progress_m = 0.1;       //!< ... this within stall_time_s
+  //! An evasion may end before evasion_duration_s once no threat is at risk, but not before
+  //! this. The default equals the default duration: the manoeuvre always runs in full.
+  double evasion_min_duration_s = 1.0;
+  //! The Evade command at elapsed time t is the manoeuvre velocity at t + this (one control
+  //! period ahead, like the dynamic window's command reached within dt).
+  double evasion_lookahead_s = 0.2;
+  std::vector<std::string> validate() const;
+};
+
+struct Transition {
+  SupervisorState from = SupervisorState::FollowPath;
+  SupervisorState to = SupervisorState::FollowPath;
+  std::string reason;
+  double time_s = 0.0;
+};
+
+struct SupervisorOutput {
+  Twist command;                      //!< body twist to apply this cycle
+  SupervisorState state = SupervisorState::FollowPath;  //!< state after this step
+  PlannerMode mode = PlannerMode::Standard;  //!< DWA sub-state (of the last DWA cycle)
+  bool planned = false;               //!< the DWA ran this step (plan is filled)
+  PlanResult plan;
+  bool evasion_evaluated = false;     //!< EvasionPlanner::plan ran this step (evasion is filled)
+  EvasionPlan evasion;
+  int threat_index = -1;              //!< index into threats of the threat evaluated
+  std::size_t threats_at_risk = 0;
+  std::size_t threats_invalid = 0;    //!< messages skipped by ThreatMessage::is_valid
+  std::vector<Transition> transitions_this_step;
+  std::string message;                //!< why, for invalid input
+};
+
+class Supervisor {
+ public:
+  Supervisor(VehicleModel vehicle, PlannerConfig planner_config, EvasionParams evasion_params,
+             SupervisorParams params = {});
+
+  //! One control cycle at time now_s. Never throws.
+  SupervisorOutput step(double now_s, const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles,
+                        const std::vector<ThreatMessage>& threats, Rng& rng);
+  //! The same into `out`, reusing its buffers.
+  void step(double now_s, const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles,
+            const std::vector<ThreatMessage>& threats, Rng& rng, SupervisorOutput& out);
+
+  //! Back to FollowPath with a fresh planner; forgets any evasion and the stall clock.
+  void reset();
+
+  SupervisorState state() const { return state_; }
+  //! The evasion being executed (status Evade while in Evade).
+  const EvasionPlan& active_evasion() const { return active_; }
+  const Planner& planner() const { return planner_; }
+  const EvasionPlanner& evasion_planner() const { return evasion_; }
+  const SupervisorParams& params() const { return params_; }
+  //! Problems of the vehicle, planner config, evasion params and supervisor params.
+  const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  void transition(SupervisorOutput& out, SupervisorState to, std::string reason, double now_s);
+  Twist brake(const VehicleState& s) const;
+
+  Planner planner_;
+  EvasionPlanner evasion_;
+  SupervisorParams params_;
+  std::vector<std::string> problems_;
+  SupervisorState state_ = SupervisorState::FollowPath;
+  EvasionPlan active_;
+  double evade_start_s_ = 0.0;
+  bool stall_ref_valid_ = false;
+  double stall_ref_progress_m_ = 0.0;
+  double stall_ref_time_s_ = 0.0;
+  std::uint64_t path_id_ = 0;
+  PlannerMode last_mode_ = PlannerMode::Standard;
+  std::vector<CpaResult> cpa_;  // scratch, per threat
+};
+
+}  // namespace omnidwa

@@ -1,0 +1,118 @@
+#pragma once
+// Unknown obstacles O_u (paper section II-B, last paragraph): depth-camera points within the
+// range of interest are voxelised and kept as a set of "newly discovered" obstacle points,
+// separate from the static map O_obs. |O_u| > 0 switches the planner to Agile weights (eq. 9).
+//
+// Pipeline of one integrate() call, in this order:
+//   1. non-finite points are dropped (counted);
+//   2. range filter: kept iff range_min_m <= |p - sensor_origin| <= range_max_m;
+//   3. voxel filter: one centroid per voxel of THIS frame (grid of voxel_key(), origin 0);
+//   4. static rejection: a centroid with a static point closer than
+//      static_detection_threshold_m (static_map->any_closer_than, strict <, eq. 1 rule) is a
+//      known obstacle and dropped;
+//   5. merge: each surviving centroid replaces the stored centroid of its voxel and stamps it
+//      with stamp_s (a stamp older than the stored one leaves that voxel unchanged).
+// Persistence policy (TTL): a voxel lives while now - stamp < ttl_s. Re-observing it (a
+// surviving centroid in the same voxel) refreshes its stamp; a voxel not re-observed for
+// ttl_s is removed by expire(now) (integrate(stamp) first expires at stamp). There is no
+// free-space clearing by ray casting: the TTL alone forgets obstacles that moved or left the
+// view, and it is also the hysteresis of the Agile switch (eq. 9) - Agile stays on for ttl_s
+// after the last unknown point was seen. If more than max_voxels remain, the oldest stamps
+// are evicted first (ties: lowest voxel key first).
+//
+// Static map reach: pass a map that holds every static point within range_max_m +
+// static_detection_threshold_m of the sensor (e.g. LocalMap::global(), not a local subset
+// smaller than the camera range), or static surfaces beyond it are taken as unknown.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "omnidwa/obstacle_map.hpp"
+#include "omnidwa/voxel_grid.hpp"
+
+namespace omnidwa {
+
+struct UnknownObstacleParams {
+  double range_min_m = 0.2;                   //!< range of interest from the sensor origin
+  double range_max_m = 5.0;
+  double voxel_size_m = 0.1;
+  double static_detection_threshold_m = 0.25; //!< closer than this to O_obs = known, dropped
+  double ttl_s = 2.0;                         //!< a voxel not re-observed this long is removed
+  std::size_t max_voxels = 20000;
+  std::vector<std::string> validate() const;
+};
+
+enum class IntegrateStatus { Ok, InvalidInput };
+
+//! What the last integrate() did. Point counts for steps 1-2, voxel counts for 3-5.
+struct UnknownIntegrateStats {
+  IntegrateStatus status = IntegrateStatus::Ok;
+  std::size_t input_points = 0;
+  std::size_t dropped_non_finite = 0;  //!< points
+  std::size_t dropped_range = 0;       //!< points outside [range_min_m, range_max_m]
+  std::size_t frame_voxels = 0;        //!< voxels of this frame after the range filter
+  std::size_t dropped_static = 0;      //!< frame voxels near the static map
+  std::size_t kept = 0;                //!< frame voxels merged (= inserted + refreshed + stale)
+  std::size_t inserted = 0;            //!< new voxels
+  std::size_t refreshed = 0;           //!< voxels re-observed
+  std::size_t expired = 0;             //!< removed by the TTL at stamp_s
+  std::size_t evicted = 0;             //!< removed by max_voxels
+};
+
+class UnknownObstacleMap {
+ public:
+  struct Voxel {
+    VoxelKey key;
+    Vec3 centroid_W = Vec3::Zero();
+    double stamp_s = 0.0;  //!< time of the last observation
+  };
+
+  //! Invalid params are reported by problems(); integrate() then returns InvalidInput.
+  explicit UnknownObstacleMap(UnknownObstacleParams params = {});
+  ~UnknownObstacleMap();
+  UnknownObstacleMap(const UnknownObstacleMap&) = delete;
+  UnknownObstacleMap& operator=(const UnknownObstacleMap&) = delete;
+
+  //! One depth frame in the world frame. InvalidInput (nothing changes) when the params are
+  //! invalid or sensor_origin_W / stamp_s are not finite (or |origin| > 1e9 m); non-finite
+  //! points are only dropped. static_map may be null (no static rejection). Never throws;
+  //! reuses its buffers (allocates when the cloud or the set grows, and on a query rebuild).
+  const UnknownIntegrateStats& integrate(const std::vector<Vec3>& cloud_W, const Vec3& sensor_origin_W,
+                                         double stamp_s, const DistanceQuery* static_map);
+  //! Removes voxels with now_s - stamp_s >= ttl_s; returns how many. Non-finite now: none.
+  std::size_t expire(double now_s);
+  void clear();
+
+  //! KD-tree over the current centroids, in voxel-key order; rebuilt only when a centroid
+  //! was added, removed or moved (a stamp-only refresh keeps it). Valid until the next
+  //! integrate / expire / clear.
+  const DistanceQuery& query() const { return *query_; }
+  const std::vector<Vec3>& points() const { return query_->points(); }
+  const std::vector<Voxel>& voxels() const { return voxels_; }  //!< sorted by key
+  std::size_t size() const { return voxels_.size(); }
+  bool empty() const { return voxels_.empty(); }
+  //! Incremented at every query rebuild.
+  std::uint64_t revision() const { return revision_; }
+  const UnknownIntegrateStats& last_stats() const { return stats_; }
+  const UnknownObstacleParams& params() const { return params_; }
+  const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  void rebuild_query();
+  std::size_t evict_over_capacity();
+
+  UnknownObstacleParams params_;
+  std::vector<std::string> problems_;
+  std::vector<Voxel> voxels_;  // sorted by key, unique keys
+  std::vector<Voxel> merged_;  // scratch
+  std::vector<std::pair<VoxelKey, std::size_t>> keyed_;  // scratch: frame points by voxel
+  std::vector<Voxel> frame_;   // scratch: this frame's surviving centroids
+  std::vector<std::size_t> order_;  // scratch: eviction order
+  std::unique_ptr<KdTreeMap> query_;
+  std::uint64_t revision_ = 0;
+  UnknownIntegrateStats stats_;
+};
+
+}  // namespace omnidwa

@@ -1,0 +1,321 @@
+#include "omnidwa/evasion.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+namespace omnidwa {
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string vec(const Vec3& v) {
+  std::string s = "(";  // appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on "(" + s
+  s += num(v.x());
+  s += ", ";
+  s += num(v.y());
+  s += ", ";
+  s += num(v.z());
+  s += ")";
+  return s;
+}
+
+constexpr double kTiny = 1e-12;
+constexpr double kVerticalSin = 1e-3;  // axis within ~1e-3 rad of vertical: use +x instead of +z
+
+// Unit vector perpendicular to unit `a`, closest to world +z (or +x when a is ~vertical).
+Vec3 perpendicular_closest_to_up(const Vec3& a) {
+  Vec3 u = Vec3::UnitZ() - a.z() * a;
+  if (u.norm() < kVerticalSin) u = Vec3::UnitX() - a.x() * a;
+  return u.normalized();
+}
+
+}  // namespace
+
+std::vector<std::string> ThreatMessage::validate() const {
+  std::vector<std::string> p;
+  if (!all_finite(p_W)) p.push_back("threat.p_W must be finite, got " + vec(p_W));
+  if (!all_finite(v_W)) p.push_back("threat.v_W must be finite, got " + vec(v_W));
+  if (!std::isfinite(stamp_s)) p.push_back("threat.stamp_s must be finite, got " + num(stamp_s));
+  if (!std::isfinite(radius_m) || radius_m < 0.0)
+    p.push_back("threat.radius_m must be finite and >= 0, got " + num(radius_m));
+  if (!covariance.allFinite()) p.push_back("threat.covariance must be finite");
+  return p;
+}
+
+bool ThreatMessage::is_valid() const {
+  return all_finite(p_W) && all_finite(v_W) && std::isfinite(stamp_s) && std::isfinite(radius_m) &&
+         radius_m >= 0.0 && covariance.allFinite();
+}
+
+std::vector<std::string> EvasionParams::validate() const {
+  std::vector<std::string> p;
+  auto check = [&](const char* n, double v, bool allow_zero) {
+    if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0))
+      p.push_back(std::string("evasion.") + n + " must be finite and " + (allow_zero ? ">= 0" : "> 0") + ", got " +
+                  num(v));
+  };
+  check("t_cpa_threshold_s", t_cpa_threshold_s, true);
+  check("safety_margin_m", safety_margin_m, true);
+  check("candidate_step_rad", candidate_step_rad, false);
+  if (std::isfinite(candidate_step_rad) && candidate_step_rad > 2.0 * M_PI + 1e-12)
+    p.push_back("evasion.candidate_step_rad must be <= 2 pi, got " + num(candidate_step_rad));
+  check("evasion_speed_mps", evasion_speed_mps, false);
+  check("evasion_duration_s", evasion_duration_s, false);
+  check("sample_dt_s", sample_dt_s, false);
+  if (std::isfinite(evasion_duration_s) && std::isfinite(sample_dt_s) && sample_dt_s > 0.0 &&
+      evasion_duration_s / sample_dt_s > 100000.0)
+    p.push_back("evasion.evasion_duration_s / sample_dt_s must be <= 100000, got " +
+                num(evasion_duration_s / sample_dt_s));
+  check("min_relative_speed_mps", min_relative_speed_mps, false);
+  check("min_speed_mps", min_speed_mps, false);
+  check("parallel_sin_tolerance", parallel_sin_tolerance, false);
+  return p;
+}
+
+const char* to_string(EvasionPlan::Status s) {
+  switch (s) {
+    case EvasionPlan::Status::NoThreat: return "no_threat";
+    case EvasionPlan::Status::Evade: return "evade";
+    case EvasionPlan::Status::Aborted: return "aborted";
+    case EvasionPlan::Status::InvalidInput: return "invalid_input";
+  }
+  return "?";
+}
+
+CpaResult compute_cpa(const ThreatMessage& threat, const Vec3& p_vehicle_W, const Vec3& v_vehicle_W, double now_s,
+                      const EvasionParams& params, double r_bounding_sphere_m) {
+  CpaResult c;
+  if (!threat.is_valid() || !all_finite(p_vehicle_W) || !all_finite(v_vehicle_W) || !std::isfinite(now_s) ||
+      !std::isfinite(r_bounding_sphere_m))
+    return c;
+  c.latency_s = now_s - threat.stamp_s;
+  c.p_obs_W = threat.p_W + c.latency_s * threat.v_W;  // latency compensation
+  c.r_W = c.p_obs_W - p_vehicle_W;
+  c.v_rel_W = threat.v_W - v_vehicle_W;
+  const double v2 = c.v_rel_W.squaredNorm();
+  const double vmin = params.min_relative_speed_mps;
+  c.t_cpa_s = (v2 < vmin * vmin) ? 0.0 : -c.r_W.dot(c.v_rel_W) / v2;
+  c.d_miss_m = (c.r_W + c.v_rel_W * c.t_cpa_s).norm();  // eq. 10
+  c.risk_radius_m = r_bounding_sphere_m + threat.radius_m + params.safety_margin_m;
+  c.valid = std::isfinite(c.t_cpa_s) && std::isfinite(c.d_miss_m);
+  c.risk = c.valid && c.t_cpa_s >= 0.0 && c.t_cpa_s <= params.t_cpa_threshold_s &&
+           c.d_miss_m < c.risk_radius_m;  // eq. 11
+  return c;
+}
+
+Vec3 evasion_axis(const Vec3& v_msg_W, const Vec3& r_W, const EvasionParams& params) {
+  if (v_msg_W.norm() >= params.min_speed_mps) return v_msg_W.normalized();
+  if (r_W.norm() > kTiny) return r_W.normalized();
+  return Vec3::UnitZ();
+}
+
+Vec3 evasion_direction(const Vec3& v_msg_W, const Vec3& r_W, const EvasionParams& params) {
+  const Vec3 a = evasion_axis(v_msg_W, r_W, params);
+  if (v_msg_W.norm() >= params.min_speed_mps && r_W.norm() > kTiny) {
+    const Vec3 c = v_msg_W.cross(r_W);  // eq. 12
+    if (c.norm() >= params.parallel_sin_tolerance * v_msg_W.norm() * r_W.norm()) return c.normalized();
+  }
+  return perpendicular_closest_to_up(a);
+}
+
+int candidate_count(double step_rad) {
+  if (!(step_rad > 0.0) || !std::isfinite(step_rad)) return 1;
+  const double n = std::floor(2.0 * M_PI / step_rad + 1e-9);
+  return static_cast<int>(std::clamp(n, 1.0, 1e6));
+}
+
+double candidate_angle(int k, double step_rad) {
+  if (k <= 0) return 0.0;
+  const int m = (k + 1) / 2;
+  return (k % 2 == 1 ? 1.0 : -1.0) * m * step_rad;
+}
+
+void candidate_directions(const Vec3& e_opt_W, const Vec3& axis_W, double step_rad, std::vector<Vec3>& out) {
+  const int n = candidate_count(step_rad);
+  out.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+    out[static_cast<std::size_t>(k)] =
+        (Eigen::AngleAxisd(candidate_angle(k, step_rad), axis_W) * e_opt_W).normalized();
+}
+
+Vec3 EvasionManoeuvre::velocity_W(double t) const {
+  t = std::clamp(t, 0.0, duration_s);
+  if (t < ramp_time_s) return v_start_W + (v_target_W - v_start_W) * (t / ramp_time_s);
+  return v_target_W;
+}
+
+Pose EvasionManoeuvre::pose(double t) const {
+  t = std::clamp(t, 0.0, duration_s);
+  Pose T = start;
+  if (t < ramp_time_s) {
+    T.p_W += v_start_W * t + 0.5 * (v_target_W - v_start_W) * (t * t / ramp_time_s);
+  } else {
+    T.p_W += 0.5 * (v_start_W + v_target_W) * ramp_time_s + v_target_W * (t - ramp_time_s);
+  }
+  return T;
+}
+
+EvasionManoeuvre make_evasion_manoeuvre(const Pose& T_W_B, const Vec3& v0_W, const Vec3& e_W, const Limits& limits,
+                                        const EvasionParams& params) {
+  EvasionManoeuvre m;
+  m.start = T_W_B;
+  m.duration_s = params.evasion_duration_s;
+  for (int a = 0; a < 3; ++a) m.velocity_max_B[static_cast<std::size_t>(a)] = limits.velocity_max[static_cast<std::size_t>(a)];
+  const Mat3 R = T_W_B.q_W_B.toRotationMatrix();
+  // Speed along e within the body-frame per-axis velocity box.
+  const Vec3 e_B = R.transpose() * e_W;
+  double s = params.evasion_speed_mps;
+  for (int a = 0; a < 3; ++a)
+    if (std::abs(e_B[a]) > kTiny) s = std::min(s, limits.velocity_max[static_cast<std::size_t>(a)] / std::abs(e_B[a]));
+  m.v_start_W = v0_W;
+  m.v_target_W = s * e_W;
+  const Vec3 dv = m.v_target_W - v0_W;
+  const double dvn = dv.norm();
+  if (dvn > kTiny) {
+    // Largest acceleration along dv whose body components stay within the limits.
+    const Vec3 d_B = R.transpose() * (dv / dvn);
+    double acc = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a)
+      if (std::abs(d_B[a]) > kTiny)
+        acc = std::min(acc, limits.acceleration_max[static_cast<std::size_t>(a)] / std::abs(d_B[a]));
+    m.accel_mps2 = acc;
+    m.ramp_time_s = dvn / acc;
+  }
+  return m;
+}
+
+EvasionPlanner::EvasionPlanner(VehicleModel vehicle, EvasionParams params)
+    : vehicle_(std::move(vehicle)),
+      params_(params),
+      problems_(vehicle_.validate()),
+      checker_(vehicle_),
+      bounding_(vehicle_.bounding_sphere()) {
+  for (auto& e : params_.validate()) problems_.push_back(std::move(e));
+}
+
+CpaResult EvasionPlanner::cpa(const Pose& T_W_B, const Twist& twist_B, const ThreatMessage& threat,
+                              double now_s) const {
+  if (!all_finite(T_W_B) || !all_finite(twist_B)) return {};
+  const Quat q = T_W_B.q_W_B.normalized();
+  const Vec3 c_W = T_W_B.p_W + q * bounding_.center_B;
+  const Vec3 v_W = q * (twist_B.v_B + twist_B.omega_B.cross(bounding_.center_B));
+  return compute_cpa(threat, c_W, v_W, now_s, params_, bounding_.radius_m);
+}
+
+EvasionPlan EvasionPlanner::plan(const Pose& T_W_B, const Twist& twist_B, const ThreatMessage& threat, double now_s,
+                                 const DistanceQuery* static_map, const DistanceQuery* unknown) const {
+  EvasionPlan out;
+  plan(T_W_B, twist_B, threat, now_s, static_map, unknown, out);
+  return out;
+}
+
+void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const ThreatMessage& threat, double now_s,
+                          const DistanceQuery* static_map, const DistanceQuery* unknown, EvasionPlan& out) const {
+  out.status = EvasionPlan::Status::InvalidInput;
+  out.message.clear();
+  out.cpa = {};
+  out.threat_id = threat.id;
+  out.start_time_s = now_s;
+  out.axis_W = Vec3::Zero();
+  out.chosen = -1;
+  out.candidates.clear();
+  out.direction_W = Vec3::Zero();
+  out.duration_s = 0.0;
+  out.trajectory.clear();
+  out.manoeuvre = {};
+
+  if (!problems_.empty()) {
+    out.message = "invalid evasion configuration: " + problems_.front();
+    return;
+  }
+  if (!all_finite(T_W_B_in) || !all_finite(twist_B) || !std::isfinite(now_s)) {
+    out.message = "vehicle state or time is not finite";
+    return;
+  }
+  if (std::abs(T_W_B_in.q_W_B.norm() - 1.0) > 1e-3) {
+    out.message = "vehicle quaternion norm " + num(T_W_B_in.q_W_B.norm()) + " is not 1";
+    return;
+  }
+  if (!threat.is_valid()) {
+    out.message = "invalid threat message: " + threat.validate().front();
+    return;
+  }
+  Pose T_W_B = T_W_B_in;
+  T_W_B.q_W_B.normalize();
+
+  out.cpa = cpa(T_W_B, twist_B, threat, now_s);
+  if (!out.cpa.risk) {
+    out.status = EvasionPlan::Status::NoThreat;
+    return;
+  }
+
+  out.axis_W = evasion_axis(threat.v_W, out.cpa.r_W, params_);
+  const Vec3 e_opt = evasion_direction(threat.v_W, out.cpa.r_W, params_);
+  const int n = candidate_count(params_.candidate_step_rad);
+  const double dt = params_.sample_dt_s;
+  const double T = params_.evasion_duration_s;
+  const int samples = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
+  const Vec3 v0_W = T_W_B.q_W_B * twist_B.v_B;
+  const bool check_static = static_map && static_map->size() > 0;
+  const bool check_unknown = unknown && unknown->size() > 0;
+  out.candidates.reserve(static_cast<std::size_t>(n));
+
+  for (int k = 0; k < n; ++k) {
+    const double angle = candidate_angle(k, params_.candidate_step_rad);
+    CandidateReport rep;
+    rep.angle_rad = angle;
+    rep.direction_W = (Eigen::AngleAxisd(angle, out.axis_W) * e_opt).normalized();
+    const EvasionManoeuvre m = make_evasion_manoeuvre(T_W_B, v0_W, rep.direction_W, vehicle_.limits, params_);
+    double min_d2 = squared_distance(T_W_B.transform(bounding_.center_B), out.cpa.p_obs_W);
+    for (int j = 0; j < samples; ++j) {
+      const double t = std::min((j + 1) * dt, T);
+      const Pose P = m.pose(t);
+      min_d2 = std::min(min_d2, squared_distance(P.transform(bounding_.center_B), out.cpa.p_obs_W + threat.v_W * t));
+      if (rep.first_colliding_sample >= 0) continue;
+      if (check_static && checker_.pose_collides(P, *static_map)) {  // eq. 1 vs O_obs
+        rep.first_colliding_sample = j;
+      } else if (check_unknown && checker_.pose_collides(P, *unknown)) {  // eq. 1 vs O_u
+        rep.first_colliding_sample = j;
+        rep.blocked_by_unknown = true;
+      }
+    }
+    rep.min_threat_distance_m = std::sqrt(min_d2);
+    rep.collision_free = rep.first_colliding_sample < 0;
+    out.candidates.push_back(rep);
+    if (rep.collision_free) {
+      out.status = EvasionPlan::Status::Evade;
+      out.chosen = k;
+      out.direction_W = rep.direction_W;
+      out.duration_s = T;
+      out.manoeuvre = m;
+      out.trajectory.resize(static_cast<std::size_t>(samples));
+      for (int j = 0; j < samples; ++j) out.trajectory[static_cast<std::size_t>(j)] = m.pose(std::min((j + 1) * dt, T));
+      return;
+    }
+  }
+  out.status = EvasionPlan::Status::Aborted;
+  out.message = "all " + std::to_string(n) + " candidates blocked";
+}
+
+Twist evasion_command(const EvasionPlan& plan, const Pose& T_W_B, double t_since_start_s) {
+  Twist cmd;
+  if (plan.status != EvasionPlan::Status::Evade || !all_finite(T_W_B) || !std::isfinite(t_since_start_s) ||
+      !(T_W_B.q_W_B.norm() > 0.5))
+    return cmd;
+  const Vec3 v_W = plan.manoeuvre.velocity_W(t_since_start_s);
+  Vec3 v_B = T_W_B.q_W_B.normalized().conjugate() * v_W;
+  for (int a = 0; a < 3; ++a) {
+    const double vmax = plan.manoeuvre.velocity_max_B[static_cast<std::size_t>(a)];
+    v_B[a] = std::clamp(v_B[a], -vmax, vmax);
+  }
+  cmd.v_B = v_B;
+  return cmd;
+}
+
+}  // namespace omnidwa
