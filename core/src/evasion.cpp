@@ -285,6 +285,28 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
         rep.blocked_by_unknown = true;
       }
     }
+    if (params_.check_braking && rep.first_colliding_sample < 0) {
+      // Braking tail: from p(T) with v = v_target, decelerate along -v at the largest rate the
+      // body-frame limits allow, to rest.
+      const Vec3 v_end = m.v_target_W;
+      const double speed = v_end.norm();
+      if (speed > kTiny) {
+        const Vec3 d_B = T_W_B.q_W_B.conjugate() * (v_end / speed);
+        double acc = std::numeric_limits<double>::infinity();
+        for (int a = 0; a < 3; ++a)
+          if (std::abs(d_B[a]) > kTiny) acc = std::min(acc, vehicle_.limits.acceleration_max[static_cast<std::size_t>(a)] / std::abs(d_B[a]));
+        const double t_b = speed / acc;
+        const Pose P_end = m.pose(T);
+        const int nb = std::max(1, static_cast<int>(std::ceil(t_b / dt - 1e-9)));
+        for (int j = 0; j < nb && rep.first_colliding_sample < 0; ++j) {
+          const double tau = std::min((j + 1) * dt, t_b);
+          Pose P = P_end;
+          P.p_W += v_end * tau - 0.5 * acc * (v_end / speed) * tau * tau;
+          if ((check_static && checker_.pose_collides(P, *static_map)) || (check_unknown && checker_.pose_collides(P, *unknown)))
+            rep.first_colliding_sample = samples + j;
+        }
+      }
+    }
     rep.min_threat_distance_m = std::sqrt(min_d2);
     rep.collision_free = rep.first_colliding_sample < 0;
     out.candidates.push_back(rep);

@@ -19,6 +19,21 @@ std::vector<std::string> SimulationSpec::validate() const {
   return p;
 }
 
+std::vector<std::string> ThreatSpec::validate() const {
+  std::vector<std::string> p;
+  auto nonneg = [&](const char* n, double v) {
+    if (!std::isfinite(v) || v < 0.0) p.push_back(std::string("threats.") + n + " must be finite and >= 0, got " + std::to_string(v));
+  };
+  nonneg("latency_s", latency_s);
+  nonneg("position_noise_m", position_noise_m);
+  nonneg("velocity_noise_mps", velocity_noise_mps);
+  if (!std::isfinite(cluster_tolerance_m) || cluster_tolerance_m <= 0.0)
+    p.push_back("threats.cluster_tolerance_m must be finite and > 0, got " + std::to_string(cluster_tolerance_m));
+  if (cluster_min_points < 1) p.push_back("threats.cluster_min_points must be >= 1, got " + std::to_string(cluster_min_points));
+  for (auto& e : tracker.validate()) p.push_back("threats.tracker." + e);
+  return p;
+}
+
 std::vector<std::string> ScenarioSpec::validate() const {
   std::vector<std::string> p;
   auto add = [&](std::vector<std::string> v, const std::string& prefix) {
@@ -31,6 +46,13 @@ std::vector<std::string> ScenarioSpec::validate() const {
   add(map.validate(), "map.");
   add(local_map.validate(), "map.");
   add(sim.validate(), "");
+  add(perception.camera_params.validate(), "perception.camera.");
+  add(perception.unknown.validate(), "perception.unknown.");
+  add(threats.validate(), "");
+  add(evasion.validate(), "evasion.");
+  add(supervisor.validate(), "supervisor.");
+  if (threats.source == ThreatSpec::Tracker && !perception.camera)
+    p.push_back("threats.source: tracker needs perception.camera: true");
   if (path.empty()) p.push_back("path: no waypoints");
   if (start && (!all_finite(*start) || std::abs(start->q_W_B.norm() - 1.0) > 1e-3))
     p.push_back("start: pose must be finite with a unit quaternion");

@@ -180,6 +180,73 @@ void read_simulation(const Value& v, SimulationSpec& s) {
   m.finish();
 }
 
+void read_perception(const Value& v, PerceptionSpec& ps) {
+  StrictMap m = v.as_map();
+  if (auto x = m.optional("camera")) ps.camera = x->as_bool();
+  if (auto x = m.optional("camera_params")) {
+    StrictMap c = x->as_map();
+    auto& cp = ps.camera_params;
+    if (auto k = c.optional("width_px")) cp.width_px = k->as_int();
+    if (auto k = c.optional("height_px")) cp.height_px = k->as_int();
+    if (auto k = c.optional("horizontal_fov_deg")) cp.horizontal_fov_deg = k->as_double();
+    if (auto k = c.optional("min_range_m")) cp.min_range_m = k->as_double();
+    if (auto k = c.optional("max_range_m")) cp.max_range_m = k->as_double();
+    if (auto k = c.optional("rate_hz")) cp.rate_hz = k->as_double();
+    if (auto k = c.optional("noise_stddev_m")) cp.noise_stddev_m = k->as_double();
+    if (auto k = c.optional("noise_per_m2")) cp.noise_per_m2 = k->as_double();
+    if (auto k = c.optional("pixel_stride")) cp.pixel_stride = k->as_int();
+    c.finish();
+  }
+  if (auto x = m.optional("unknown")) {
+    StrictMap u = x->as_map();
+    auto& up = ps.unknown;
+    if (auto k = u.optional("range_min_m")) up.range_min_m = k->as_double();
+    if (auto k = u.optional("range_max_m")) up.range_max_m = k->as_double();
+    if (auto k = u.optional("voxel_size_m")) up.voxel_size_m = k->as_double();
+    if (auto k = u.optional("static_detection_threshold_m")) up.static_detection_threshold_m = k->as_double();
+    if (auto k = u.optional("ttl_s")) up.ttl_s = k->as_double();
+    if (auto k = u.optional("max_voxels")) up.max_voxels = static_cast<std::size_t>(k->as_int64());
+    u.finish();
+  }
+  m.finish();
+}
+
+void read_threats(const Value& v, ThreatSpec& t) {
+  StrictMap m = v.as_map();
+  if (auto x = m.optional("source")) {
+    const std::string src = x->as_one_of({"none", "artificial", "tracker"});
+    t.source = src == "none" ? ThreatSpec::None : src == "artificial" ? ThreatSpec::Artificial : ThreatSpec::Tracker;
+  }
+  if (auto x = m.optional("latency_s")) t.latency_s = x->as_double();
+  if (auto x = m.optional("position_noise_m")) t.position_noise_m = x->as_double();
+  if (auto x = m.optional("velocity_noise_mps")) t.velocity_noise_mps = x->as_double();
+  if (auto x = m.optional("cluster_tolerance_m")) t.cluster_tolerance_m = x->as_double();
+  if (auto x = m.optional("cluster_min_points")) t.cluster_min_points = x->as_int();
+  if (auto x = m.optional("tracker")) {
+    StrictMap k = x->as_map();
+    auto& tp = t.tracker;
+    if (auto y = k.optional("gate_chi2")) tp.gate_chi2 = y->as_double();
+    if (auto y = k.optional("confirm_hits")) tp.confirm_hits = y->as_int();
+    if (auto y = k.optional("max_misses")) tp.max_misses = y->as_int();
+    if (auto y = k.optional("speed_threshold_mps")) tp.speed_threshold_mps = y->as_double();
+    if (auto y = k.optional("q_m2ps3")) tp.q_m2ps3 = y->as_double();
+    if (auto y = k.optional("sigma_m")) tp.sigma_m = y->as_double();
+    k.finish();
+  }
+  m.finish();
+}
+
+void read_evasion(const Value& v, EvasionParams& e) {
+  StrictMap m = v.as_map();
+  if (auto x = m.optional("t_cpa_threshold_s")) e.t_cpa_threshold_s = x->as_double();
+  if (auto x = m.optional("safety_margin_m")) e.safety_margin_m = x->as_double();
+  if (auto x = m.optional("candidate_step_deg")) e.candidate_step_rad = x->as_double() * kDeg;
+  if (auto x = m.optional("evasion_speed_mps")) e.evasion_speed_mps = x->as_double();
+  if (auto x = m.optional("evasion_duration_s")) e.evasion_duration_s = x->as_double();
+  if (auto x = m.optional("sample_dt_s")) e.sample_dt_s = x->as_double();
+  m.finish();
+}
+
 }  // namespace
 
 GlobalPath load_path_file(const std::filesystem::path& file) {
@@ -291,6 +358,9 @@ ScenarioSpec parse_scenario_yaml(std::string_view text, std::string_view source,
     p.finish();
   }
   if (auto x = m.optional("simulation")) read_simulation(*x, s.sim);
+  if (auto x = m.optional("perception")) read_perception(*x, s.perception);
+  if (auto x = m.optional("threats")) read_threats(*x, s.threats);
+  if (auto x = m.optional("evasion")) read_evasion(*x, s.evasion);
   if (auto x = m.optional("randomization")) {
     StrictMap p = x->as_map();
     if (auto k = p.optional("start_position_m")) s.randomization.start_position_m = k->as_vec3();

@@ -72,6 +72,10 @@ struct EvasionParams {
   double evasion_speed_mps = 1.0;        //!< speed cap of the manoeuvre
   double evasion_duration_s = 1.0;
   double sample_dt_s = 0.05;             //!< collision-check sampling of the manoeuvre
+  //! Beyond the paper: also check the braking that must follow the manoeuvre (decelerating
+  //! from its final velocity to rest at the acceleration limits), so that a chosen direction
+  //! never ends with the vehicle unable to stop before a wall.
+  bool check_braking = true;
   double min_relative_speed_mps = 1e-6;  //!< below: t_cpa = 0
   double min_speed_mps = 1e-6;           //!< |v_msg| below: the threat counts as not moving
   double parallel_sin_tolerance = 1e-6;  //!< sin(angle(axis, r)) below: head-on fallback

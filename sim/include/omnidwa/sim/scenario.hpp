@@ -7,10 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "omnidwa/evasion.hpp"
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/planner.hpp"
+#include "omnidwa/supervisor.hpp"
+#include "omnidwa/tracking.hpp"
+#include "omnidwa/unknown_obstacles.hpp"
 #include "omnidwa/sim/depth_camera.hpp"
 #include "omnidwa/sim/ground_truth.hpp"
 #include "omnidwa/sim/vehicle_sim.hpp"
@@ -56,6 +60,29 @@ struct SimulationSpec {
   std::vector<std::string> validate() const;
 };
 
+//! The depth camera and the unknown-obstacle pipeline (O_u, paper II-B last paragraph).
+struct PerceptionSpec {
+  bool camera = false;             //!< simulate the depth camera and build O_u from it
+  DepthCameraParams camera_params;
+  UnknownObstacleParams unknown;
+};
+
+//! Where the supervisor's threat messages come from (paper II-D).
+struct ThreatSpec {
+  enum Source { None, Artificial, Tracker };
+  //! Artificial: one message per moving obstacle per supervisor cycle, from ground truth
+  //! (the paper's experiments). Tracker: clusters of the camera's non-static points tracked by
+  //! a constant-velocity Kalman filter (beyond the paper; needs perception.camera).
+  Source source = None;
+  double latency_s = 0.1;          //!< artificial: the message describes the state this long ago
+  double position_noise_m = 0.0;   //!< artificial: Gaussian noise std dev per axis
+  double velocity_noise_mps = 0.0;
+  double cluster_tolerance_m = 0.25;  //!< tracker: Euclidean clustering
+  int cluster_min_points = 3;
+  ThreatTrackerParams tracker;
+  std::vector<std::string> validate() const;
+};
+
 //! Per-trial randomisation for Monte-Carlo trials (omnidwa trials); all zero = none.
 struct RandomizationSpec {
   Vec3 start_position_m = Vec3::Zero();  //!< uniform jitter half-width per axis
@@ -79,6 +106,10 @@ struct ScenarioSpec {
   std::optional<Pose> start;   //!< default: the first waypoint
   SimulationSpec sim;
   RandomizationSpec randomization;
+  PerceptionSpec perception;
+  ThreatSpec threats;
+  EvasionParams evasion;
+  SupervisorParams supervisor;
 
   //! Every problem of every part (vehicle, planner, map, simulation), naming the field.
   std::vector<std::string> validate() const;
