@@ -33,6 +33,8 @@ std::vector<std::string> PlannerConfig::validate() const {
   positive("clearance_min_distance_m", clearance_min_distance_m);
   positive("max_quaternion_norm_error", max_quaternion_norm_error);
   if (!std::isfinite(deadline_s) || deadline_s < 0.0) p.push_back("planner.deadline_s must be finite and >= 0, got " + std::to_string(deadline_s));
+  if (!std::isfinite(agile_trigger_radius_m) || agile_trigger_radius_m < 0.0)
+    p.push_back("planner.agile_trigger_radius_m must be finite and >= 0, got " + std::to_string(agile_trigger_radius_m));
   if (!std::isfinite(path_grid_cell_m) || path_grid_cell_m < 0.0)
     p.push_back("planner.path_grid_cell_m must be finite and >= 0, got " + std::to_string(path_grid_cell_m));
   if (!std::isfinite(path_window_behind_m) || path_window_behind_m < 0.0)
@@ -158,7 +160,10 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   const DynamicWindow window = compute_dynamic_window(state.twist_B, vehicle_.limits, config_.period_s);
   out.window = window;
   const bool has_unknown = obstacles.unknown && obstacles.unknown->size() > 0;
-  out.mode = (config_.agile_mode_enabled && has_unknown) ? PlannerMode::Agile : PlannerMode::Standard;  // eq. 9
+  bool agile = config_.agile_mode_enabled && has_unknown;  // eq. 9: |O_u| > 0
+  if (agile && config_.agile_trigger_radius_m > 0.0)
+    agile = obstacles.unknown->any_closer_than(state.T_W_B.p_W, config_.agile_trigger_radius_m);
+  out.mode = agile ? PlannerMode::Agile : PlannerMode::Standard;
 
   if (tracker_.goal_reached(state.T_W_B)) {
     out.status = PlanStatus::GoalReached;

@@ -56,6 +56,7 @@ void read_planner(const Value& v, PlannerConfig& c) {
   if (auto x = m.optional("poses_per_rollout")) c.poses_per_rollout = x->as_int();
   if (auto x = m.optional("threads")) c.threads = x->as_int();
   if (auto x = m.optional("agile_mode")) c.agile_mode_enabled = x->as_bool();
+  if (auto x = m.optional("agile_trigger_radius_m")) c.agile_trigger_radius_m = x->as_double();
   if (auto x = m.optional("unknown_as_hard_constraint")) c.unknown_as_hard_constraint = x->as_bool();
   if (auto x = m.optional("field_radius_m")) c.field_radius_m = x->as_double();
   if (auto x = m.optional("clearance_min_distance_m")) c.clearance_min_distance_m = x->as_double();

@@ -215,6 +215,8 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
           r.set("counts.rejected_unknown", plan.counts.rejected_unknown);
           r.set("counts.feasible", plan.counts.feasible);
           r.set("progress_m", plan.progress_m);
+          r.set("local_goal", std::vector<double>{plan.local_goal.p_W.x(), plan.local_goal.p_W.y(), plan.local_goal.p_W.z()});
+          r.set("window_vx", std::vector<double>{plan.window.lo[0], plan.window.hi[0]});
           if (!plan.message.empty()) r.set("message", plan.message);
         }
         if (out.evasion_evaluated) {

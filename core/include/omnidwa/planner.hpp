@@ -27,6 +27,10 @@ struct PlannerConfig {
   CostWeights standard = CostWeights::standard_baseline();
   CostWeights agile = CostWeights::agile_default();
   bool agile_mode_enabled = true;         //!< eq. 9; off = always Standard weights
+  //! Beyond the paper: Agile only while an O_u point lies within this distance of the vehicle
+  //! (0 = the paper's rule, any |O_u| > 0). Lets the vehicle return to Standard weights (and
+  //! so to its path orientation) once the obstacle is behind it, however long O_u remembers it.
+  double agile_trigger_radius_m = 0.0;
   bool unknown_as_hard_constraint = true; //!< O_u points also invalidate rollouts (eq. 1)
   double field_radius_m = 2.0;            //!< r_field of eq. 7
   double clearance_min_distance_m = 0.05; //!< eq. 7 guard
