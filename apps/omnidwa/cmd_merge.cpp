@@ -1,0 +1,58 @@
+// `omnidwa merge SHARD.json... --out FILE.json [--json]`: joins the shards of one sweep
+// (`omnidwa sweep --shard K/M`) and re-ranks from the raw per-trial metrics, giving exactly
+// the unsharded result.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "command.hpp"
+#include "omnidwa/sim/sweep.hpp"
+#include "sweep_print.hpp"
+
+namespace omnidwa::cli {
+namespace {
+
+struct MergeArgs {
+  std::vector<std::string> files;
+  std::string out;
+  std::string grading;
+  bool allow_partial = false;
+  bool json = false;
+};
+
+int run(const MergeArgs& a) {
+  std::vector<sim::SweepResult> shards;
+  for (const auto& f : a.files) shards.push_back(sim::sweep_from_json(io::Json::load(f), f));
+  sim::SweepResult m = sim::merge_sweeps(std::move(shards), a.files, a.allow_partial);
+  if (!a.grading.empty()) sim::rank_sweep(m, gradings_with_primary(a.grading));
+  const io::Json j = sim::sweep_json(m);
+  const std::filesystem::path out(a.out);
+  if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
+  io::write_text_file(out, j.dump(1) + "\n");
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  fmt::print("omnidwa merge: {} shard file(s) of sweep '{}' ({})\n", a.files.size(), m.scenario, m.grid);
+  print_sweep_summary(m, out.string());
+  return 0;
+}
+
+Registrar reg{{"merge", "Merge the shard result files of one `omnidwa sweep` into the full ranking",
+               [](CLI::App& sub) -> std::function<int()> {
+                 auto a = std::make_shared<MergeArgs>();
+                 sub.add_option("files", a->files, "Shard result files (omnidwa sweep --shard K/M --out ...)")
+                     ->required()
+                     ->check(CLI::ExistingFile);
+                 sub.add_option("--out", a->out, "Merged result file")->required();
+                 sub.add_option("--grading", a->grading, "Re-rank with this primary grading (default: the shards')")
+                     ->check(CLI::IsMember({"baseline", "facing"}));
+                 sub.add_flag("--allow-partial", a->allow_partial, "Merge even when shards are missing (ranking of those present)");
+                 sub.add_flag("--json", a->json, "Print the merged JSON to stdout and nothing else");
+                 return [a] { return run(*a); };
+               }}};
+
+}  // namespace
+}  // namespace omnidwa::cli

@@ -1,0 +1,113 @@
+// `omnidwa trials SCENARIO -n N [-j J] [--seed S] [--out DIR] [--json]`: N Monte-Carlo trials
+// of a scenario in parallel (randomised per the scenario's `randomization:`), their success
+// rate with its 95 % Wilson interval, and mean / median / p95 of every metric.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <thread>
+
+#include "command.hpp"
+#include "omnidwa/io/map_cache.hpp"
+#include "omnidwa/sim/scenario_io.hpp"
+#include "omnidwa/sim/trials.hpp"
+
+namespace omnidwa::cli {
+namespace {
+
+struct TrialsArgs {
+  std::string scenario;
+  int n = 0;
+  int jobs = 0;
+  std::optional<std::uint64_t> seed;
+  std::string out;
+  std::string cache_dir;
+  bool no_cache = false;
+  bool no_logs = false;
+  bool json = false;
+};
+
+int default_jobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+std::string progress_bar(int done, int n, double elapsed_s) {
+  constexpr int kWidth = 30;
+  const int fill = n > 0 ? done * kWidth / n : kWidth;
+  std::string bar(static_cast<std::size_t>(fill), '#');
+  bar.resize(kWidth, '.');
+  const double eta = done > 0 ? elapsed_s * (n - done) / done : 0.0;
+  return fmt::format("\r  [{}] {}/{} trials  {:.0f} s elapsed, ~{:.0f} s left ", bar, done, n, elapsed_s, eta);
+}
+
+int run(const TrialsArgs& a) {
+  const std::filesystem::path file(a.scenario);
+  const sim::ScenarioSpec spec = sim::load_scenario(file);
+  const std::uint64_t seed = a.seed.value_or(spec.seed);
+  const int jobs = a.jobs > 0 ? a.jobs : default_jobs();
+  const std::filesystem::path out = a.out.empty() ? std::filesystem::path("results") / "trials" / spec.name : std::filesystem::path(a.out);
+  sim::TrialOptions opt;
+  if (!a.no_cache) opt.cache_dir = a.cache_dir.empty() ? io::default_cache_dir() : std::filesystem::path(a.cache_dir);
+  if (!a.no_logs) opt.out_dir = out;
+  std::filesystem::create_directories(out);
+  io::write_text_file(out / "scenario.json", sim::scenario_geometry_json(spec).dump(1) + "\n");
+
+  const bool live = !a.json && ::isatty(STDOUT_FILENO);
+  if (!a.json)
+    fmt::print("omnidwa trials: scenario '{}' ({}), {} trials, base seed {}, {} thread(s)\n", spec.name, file.string(), a.n,
+               seed, jobs);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::function<void(int, int)> progress;
+  if (live) {
+    progress = [t0](int done, int n) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      fmt::print("{}", progress_bar(done, n, el));
+      std::fflush(stdout);
+    };
+    progress(0, a.n);
+  }
+  const sim::TrialsSummary s = sim::run_trials(spec, a.n, jobs, seed, progress, opt);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (live) fmt::print("\n");
+  const io::Json j = sim::trials_json(s);
+  io::write_text_file(out / "trials.json", j.dump(2) + "\n");
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  fmt::print("\n  {:<26} {}/{} = {:.1f} % (95 % Wilson interval {:.1f} .. {:.1f} %)\n", "success rate", s.successes, s.trials,
+             100.0 * s.success_rate, 100.0 * s.wilson_low, 100.0 * s.wilson_high);
+  fmt::print("  {:<26} success {}, collision {}, timeout {}, stalled {}\n", "outcomes", s.outcome_count(sim::Outcome::Success),
+             s.outcome_count(sim::Outcome::Collision), s.outcome_count(sim::Outcome::Timeout),
+             s.outcome_count(sim::Outcome::Stalled));
+  fmt::print("\n  {:<26} {:>12} {:>12} {:>12}\n", "metric (all trials)", "mean", "median", "p95");
+  for (const auto& [name, st] : s.metrics) {
+    if (name == "samples" || name == "path_length_m") continue;
+    fmt::print("  {:<26} {:>12.4g} {:>12.4g} {:>12.4g}\n", name, st.mean, st.median, st.p95);
+  }
+  fmt::print("\n  {:<26} {:.1f} s ({} thread(s))\n", "wall time", wall, jobs);
+  fmt::print("  {:<26} {}\n", "results", (out / "trials.json").string());
+  if (!a.no_logs) fmt::print("  {:<26} {}\n", "per-trial logs", (out / "trial_NNN").string());
+  return 0;
+}
+
+Registrar reg{{"trials", "Run N randomised closed-loop trials of a scenario in parallel; success rate and metric statistics",
+               [](CLI::App& sub) -> std::function<int()> {
+                 auto a = std::make_shared<TrialsArgs>();
+                 sub.add_option("scenario", a->scenario, "Scenario YAML file")->required();
+                 sub.add_option("-n,--trials", a->n, "Number of trials")->required()->check(CLI::PositiveNumber);
+                 sub.add_option("-j,--jobs", a->jobs, "Parallel trials (default: the number of cores)")->check(CLI::PositiveNumber);
+                 sub.add_option("--seed", a->seed, "Base seed; trial i uses splitmix64(seed + i) (default: the scenario's)");
+                 sub.add_option("--out", a->out, "Output folder: trials.json, scenario.json, trial_NNN/ (default results/trials/NAME)");
+                 sub.add_option("--cache-dir", a->cache_dir, "Static-map cache folder");
+                 sub.add_flag("--no-cache", a->no_cache, "Do not read or write the static-map cache");
+                 sub.add_flag("--no-logs", a->no_logs, "Do not write the per-trial folders (log.jsonl, summary.json)");
+                 sub.add_flag("--json", a->json, "Print trials.json to stdout and nothing else");
+                 return [a] { return run(*a); };
+               }}};
+
+}  // namespace
+}  // namespace omnidwa::cli

@@ -1,0 +1,124 @@
+# CLI tests of `omnidwa trials`, `sweep`, `merge` and `report`: a tiny results folder made by
+# real runs of a short scenario (2 m straight path, few samples), then `omnidwa report` on it,
+# then checks that the PNGs are real PNG files (signature, > 5 kB) and that report.md has the
+# paper-vs-ours table. Included from tests/CMakeLists.txt; the same file is the checker when
+# run as `cmake -DDIR=... -P report.cmake`.
+
+if(CMAKE_SCRIPT_MODE_FILE)
+  # ---- checker (script mode)
+  foreach(png trajectories_report_short trajectories_run e1_fig1_loop_time e3_weight_tuning success_rates)
+    set(f ${DIR}/plots/${png}.png)
+    if(NOT EXISTS ${f})
+      message(FATAL_ERROR "report: ${f} was not written")
+    endif()
+    file(READ ${f} sig LIMIT 8 HEX)
+    if(NOT sig STREQUAL "89504e470d0a1a0a")
+      message(FATAL_ERROR "report: ${f} is not a PNG file (first bytes ${sig})")
+    endif()
+    file(SIZE ${f} size)
+    if(size LESS 5000)
+      message(FATAL_ERROR "report: ${f} is only ${size} bytes")
+    endif()
+    message(STATUS "${png}.png: PNG, ${size} bytes")
+  endforeach()
+  file(READ ${DIR}/report.md md)
+  foreach(needle "| experiment | metric | paper | ours |" "| E6 Agile mode | off-centre unknown box: success, w_clear 1, w_head 30 | 72.2 % | not run |"
+                 "| report_short | 2 |" "| E1 computational performance |")
+    string(FIND "${md}" "${needle}" at)
+    if(at LESS 0)
+      message(FATAL_ERROR "report: report.md lacks '${needle}'")
+    endif()
+  endforeach()
+  # `omnidwa report` recorded the single run's scenario (looked up by name).
+  file(READ ${DIR}/run/scenario.json sj)
+  string(FIND "${sj}" "\"inferred\": true" at)
+  if(at LESS 0)
+    message(FATAL_ERROR "report: ${DIR}/run/scenario.json is not the inferred scenario geometry")
+  endif()
+  return()
+endif()
+
+# ---- test definitions (included)
+set(omnidwa_report_inputs ${CMAKE_CURRENT_BINARY_DIR}/report_inputs)
+set(omnidwa_report_dir ${CMAKE_CURRENT_BINARY_DIR}/report_results)
+file(WRITE ${omnidwa_report_inputs}/short.yaml
+"# Written by tests/apps/report.cmake: a short scenario for the report tests.
+name: report_short
+seed: 3
+vehicle: ${PROJECT_SOURCE_DIR}/vehicles/omnicopter.yaml
+world:
+  known_meshes: [${PROJECT_SOURCE_DIR}/scenarios/worlds/box_offset.stl]
+path:
+  waypoints:
+    - {position: [0.0, 0, 1.5]}
+    - {position: [0.5, 0, 1.5]}
+    - {position: [1.0, 0, 1.5]}
+    - {position: [1.5, 0, 1.5]}
+    - {position: [2.0, 0, 1.5]}
+planner:
+  sampler: {kind: adaptive, samples: 300}
+simulation:
+  timeout_s: 15
+  stall_time_s: 8
+randomization:
+  start_position_m: [0.05, 0.05, 0.0]
+")
+# A bench.json fixture in the format of `omnidwa bench --json` (made-up numbers, labelled as
+# such: this tests the plotting, not the planner).
+file(WRITE ${omnidwa_report_inputs}/bench.json
+"[
+ {\"backend\": \"fixture\", \"samples\": 1000, \"obstacles\": 0, \"threads\": 1, \"median_ms\": 10.0, \"p99_ms\": 11.0},
+ {\"backend\": \"fixture\", \"samples\": 1000, \"obstacles\": 50, \"threads\": 1, \"median_ms\": 60.0, \"p99_ms\": 66.0},
+ {\"backend\": \"fixture\", \"samples\": 1000, \"obstacles\": 100, \"threads\": 1, \"median_ms\": 110.0, \"p99_ms\": 121.0},
+ {\"backend\": \"fixture\", \"samples\": 20000, \"obstacles\": 0, \"threads\": 1, \"median_ms\": 92.0, \"p99_ms\": 95.0},
+ {\"backend\": \"fixture\", \"samples\": 20000, \"obstacles\": 50, \"threads\": 1, \"median_ms\": 192.0, \"p99_ms\": 199.0},
+ {\"fit\": true, \"backend\": \"fixture\", \"threads\": 1, \"samples\": 20000, \"a\": 0.002, \"b\": 0.092, \"crossing_obstacles\": 54.0}
+]
+")
+
+add_test(NAME report.clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${omnidwa_report_dir})
+set_tests_properties(report.clean PROPERTIES FIXTURES_SETUP report_clean)
+add_test(NAME report.input_run
+  COMMAND $<TARGET_FILE:omnidwa_cli> run ${omnidwa_report_inputs}/short.yaml --out ${omnidwa_report_dir}/run --no-cache)
+add_test(NAME report.input_trials
+  COMMAND $<TARGET_FILE:omnidwa_cli> trials ${omnidwa_report_inputs}/short.yaml -n 2 -j 2 --out ${omnidwa_report_dir}/trials --no-cache)
+add_test(NAME report.input_bench COMMAND ${CMAKE_COMMAND} -E copy ${omnidwa_report_inputs}/bench.json ${omnidwa_report_dir}/bench.json)
+# A two-shard sweep and its merge (the merged file is what the report reads).
+foreach(k 1 2)
+  add_test(NAME report.input_sweep_shard${k}
+    COMMAND $<TARGET_FILE:omnidwa_cli> sweep ${omnidwa_report_inputs}/short.yaml --grid goal=20:40:20,head=10:30:20
+            -n 1 -j 2 --shard ${k}/2 --out ${omnidwa_report_dir}/shards/s${k}.json --no-cache)
+  set_tests_properties(report.input_sweep_shard${k} PROPERTIES FIXTURES_REQUIRED report_clean FIXTURES_SETUP report_shard${k}
+    PASS_REGULAR_EXPRESSION "2 of 4 configurations")
+endforeach()
+add_test(NAME report.input_merge
+  COMMAND $<TARGET_FILE:omnidwa_cli> merge ${omnidwa_report_dir}/shards/s1.json ${omnidwa_report_dir}/shards/s2.json
+          --out ${omnidwa_report_dir}/sweep.json)
+set_tests_properties(report.input_merge PROPERTIES FIXTURES_REQUIRED "report_shard1;report_shard2" FIXTURES_SETUP report_inputs
+  PASS_REGULAR_EXPRESSION "4 of 4 configurations.*relative weights +goal")
+add_test(NAME report.merge_missing_shard_fails
+  COMMAND $<TARGET_FILE:omnidwa_cli> merge ${omnidwa_report_dir}/shards/s1.json --out ${omnidwa_report_dir}/never.json)
+set_tests_properties(report.merge_missing_shard_fails PROPERTIES FIXTURES_REQUIRED report_shard1
+  PASS_REGULAR_EXPRESSION "missing shard\\(s\\): 2/2")
+set_tests_properties(report.input_run report.input_trials report.input_bench PROPERTIES
+  FIXTURES_REQUIRED report_clean FIXTURES_SETUP report_inputs)
+set_tests_properties(report.input_trials PROPERTIES PASS_REGULAR_EXPRESSION "success rate +[0-9]+/2")
+
+add_test(NAME report.report
+  COMMAND $<TARGET_FILE:omnidwa_cli> report ${omnidwa_report_dir} --scenario-dir ${omnidwa_report_inputs})
+set_tests_properties(report.report PROPERTIES FIXTURES_REQUIRED report_inputs FIXTURES_SETUP report_done
+  PASS_REGULAR_EXPRESSION "wrote .*report.md")
+add_test(NAME report.check_outputs COMMAND ${CMAKE_COMMAND} -DDIR=${omnidwa_report_dir} -P ${CMAKE_CURRENT_LIST_FILE})
+set_tests_properties(report.check_outputs PROPERTIES FIXTURES_REQUIRED report_done)
+
+# Bad input fails with a message naming it.
+add_test(NAME report.missing_dir_fails COMMAND $<TARGET_FILE:omnidwa_cli> report ${omnidwa_report_dir}/does_not_exist)
+set_tests_properties(report.missing_dir_fails PROPERTIES WILL_FAIL TRUE)
+add_test(NAME report.trials_json_only_json
+  COMMAND $<TARGET_FILE:omnidwa_cli> trials ${omnidwa_report_inputs}/short.yaml -n 1 --json --no-logs --no-cache
+          --out ${CMAKE_CURRENT_BINARY_DIR}/report_json_only)
+set_tests_properties(report.trials_json_only_json PROPERTIES FIXTURES_REQUIRED report_clean
+  PASS_REGULAR_EXPRESSION "^{\n  \"scenario\": \"report_short\"")
+add_test(NAME report.sweep_bad_grid_fails
+  COMMAND $<TARGET_FILE:omnidwa_cli> sweep ${omnidwa_report_inputs}/short.yaml --grid goal=10:x:5 --no-cache)
+set_tests_properties(report.sweep_bad_grid_fails PROPERTIES PASS_REGULAR_EXPRESSION "token 'goal=10:x:5'")
