@@ -13,17 +13,6 @@ using namespace omnidwa;
 
 namespace {
 
-VehicleModel bench_vehicle() {
-  VehicleModel v;
-  for (int k = 0; k < 8; ++k) {
-    const double a = (22.5 + 45.0 * k) * M_PI / 180.0;
-    v.spheres.push_back({Vec3(0.43875 * std::cos(a), 0.43875 * std::sin(a), k % 2 ? -0.1 : 0.1), 0.12});
-  }
-  v.spheres.push_back({Vec3(0, 0.1175, 0), 0.291});
-  v.spheres.push_back({Vec3(0, -0.1175, 0), 0.291});
-  return v;
-}
-
 struct Prepared {
   sim::BenchScene scene;
   std::unique_ptr<DistanceQuery> map;
@@ -58,7 +47,7 @@ void BM_PlanningCycle(benchmark::State& st) {
   c.threads = static_cast<int>(st.range(4));
   c.collision.bounding_sphere_early_out = field;
   c.agile = {40, 20, 30, 10, 1, 10};  // all six terms on (O_u is non-empty: Agile mode)
-  Planner planner(bench_vehicle(), c);
+  Planner planner(sim::bench_vehicle(), c);
   Rng rng(1);
   PlanResult r;
   planner.plan(p.scene.state, p.scene.path, {p.map.get(), p.unknown.get()}, rng, r);

@@ -31,17 +31,6 @@ struct BenchArgs {
   bool json = false;
 };
 
-VehicleModel default_vehicle() {
-  VehicleModel v;
-  for (int k = 0; k < 8; ++k) {
-    const double a = (22.5 + 45.0 * k) * M_PI / 180.0;
-    v.spheres.push_back({Vec3(0.43875 * std::cos(a), 0.43875 * std::sin(a), k % 2 ? -0.1 : 0.1), 0.12});
-  }
-  v.spheres.push_back({Vec3(0, 0.1175, 0), 0.291});
-  v.spheres.push_back({Vec3(0, -0.1175, 0), 0.291});
-  return v;
-}
-
 struct Record {
   std::string backend;
   int samples, obstacles, threads;
@@ -69,7 +58,7 @@ int bench(const BenchArgs& a) {
           const bool fast = backend == "distance-field";
           cfg.collision.bounding_sphere_early_out = fast;
           if (!fast) cfg.path_grid_cell_m = 0.0;  // the paper-faithful loop everywhere
-          Planner planner(default_vehicle(), cfg);
+          Planner planner(sim::bench_vehicle(), cfg);
           const DistanceQuery* map = fast ? static_cast<const DistanceQuery*>(&field) : &tree;
           Rng rng(1);
           PlanResult r;

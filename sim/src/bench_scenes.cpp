@@ -26,6 +26,19 @@ Vec3 on_box_surface(const Vec3& lo, const Vec3& hi, std::mt19937_64& g) {
 
 }  // namespace
 
+VehicleModel bench_vehicle() {
+  VehicleModel v;
+  v.name = "omnicopter";
+  for (int k = 0; k < 8; ++k) {
+    const double a = (22.5 + 45.0 * k) * M_PI / 180.0;
+    v.spheres.push_back({Vec3(0.43875 * std::cos(a), 0.43875 * std::sin(a), k % 2 ? -0.1 : 0.1), 0.12});
+  }
+  v.spheres.push_back({Vec3(0, 0.1175, 0), 0.291});
+  v.spheres.push_back({Vec3(0, -0.1175, 0), 0.291});
+  v.inflation_m = 0.05;
+  return v;
+}
+
 BenchScene make_bench_scene(SceneKind kind, std::size_t n, std::uint64_t seed) {
   BenchScene s;
   std::mt19937_64 g(seed);

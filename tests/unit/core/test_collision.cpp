@@ -4,22 +4,10 @@
 
 #include "omnidwa/collision.hpp"
 #include "omnidwa_test_support.hpp"
+#include "omnidwa_test_vehicle.hpp"
 
 using namespace omnidwa;
 
-namespace {
-VehicleModel ten_sphere_vehicle() {
-  VehicleModel v;
-  for (int k = 0; k < 8; ++k) {
-    const double a = (22.5 + 45.0 * k) * M_PI / 180.0;
-    v.spheres.push_back({Vec3(0.43875 * std::cos(a), 0.43875 * std::sin(a), k % 2 ? -0.1 : 0.1), 0.12});
-  }
-  v.spheres.push_back({Vec3(0, 0.1175, 0), 0.291});
-  v.spheres.push_back({Vec3(0, -0.1175, 0), 0.291});
-  v.inflation_m = 0.05;
-  return v;
-}
-}  // namespace
 
 TEST(Collision, HandPlacedSingleSphere) {
   VehicleModel v;
@@ -59,7 +47,7 @@ TEST(Collision, FirstCollidingPoseIndex) {
 // bounding-sphere early-out) equals the brute-force oracle, first-hit index included;
 // a share of cases are constructed so that a sphere is exactly at its threshold.
 TEST(Collision, EqualsBruteForceOracleOn100kRollouts) {
-  const VehicleModel v = ten_sphere_vehicle();
+  const VehicleModel v = test::omnicopter();
   const CollisionChecker plain(v), early(v, {.bounding_sphere_early_out = true});
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> u(0, 1);

@@ -9,6 +9,7 @@
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/planner.hpp"
+#include "omnidwa/vehicle.hpp"
 
 namespace omnidwa::sim {
 
@@ -24,6 +25,10 @@ struct BenchScene {
   GlobalPath path;                    //!< curved dense-waypoint path through the vehicle
   VehicleState state;                 //!< mid-flight: on the path, moving along it
 };
+
+//! The default omnicopter's ten-sphere model (the numbers of vehicles/omnicopter.yaml), for
+//! benchmarks that must not read files.
+VehicleModel bench_vehicle();
 
 //! Deterministic for (kind, points, seed). Every obstacle point keeps at least 0.9 m from the
 //! vehicle, so part of the samples are feasible and part collide, as in flight.
