@@ -8,22 +8,9 @@
 namespace omnidwa {
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+std::string num(double v) { return format_number(v); }
 
-std::string vec(const Vec3& v) {
-  std::string s = "(";  // appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on "(" + s
-  s += num(v.x());
-  s += ", ";
-  s += num(v.y());
-  s += ", ";
-  s += num(v.z());
-  s += ")";
-  return s;
-}
+std::string vec(const Vec3& v) { return format_vec(v); }
 
 constexpr double kTiny = 1e-12;
 constexpr double kVerticalSin = 1e-3;  // axis within ~1e-3 rad of vertical: use +x instead of +z

@@ -66,6 +66,19 @@ std::vector<std::string> VehicleModel::validate() const {
   return p;
 }
 
+std::string format_number(double v) { return num(v); }
+
+std::string format_vec(const Vec3& v) {
+  std::string s(1, '(');
+  s += num(v.x());
+  s += ", ";
+  s += num(v.y());
+  s += ", ";
+  s += num(v.z());
+  s += ')';
+  return s;
+}
+
 void throw_if_invalid(const std::vector<std::string>& problems, const std::string& what) {
   if (problems.empty()) return;
   std::string msg = what + ": " + std::to_string(problems.size()) + " problem(s):";

@@ -12,22 +12,9 @@
 namespace omnidwa::sim {
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+std::string num(double v) { return format_number(v); }
 
-std::string vec(const Vec3& v) {
-  std::string s(1, '(');
-  s += num(v.x());
-  s += ", ";
-  s += num(v.y());
-  s += ", ";
-  s += num(v.z());
-  s += ')';
-  return s;
-}
+std::string vec(const Vec3& v) { return format_vec(v); }
 
 const char* const kWrenchAxis[6] = {"fx", "fy", "fz", "tx", "ty", "tz"};
 

@@ -9,22 +9,9 @@
 namespace omnidwa::sim {
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+std::string num(double v) { return format_number(v); }
 
-std::string vec(const Vec3& v) {
-  std::string s(1, '(');
-  s += num(v.x());
-  s += ", ";
-  s += num(v.y());
-  s += ", ";
-  s += num(v.z());
-  s += ')';
-  return s;
-}
+std::string vec(const Vec3& v) { return format_vec(v); }
 
 void check_gain(std::vector<std::string>& p, const char* name, const Vec3& g, bool positive) {
   if (!all_finite(g) || (positive ? g.minCoeff() <= 0.0 : g.minCoeff() < 0.0))
