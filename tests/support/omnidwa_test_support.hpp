@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <system_error>
 
 #include "omnidwa/geometry.hpp"
 
@@ -30,5 +31,22 @@ inline std::filesystem::path temp_dir(const std::string& tag) {
   std::filesystem::create_directories(p);
   return p;
 }
+
+//! A fresh directory under the system temp dir, removed (with its contents) on destruction.
+class ScopedTempDir {
+ public:
+  ScopedTempDir() : path_(temp_dir("scoped")) {}
+  ~ScopedTempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScopedTempDir(const ScopedTempDir&) = delete;
+  ScopedTempDir& operator=(const ScopedTempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 }  // namespace omnidwa::test

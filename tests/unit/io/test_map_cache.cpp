@@ -1,6 +1,8 @@
 // Static map build (load -> densify -> voxelize) and its on-disk cache.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "omnidwa_test_support.hpp"
 #include <unistd.h>
 
 #include <atomic>
@@ -25,25 +27,7 @@ using ::testing::HasSubstr;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> n{0};
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("omnidwa_cache_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + "_" + info->name());
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using TempDir = omnidwa::test::ScopedTempDir;
 
 std::string read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
