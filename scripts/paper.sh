@@ -7,39 +7,63 @@
 #   E3  omnidwa sweep   e3_weight_tuning -> results/paper/e3/sweep.json
 #   E4  omnidwa trials  e4_dense_path    -> results/paper/e4/
 #   E5  omnidwa trials  e5_*.yaml        -> results/paper/e5/NAME/
+#   E6  omnidwa trials  e6_offcentre, e6_centred as shipped (Agile w_clear 0.1, w_head 0) and
+#       copies with the paper's Agile weights w_clear 1, 2, 5 x w_head 30, 0 (III-E), our
+#       w_clear 0.2, 0.5 (w_head 0) and 0.1 (w_head 30), and off-centre w_face 2, 30
+#                                        -> results/paper/e6/NAME/ (copies: e6/scenarios/)
+#   E7  omnidwa trials  e7_*.yaml and e8_tracked_threat (beyond the paper: camera-tracked
+#       threat)                          -> results/paper/e7/NAME/
 # and `omnidwa report results/paper` (report.md: paper vs ours, plots/*.png).
-# E6 and E7 (Agile mode, evasion) are not part of this suite yet: report.md says "not run".
 #
-# Size (PAPER_SIZE):
-#   small (default)  finishes in < 30 min on 2 cores (measured: ~12 min): 5 trials per E2
-#                    configuration, an 81-configuration E3 grid with 1 trial each, 5 E4
-#                    trials, 4 trials per E5 scenario (2 per gap scenario), the bench with 3
-#                    repeats.
+# Size (PAPER_SIZE). Wall times of each stage at the small size on 2 cores, measured on a
+# shared machine (E6/E7: load average ~5 from other jobs, so an upper bound; E1-E5: one run of
+# the E1-E5 suite, ~11 min); paper_sh.txt records the stage times of every run:
+#   small (default)  finishes in < 30 min on 2 cores (measured total ~20 min):
+#                      E1  bench, 3 repeats                                  ~0.2 min
+#                      E2  8 configurations x 5 trials                       ~3 min
+#                      E3  81-configuration grid x 1 trial                   ~5.5 min
+#                      E4  5 trials                                          ~0.5 min
+#                      E5  4 trials per scenario (2 per gap scenario)        ~2 min
+#                      E6  22 sets: 10 trials per shipped scenario, 5 per
+#                          weight copy (110 trials; most copies stall early) ~7 min
+#                      E7  6 trials per e7 scenario, 4 of e8                 ~1.5 min
+#                      report                                                ~0.5-1 min
 #   full             the statistics the paper's figures deserve (hours on 2 cores; shard E3
 #                    across machines instead, docs/experiments.md): 20 trials per E2
 #                    configuration, a 625-configuration E3 grid with 3 trials each, 20 E4 and
-#                    10 E5 trials, the bench with 10 repeats.
+#                    10 E5 trials, 30 trials per E6 set (the paper's ~29; 660 trials, ~40 min
+#                    at the load above), 20 per E7 scenario and 10 of e8 (~5 min), the bench
+#                    with 10 repeats.
 # Environment: JOBS (parallel trials and build jobs, default 2), PAPER_OUT (default
 # results/paper; emptied first), BUILD_DIR (default build), PAPER_SKIP_BUILD=1 (use the
-# existing BUILD_DIR/bin/omnidwa as it is).
+# existing BUILD_DIR/bin/omnidwa as it is), PAPER_ONLY (comma-separated stages, e.g.
+# PAPER_ONLY=e6,e7: run only these, replacing only their results in PAPER_OUT and keeping the
+# others; the report covers everything PAPER_OUT holds).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
+root="$(pwd)"
 jobs="${JOBS:-2}"
 size="${PAPER_SIZE:-small}"
 out="${PAPER_OUT:-results/paper}"
 build="${BUILD_DIR:-build}"
+only="${PAPER_ONLY:-}"
+all_stages="e1,e2,e3,e4,e5,e6,e7"
 stage() { printf '\n==== %s ====\n' "$*"; }
 run() { echo "+ $*" >&2; "$@"; }
 
 case "${size}" in
   small)
-    n_e2=5 n_e3=1 n_e4=5 n_e5=4 n_gaps=2 bench_repeats=3
+    n_e2=5 n_e3=1 n_e4=5 n_e5=4 n_gaps=2 bench_repeats=3 n_e6=10 n_e6_var=5 n_e7=6 n_e8=4
     grid='goal=20:60:20,head=10:50:20,path=10:30:10,look=5:15:5' ;;
   full)
-    n_e2=20 n_e3=3 n_e4=20 n_e5=10 n_gaps=10 bench_repeats=10
+    n_e2=20 n_e3=3 n_e4=20 n_e5=10 n_gaps=10 bench_repeats=10 n_e6=30 n_e6_var=30 n_e7=20 n_e8=10
     grid='goal=10:50:10,head=0:40:10,path=0:40:10,look=0:40:10' ;;
   *) echo "paper.sh: PAPER_SIZE must be small or full, got '${size}'" >&2; exit 2 ;;
 esac
+for s in ${only//,/ }; do
+  [[ ",${all_stages}," == *",${s},"* ]] || { echo "paper.sh: PAPER_ONLY: unknown stage '${s}' (stages: ${all_stages})" >&2; exit 2; }
+done
+wants() { [[ -z "${only}" || ",${only}," == *",$1,"* ]]; }
 
 if [[ "${PAPER_SKIP_BUILD:-0}" != 1 ]]; then
   stage "build 1/3 Debian packages (scripts/install-deps.sh)"
@@ -53,47 +77,136 @@ omnidwa="${build}/bin/omnidwa"
 [[ -x "${omnidwa}" ]] || { echo "paper.sh: ${omnidwa} not found (build first, or unset PAPER_SKIP_BUILD)" >&2; exit 1; }
 
 start=$(date +%s)
-rm -rf "${out}"
+if [[ -z "${only}" ]]; then
+  rm -rf "${out}"
+else  # replace only the selected stages' results (and the report)
+  for s in ${only//,/ }; do
+    if [[ "${s}" == e1 ]]; then rm -f "${out}/bench.json"; else rm -rf "${out:?}/${s}"; fi
+  done
+  rm -rf "${out}/plots" "${out}/report.md"
+fi
 mkdir -p "${out}"
-echo "paper.sh: size ${size}, ${jobs} job(s), results in ${out}" | tee "${out}/paper_sh.txt"
+echo "paper.sh: size ${size}, ${jobs} job(s), stages ${only:-${all_stages}}, results in ${out}" | tee -a "${out}/paper_sh.txt"
+
+# Stage wall times, to paper_sh.txt.
+t_stage=0 name_stage=""
+end_stage() {
+  if [[ -n "${name_stage}" ]]; then
+    local e=$(( $(date +%s) - t_stage ))
+    printf 'paper.sh: stage %-6s %2d min %2d s\n' "${name_stage}" $(( e / 60 )) $(( e % 60 )) | tee -a "${out}/paper_sh.txt"
+  fi
+  name_stage=""
+}
+begin_stage() { end_stage; name_stage="$1"; t_stage=$(date +%s); shift; stage "$@"; }
 
 # CLI11 answers `omnidwa X --help` with the top-level help (exit 0) when X does not exist, so
 # also require the sub-command's own usage line (as scripts/demo.sh does).
 has_command() { local h; h=$("${omnidwa}" "$1" --help 2>&1) && grep -qE "^Usage: [^ ]+ $1( |$)" <<<"${h}"; }
 
-stage "E1 computational performance (omnidwa bench)"
-if has_command bench; then
-  if run "${omnidwa}" bench --json --repeats "${bench_repeats}" > "${out}/bench.json.tmp"; then
-    mv "${out}/bench.json.tmp" "${out}/bench.json"
+if wants e1; then
+  begin_stage E1 "E1 computational performance (omnidwa bench)"
+  if has_command bench; then
+    if run "${omnidwa}" bench --json --repeats "${bench_repeats}" > "${out}/bench.json.tmp"; then
+      mv "${out}/bench.json.tmp" "${out}/bench.json"
+    else
+      rm -f "${out}/bench.json.tmp"
+      echo "paper.sh: omnidwa bench failed: E1 is reported as not run" >&2
+    fi
   else
-    rm -f "${out}/bench.json.tmp"
-    echo "paper.sh: omnidwa bench failed: E1 is reported as not run" >&2
+    echo "paper.sh: this build has no 'bench' sub-command: E1 is reported as not run"
   fi
-else
-  echo "paper.sh: this build has no 'bench' sub-command: E1 is reported as not run"
 fi
 
-stage "E2 velocity sampling evaluation (${n_e2} trials per configuration)"
-for f in scenarios/paper/e2_*.yaml; do
-  run "${omnidwa}" trials "${f}" -n "${n_e2}" -j "${jobs}" --out "${out}/e2/$(basename "${f}" .yaml)"
-done
+if wants e2; then
+  begin_stage E2 "E2 velocity sampling evaluation (${n_e2} trials per configuration)"
+  for f in scenarios/paper/e2_*.yaml; do
+    run "${omnidwa}" trials "${f}" -n "${n_e2}" -j "${jobs}" --out "${out}/e2/$(basename "${f}" .yaml)"
+  done
+fi
 
-stage "E3 weight tuning (grid ${grid}, ${n_e3} trial(s) per configuration)"
-run "${omnidwa}" sweep scenarios/paper/e3_weight_tuning.yaml --grid "${grid}" -n "${n_e3}" -j "${jobs}" \
-  --grading baseline --out "${out}/e3/sweep.json"
+if wants e3; then
+  begin_stage E3 "E3 weight tuning (grid ${grid}, ${n_e3} trial(s) per configuration)"
+  run "${omnidwa}" sweep scenarios/paper/e3_weight_tuning.yaml --grid "${grid}" -n "${n_e3}" -j "${jobs}" \
+    --grading baseline --out "${out}/e3/sweep.json"
+fi
 
-stage "E4 dense-waypoint path following (${n_e4} trials)"
-run "${omnidwa}" trials scenarios/paper/e4_dense_path.yaml -n "${n_e4}" -j "${jobs}" --out "${out}/e4"
+if wants e4; then
+  begin_stage E4 "E4 dense-waypoint path following (${n_e4} trials)"
+  run "${omnidwa}" trials scenarios/paper/e4_dense_path.yaml -n "${n_e4}" -j "${jobs}" --out "${out}/e4"
+fi
 
-stage "E5 static obstacle avoidance"
-for f in scenarios/paper/e5_*.yaml; do
-  n="${n_e5}"
-  [[ "${f}" == *gaps* ]] && n="${n_gaps}"
-  run "${omnidwa}" trials "${f}" -n "${n}" -j "${jobs}" --out "${out}/e5/$(basename "${f}" .yaml)"
-done
+if wants e5; then
+  begin_stage E5 "E5 static obstacle avoidance"
+  for f in scenarios/paper/e5_*.yaml; do
+    n="${n_e5}"
+    [[ "${f}" == *gaps* ]] && n="${n_gaps}"
+    run "${omnidwa}" trials "${f}" -n "${n}" -j "${jobs}" --out "${out}/e5/$(basename "${f}" .yaml)"
+  done
+fi
 
-stage "report (omnidwa report ${out})"
+# e6_variant SRC NAME KEY=VALUE...: writes e6/scenarios/NAME.yaml, a copy of SRC named NAME
+# whose Agile weights KEY (goal, path, head, look, clear, face) are VALUE, with SRC's relative
+# paths made absolute; prints its path. The trials of a copy are those of
+# `omnidwa sweep SRC --grid agile.KEY=VALUE,...` with the same seed (same starts, same draws).
+e6_variant() {
+  local src="$1" name="$2" dst="${out}/e6/scenarios/$2.yaml" kv k v
+  shift 2
+  local sed_args=(-e "s/^name: .*/name: ${name}/")
+  for kv in "$@"; do
+    k="${kv%%=*}" v="${kv#*=}"
+    sed_args+=(-e "/^ *agile: *{/s/\\b${k}: *[0-9.eE+-]*/${k}: ${v}/")
+  done
+  sed_args+=(-e "s#\\([ :[,]\\)\\.\\./\\.\\./#\\1${root}/#g" -e "s#\\([ :[,]\\)\\.\\./#\\1${root}/scenarios/#g")
+  mkdir -p "${out}/e6/scenarios"
+  { echo "# Written by scripts/paper.sh: ${src} with Agile weights $*"; sed "${sed_args[@]}" "${src}"; } > "${dst}"
+  for kv in "$@"; do
+    k="${kv%%=*}" v="${kv#*=}"
+    grep -qE "^ *agile: *\{.*\b${k}: ${v//./\\.}[,}]" "${dst}" ||
+      { echo "paper.sh: ${src}: could not set Agile ${k} = ${v} (expected one line 'agile: {..., ${k}: N, ...}')" >&2; exit 1; }
+  done
+  echo "${dst}"
+}
+e6_trials() {  # e6_trials FILE N: the trials of FILE into e6/NAME (NAME: the file's name)
+  run "${omnidwa}" trials "$1" -n "$2" -j "${jobs}" --out "${out}/e6/$(basename "$1" .yaml)"
+}
+e6_run() {  # e6_run N SRC NAME KEY=VALUE...: the trials of e6_variant SRC NAME KEY=VALUE...
+  local n="$1" f
+  shift
+  f="$(e6_variant "$@")"
+  e6_trials "${f}" "${n}"
+}
+
+if wants e6; then
+  begin_stage E6 "E6 Agile mode, unknown box (${n_e6} trials per shipped scenario, ${n_e6_var} per weight variant)"
+  for geo in offcentre centred; do
+    src="scenarios/paper/e6_${geo}.yaml"
+    e6_trials "${src}" "${n_e6}"  # as shipped: Agile w_clear 0.1, w_head 0
+    for c in 1 2 5; do             # the paper's grid (III-E)
+      for h in 30 0; do
+        e6_run "${n_e6_var}" "${src}" "e6_${geo}_clear${c}_head${h}" "clear=${c}" "head=${h}"
+      done
+    done
+    for c in 0.2 0.5; do           # ours: where between 0.1 and 1 success is lost
+      e6_run "${n_e6_var}" "${src}" "e6_${geo}_clear${c}_head0" "clear=${c}" "head=0"
+    done
+    e6_run "${n_e6_var}" "${src}" "e6_${geo}_clear0.1_head30" "clear=0.1" "head=30"
+  done
+  for fc in 2 30; do               # the paper's w_face remark, at the shipped weights
+    e6_run "${n_e6_var}" scenarios/paper/e6_offcentre.yaml "e6_offcentre_face${fc}" "face=${fc}"
+  done
+fi
+
+if wants e7; then
+  begin_stage E7 "E7 evasion (${n_e7} trials per scenario; e8 tracked threat: ${n_e8})"
+  for f in scenarios/paper/e7_*.yaml; do
+    run "${omnidwa}" trials "${f}" -n "${n_e7}" -j "${jobs}" --out "${out}/e7/$(basename "${f}" .yaml)"
+  done
+  run "${omnidwa}" trials scenarios/paper/e8_tracked_threat.yaml -n "${n_e8}" -j "${jobs}" --out "${out}/e7/e8_tracked_threat"
+fi
+
+begin_stage report "report (omnidwa report ${out})"
 run "${omnidwa}" report "${out}"
+end_stage
 
 elapsed=$(( $(date +%s) - start ))
 echo "paper.sh: experiments and report took $(( elapsed / 60 )) min $(( elapsed % 60 )) s" | tee -a "${out}/paper_sh.txt"

@@ -14,7 +14,8 @@ Reads whatever DIR holds (recursively):
 Writes DIR/plots/*.png (matplotlib, Agg) and DIR/report.md. Experiments whose inputs are
 missing are reported as "not run"; nothing is invented. docs/experiments.md explains the
 table and the naming conventions the experiment rows rely on (scenario names e2_*, e4_*,
-e5_wall*, e5_detour*, e5_gaps_head<W>*, e6_*, e7_*).
+e5_wall*, e5_detour*, e5_gaps_head<W>*, e6_* (off-centre iff "off" in the name; Agile weights
+from scenario.json), e7_*static*, e7_*path*, e8_*).
 """
 
 import json
@@ -283,9 +284,11 @@ def mode_colour(mode, extra):
     return extra[m]
 
 
-def draw_world(ax, scenario, view, level):
+def draw_world(ax, scenario, view, level, t_end=None, bounds=None):
     """Known meshes as their cross-section at `level`; unknown boxes and moving obstacles as
-    their projections. view: 'top' (x-y, section z = level) or 'side' (x-z, section y = level)."""
+    their projections (a moving obstacle's track up to t_end dotted, inside bounds = (lo, hi)
+    3-vectors when given). view: 'top' (x-y, section z = level) or 'side' (x-z, section
+    y = level)."""
     if not scenario:
         return
     ia, ib, cut = (0, 1, 2) if view == "top" else (0, 2, 1)
@@ -314,6 +317,22 @@ def draw_world(ax, scenario, view, level):
         ax.plot(p0[ia], p0[ib], "o", color="tab:red", ms=6, label="moving obstacle (start)" if k == 0 else None)
         if np.linalg.norm(v) > 0:
             ax.arrow(p0[ia], p0[ib], v[ia], v[ib], color="tab:red", width=0.01, length_includes_head=True)
+            if t_end is not None and t_end > float(mv.get("start_time_s", 0.0)):
+                tr = p0 + np.outer(np.linspace(0.0, t_end - float(mv.get("start_time_s", 0.0)), 400), v)
+                if bounds is not None:
+                    tr = tr[np.all((tr >= bounds[0]) & (tr <= bounds[1]), axis=1)]
+                if len(tr) > 1:
+                    ax.plot(tr[:, ia], tr[:, ib], ":", color="tab:red", lw=1, label="moving obstacle track" if k == 0 else None)
+
+
+def moving_at(scenario, t):
+    """Positions of the scenario's moving obstacles at time t (at p0 before they start)."""
+    out = []
+    for mv in ((scenario or {}).get("world") or {}).get("moving", []):
+        p0 = np.array(mv.get("p0", [0, 0, 0]), float)
+        v = np.array(mv.get("v", [0, 0, 0]), float)
+        out.append((p0 + v * max(0.0, t - float(mv.get("start_time_s", 0.0))), float(mv.get("radius_m", 0.2))))
+    return out
 
 
 def plot_trajectories(title, scenario, logs, out_png):
@@ -328,9 +347,12 @@ def plot_trajectories(title, scenario, logs, out_png):
               "side": float(np.median(path[:, 1])) if len(path) else float(np.median(ys))}
     extra = {}
     alpha = 0.9 if len(logs) <= 3 else max(0.25, 0.9 / math.sqrt(len(logs)))
+    t_end = max((r.get("t", 0.0) for _, recs in logs for r in recs), default=None)
+    span = [q for q in allp + ([path] if len(path) else []) if len(q)]
+    bounds = (np.min([q.min(axis=0) for q in span], axis=0) - 2.0, np.max([q.max(axis=0) for q in span], axis=0) + 2.0) if span else None
     for ax, view in zip(axes[:2], ("top", "side")):
         ia, ib = (0, 1) if view == "top" else (0, 2)
-        draw_world(ax, scenario, view, levels[view])
+        draw_world(ax, scenario, view, levels[view], t_end, bounds)
         if len(path):
             ax.plot(path[:, ia], path[:, ib], "k--", lw=1.2, label="global path")
         modes_seen = set()
@@ -347,6 +369,30 @@ def plot_trajectories(title, scenario, logs, out_png):
             modes_seen.update(str(m).lower() for m in modes)
             ax.plot(p[0, ia], p[0, ib], "o", color="0.4", ms=3)
             ax.plot(p[-1, ia], p[-1, ib], "x", color="0.2", ms=5)
+        # The first evasion of each trial: where it started and where the threat was; for
+        # the first trial also the candidate directions it evaluated (blocked ones grey).
+        shown = 0
+        for _, recs in logs:
+            fe = first_evasion(recs)
+            if fe is None:
+                continue
+            pv, ev, t_ev = fe
+            ax.plot(pv[ia], pv[ib], "^", color="tab:red", ms=6, mec="k", mew=0.5,
+                    label="evasion start" if shown == 0 else None)
+            for po, rad in moving_at(scenario, t_ev):
+                ax.add_patch(plt.Circle((po[ia], po[ib]), rad, fill=False, color="tab:red", lw=1, ls="--",
+                                        label="threat at evasion start" if shown == 0 else None))
+            if shown == 0:
+                chosen = int(ev.get("chosen", -1))
+                for c_i, c in enumerate(ev.get("candidates") or []):
+                    d = np.array(c.get("direction", [0, 0, 0]), float) * 0.8
+                    ok = c_i == chosen
+                    ax.annotate("", xy=(pv[ia] + d[ia], pv[ib] + d[ib]), xytext=(pv[ia], pv[ib]),
+                                arrowprops={"arrowstyle": "->", "color": "tab:red" if ok else "0.55", "lw": 1.4 if ok else 0.9,
+                                            "ls": "-" if ok else "--"})
+                ax.plot([], [], color="0.55", ls="--", lw=0.9, label="evasion candidate: blocked (first trial)")
+                ax.plot([], [], color="tab:red", lw=1.4, label="evasion candidate: flown (first trial)")
+            shown += 1
         for m in sorted(modes_seen):
             ax.plot([], [], color=mode_colour(m, extra), lw=2, label=f"flown: {m}")
         ax.set_xlabel("x [m]")
@@ -523,6 +569,240 @@ def plot_success(sets, out_png):
     plt.close(fig)
 
 
+# ---------------------------------------------------------------------------- E6 / E7 helpers
+
+
+INFLATION_M = 0.05  # vehicles/omnicopter.yaml inflation_m (r_inf), the planner's safety margin
+
+
+def trial_pairs(ts):
+    """[(per-trial record, log records or None, that trial's scenario or None)] of a set."""
+    logs = {n: (recs, sc) for n, recs, sc in ts.get("logs", [])}
+    out = []
+    for k, r in enumerate(ts["data"].get("per_trial", [])):
+        if ts["data"].get("single_run") and ts.get("logs"):
+            recs, sc = ts["logs"][0][1], ts["logs"][0][2]
+        else:
+            recs, sc = logs.get(f"trial_{int(r.get('index', k)):03d}", (None, None))
+        out.append((r, recs, sc or ts.get("scenario")))
+    return out
+
+
+def agile_weights(ts):
+    """The set's Agile weights: scenario.json's, else tokens clear<N>, head<N>, face<N> of its name."""
+    agile = (((ts.get("scenario") or {}).get("planner") or {}).get("weights") or {}).get("agile")
+    if isinstance(agile, dict) and agile:
+        return agile
+    out = {}
+    for k in ("clear", "head", "face"):
+        m = re.search(rf"{k}_?(\d+(?:\.\d+)?)", name_of_set(ts))
+        if m:
+            out[k] = float(m.group(1))
+    return out
+
+
+def same(a, b):
+    return a is not None and b is not None and abs(float(a) - float(b)) < 1e-9
+
+
+def e6_candidates(res):
+    """E6 configurations: trial sets of e6_* scenarios (off-centre iff the name says "off") and
+    the configurations of sweeps over e6_* scenarios, each with its Agile weights and trials."""
+    cands = []
+    for t in res.sets_named(r"^e6_"):
+        w = agile_weights(t)
+        d = t["data"]
+        cands.append({"off": "off" in name_of_set(t), "clear": w.get("clear"), "head": w.get("head"), "face": w.get("face"),
+                      "succ": int(d.get("successes", 0)), "n": int(d.get("trials", 0)), "label": name_of_set(t),
+                      "trials": [r for r, _, _ in trial_pairs(t)], "ts": t})
+    for p, d in res.sweeps:
+        n = str(d.get("scenario", ""))
+        if not n.startswith("e6_"):
+            continue
+        for c in d.get("configs", []):
+            agile = c.get("weights", {}).get("agile", {})
+            trials = c.get("trials", [])
+            cands.append({"off": "off" in n, "clear": agile.get("clear"), "head": agile.get("head"), "face": agile.get("face"),
+                          "succ": sum(1 for tr in trials if tr.get("outcome") == "success"), "n": len(trials),
+                          "label": f"{n} #{c.get('index')} in {os.path.basename(p)}", "trials": trials, "ts": None})
+    return cands
+
+
+def e6_match(cands, off, clear=None, head=None, face=10.0):
+    """Candidates of that geometry with these Agile weights (None: any); a candidate whose
+    w_face is unknown matches any face."""
+    return [c for c in cands if c["off"] == off and (clear is None or same(c["clear"], clear))
+            and (head is None or same(c["head"], head)) and (face is None or c["face"] is None or same(c["face"], face))]
+
+
+def rate_text(succ, n):
+    lo, hi = wilson(succ, n)
+    return f"{100.0 * succ / max(n, 1):.1f} % [{100 * lo:.1f}, {100 * hi:.1f}] ({succ}/{n})"
+
+
+def num(v):
+    return f"{float(v):g}" if isinstance(v, (int, float)) else "?"
+
+
+def box_of(scenario):
+    boxes = ((scenario or {}).get("world") or {}).get("unknown_boxes") or []
+    return boxes[0] if boxes else None
+
+
+def passes_box(recs, box):
+    """(side of the box the trajectory passed on: +1 / -1 in y, or 0; agile seconds after the
+    vehicle's centre passed the box's far face, or None if it never did)."""
+    poses = [r for r in recs or [] if "pose" in r]
+    if not poses or not box:
+        return 0, None
+    cx, cy = float(box["center"][0]), float(box["center"][1])
+    far = cx + 0.5 * float(box["size"][0])
+    near = min(poses, key=lambda r: abs(r["pose"]["p"][0] - cx))
+    side = 0
+    if abs(near["pose"]["p"][0] - cx) < 0.5:
+        side = 1 if near["pose"]["p"][1] > cy else -1
+    ts = [r["t"] for r in poses if "t" in r]
+    dt = float(np.median(np.diff(ts))) if len(ts) > 1 else 0.2
+    after = [r for r in poses if r["pose"]["p"][0] > far]
+    if not after:
+        return side, None
+    return side, dt * sum(1 for r in after if str(r.get("mode")) == "agile")
+
+
+def evasion_facts(recs):
+    """What the supervisor did in one trial: evasions started, the first evasion's candidates,
+    aborts, returns to path following."""
+    f = {"evasions": 0, "first_chosen": None, "first_blocked": None, "first_label": None, "aborts": 0, "returned": 0}
+    for r in recs or []:
+        tr = r.get("transition")
+        if isinstance(tr, dict):
+            if tr.get("to") == "evade" and tr.get("from") != "evade":
+                f["evasions"] += 1
+                if f["first_label"] is None:
+                    # "evading along candidate K of N (+A deg)", K the 0-based index
+                    m = re.search(r"candidate (\d+) of (\d+)(?: \(([^)]*)\))?", str(tr.get("reason", "")))
+                    if m:
+                        f["first_label"] = (f"candidate index {m.group(1)} of {m.group(2)}" +
+                                            (f", {m.group(3)}" if m.group(3) else ""))
+            if tr.get("from") == "evade" and tr.get("to") == "follow_path":
+                f["returned"] += 1
+        ev = r.get("evasion")
+        if isinstance(ev, dict):
+            st = ev.get("status")
+            if st in (2, "aborted", "Aborted"):
+                f["aborts"] += 1
+            if st in (1, "evade", "Evade") and f["first_chosen"] is None:
+                f["first_chosen"] = int(ev.get("chosen", -1))
+                cands = ev.get("candidates") or []
+                f["first_blocked"] = bool(cands) and not cands[0].get("collision_free", True)
+    return f
+
+
+def first_evasion(recs):
+    """(vehicle position, evasion record, time) of the first Evade plan of a trial, or None."""
+    last_p = None
+    for r in recs or []:
+        if "pose" in r:
+            last_p = r["pose"]["p"]
+        ev = r.get("evasion")
+        if isinstance(ev, dict) and ev.get("status") in (1, "evade", "Evade") and last_p is not None:
+            return np.array(last_p, float), ev, float(r.get("t", 0.0))
+    return None
+
+
+def plot_e6_success(cands, out_png):
+    """Success rate (95 % Wilson) against Agile w_clear, one panel per geometry, one line per
+    w_head (w_face 10), with the paper's figures as hollow markers."""
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5.2), sharey=True)
+    paper = {True: [(1.0, 72.2, "s", "paper: w_clear 1, w_head 30 (72.2 %)"), (1.0, 79.3, "o", "paper: w_clear 1, w_head 0 (79.3 %)"),
+                    (5.0, 0.0, "D", "paper: w_clear 5 (0 %)")],
+             False: [(1.0, 41.4, "o", "paper: w_clear 1, w_head 0 (41.4 %)"), (2.0, 0.0, "D", "paper: larger w_clear fail"),
+                     (5.0, 0.0, "D", None)]}
+    for ax, off in zip(axes, (True, False)):
+        for head, col, mk, ls, shift in ((0.0, "tab:blue", "o", "-", 0.96), (30.0, "tab:orange", "s", "--", 1.04)):
+            pts = {}
+            for c in e6_match(cands, off, head=head):
+                if c["clear"] is not None and c["n"] > 0 and float(c["clear"]) > 0:
+                    pts.setdefault(float(c["clear"]), c)
+            if not pts:
+                continue
+            pts = [pts[k] for k in sorted(pts)]
+            x = np.array([float(c["clear"]) for c in pts]) * shift
+            r = np.array([100.0 * c["succ"] / c["n"] for c in pts])
+            lo, hi = (np.array(v) for v in zip(*(wilson(c["succ"], c["n"]) for c in pts)))
+            ax.errorbar(x, r, yerr=[np.maximum(r - 100 * lo, 0), np.maximum(100 * hi - r, 0)], color=col, marker=mk, ls=ls,
+                        capsize=3, lw=1.3, label=f"ours: w_head {head:g} (95 % Wilson)")
+            for xi, ri, c in zip(x, r, pts):
+                ax.annotate(f"{c['succ']}/{c['n']}", (xi, ri), textcoords="offset points", xytext=(0, 7 if head == 0 else -13),
+                            ha="center", fontsize=7, color=col)
+        for x, y, mk, label in paper[off]:
+            ax.plot([x], [y], mk, ms=12, mfc="none", mec="k", mew=1.8, label=label)
+        ax.set_xscale("log")
+        ax.set_xlabel("Agile w_clear (log scale)")
+        ax.set_ylim(-8, 108)
+        ax.set_title(f"{'off-centre' if off else 'centred'} unknown box", fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[0].set_ylabel("success rate [%]")
+    fig.suptitle("E6 / III-E: Agile-mode success against the clearance weight (hollow markers: the paper)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=110)
+    plt.close(fig)
+
+
+def plot_e6_trajectories(cands, out_png):
+    """Paper Figs. 9-12: top views per geometry (rows) and w_head (columns), the trajectories
+    coloured by w_clear (w_face 10 sets with logs)."""
+    fig, axes = plt.subplots(2, 2, figsize=(14, 8.5), sharex=True)
+    for i, off in enumerate((True, False)):
+        for j, head in enumerate((0.0, 30.0)):
+            ax = axes[i][j]
+            sets = sorted([c for c in e6_match(cands, off, head=head) if c["ts"] is not None and c["clear"] is not None],
+                          key=lambda c: float(c["clear"]))
+            uniq = {}
+            for c in sets:
+                uniq.setdefault(float(c["clear"]), c)
+            sets = list(uniq.values())
+            if sets:
+                scen = sets[0]["ts"].get("scenario")
+                path = np.array([w["p"] for w in (scen or {}).get("path", [])], float)
+                if len(path):
+                    ax.plot(path[:, 0], path[:, 1], "k--", lw=1, label="global path")
+                b = box_of(scen)
+                if b:
+                    h = hull2d(box_corners(b["center"], b["size"], b.get("q", [1, 0, 0, 0]))[:, [0, 1]])
+                    ax.fill(h[:, 0], h[:, 1], color="tab:red", alpha=0.4, label="unknown box (nominal; faint: per trial)")
+            for k, c in enumerate(sets):
+                col = plt.cm.tab10(k % 10)
+                first = True
+                for _, recs, sc in trial_pairs(c["ts"]):
+                    p = np.array([r["pose"]["p"] for r in recs or [] if "pose" in r], float)
+                    if len(p) < 2:
+                        continue
+                    b = box_of(sc)
+                    if b:
+                        h = hull2d(box_corners(b["center"], b["size"], b.get("q", [1, 0, 0, 0]))[:, [0, 1]])
+                        ax.fill(h[:, 0], h[:, 1], color="tab:red", alpha=0.08)
+                    ax.plot(p[:, 0], p[:, 1], color=col, lw=1.2, alpha=0.8,
+                            label=f"w_clear {float(c['clear']):g}: {c['succ']}/{c['n']} successful" if first else None)
+                    ax.plot(p[-1, 0], p[-1, 1], "x", color=col, ms=5)
+                    first = False
+            ax.set_title(f"{'off-centre' if off else 'centred'} box, Agile w_head {head:g}: trajectories by w_clear", fontsize=10)
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.grid(True, alpha=0.3)
+            ax.set_ylabel("y [m]")
+            if i == 1:
+                ax.set_xlabel("x [m]")
+            if sets:
+                ax.legend(fontsize=7, loc="lower left")
+            else:
+                ax.text(0.5, 0.5, NOT_RUN, transform=ax.transAxes, ha="center")
+    fig.suptitle("E6 / III-E, Figs. 9-12: impact of the Agile clearance weight (top views; x: where a trial ended)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=110)
+    plt.close(fig)
+
+
 # ---------------------------------------------------------------------------- the table
 
 
@@ -585,6 +865,35 @@ def table_rows(res):
                     found.append(f"{fmt((200.0 - fit[1]) / fit[0], 0)} ({backend}, {threads} thr, our fit)")
         row("E1 computational performance", "obstacle points at which t_loop crosses 0.2 s, S = 20,000", "~54",
             "; ".join(found) if found else "no S = 20,000 fit in bench.json")
+    # Fig. 1's trend: per backend (and thread count), the fitted slope a and intercept b per S.
+    trend = []
+    for (backend, threads), rs in sorted({(b, th): [r for r in pts if str(r.get("backend", "?")) == b and int(r.get("threads", 1)) == th]
+                                          for b, _, th in bench_groups(pts)}.items()):
+        fits_s = []
+        for samples in sorted({int(r.get("samples", 0)) for r in rs}):
+            f = own_fit([r for r in rs if int(r.get("samples", 0)) == samples])
+            if f:
+                fits_s.append((samples, f[0], f[1]))
+        if len(fits_s) < 2:
+            continue
+        grows_no = all(a > 0 for _, a, _ in fits_s)
+        grows_s = all(b2 > b1 for (_, _, b1), (_, _, b2) in zip(fits_s, fits_s[1:]))
+        trend.append(f"{backend} ({threads} thr): slope a {'> 0' if grows_no else 'not > 0'} at every S "
+                     f"({1000 * fits_s[0][1]:.2g} .. {1000 * fits_s[-1][1]:.2g} us/point), intercept b "
+                     f"{'rises' if grows_s else 'does not rise monotonically'} with S ({fits_s[0][2]:.1f} .. {fits_s[-1][2]:.1f} ms, "
+                     f"S = {fits_s[0][0]:,} .. {fits_s[-1][0]:,})")
+    row("E1 computational performance", "t_loop against S and N_o (Fig. 1, our linear fits of the medians)",
+        "grows with both", "; ".join(trend) if trend else NOT_RUN)
+    # The 5 Hz budget in the closed loop: every trial set's per-trial maximum planning time.
+    cyc = [(v, name_of_set(t)) for t in res.trial_sets for v in per_trial_values(t, "planning_time_max_ms")]
+    if cyc:
+        worst = max(cyc)
+        over = sum(1 for v, _ in cyc if v > 200.0)
+        row("E1 computational performance", "closed-loop planning time per cycle vs t_max = 0.2 s (5 Hz)", "below t_max",
+            f"{over} of {len(cyc)} trials had a cycle over 200 ms; slowest cycle {worst[0]:.0f} ms ({worst[1]}); "
+            f"median of the per-trial p99 {float(np.median([v for t in res.trial_sets for v in per_trial_values(t, 'planning_time_p99_ms')])):.0f} ms")
+    else:
+        row("E1 computational performance", "closed-loop planning time per cycle vs t_max = 0.2 s (5 Hz)", "below t_max", NOT_RUN)
     # E2
     e2 = res.sets_named(r"^e2_")
     uni1 = [t for t in e2 if re.search(r"uniform_?1000\b", name_of_set(t))]
@@ -598,6 +907,40 @@ def table_rows(res):
                   and (metric(t, "heading_error_mean_deg") or 1e9) < (metric(u, "heading_error_mean_deg") or 0)]
         row("E2 velocity sampling", "adaptive configurations better than uniform 1,000 in both metrics", "all",
             f"{len(better)} of {len(adaptive)}")
+    ct = lambda t: metric(t, "cross_track_mean_m")  # noqa: E731
+    hd = lambda t: metric(t, "heading_error_mean_deg")  # noqa: E731
+    if uni1 and uni5:
+        u1, u5 = uni1[0], uni5[0]
+        row("E2 velocity sampling", "uniform 5,000 vs uniform 1,000 (cross-track / heading)", "lower errors with more samples",
+            f"{fmt(ct(u5), 4)} vs {fmt(ct(u1), 4)} m / {fmt(hd(u5), 2)} vs {fmt(hd(u1), 2)} deg")
+    else:
+        row("E2 velocity sampling", "uniform 5,000 vs uniform 1,000 (cross-track / heading)", "lower errors with more samples", NOT_RUN)
+    narrow = [t for t in adaptive if re.search(r"e10_f90_b00_s10", name_of_set(t))]
+    if narrow and len(adaptive) > 1:
+        t = narrow[0]
+        r_ct = 1 + sum(1 for o in adaptive if (ct(o) or 1e9) < (ct(t) or 1e9))
+        r_hd = 1 + sum(1 for o in adaptive if (hd(o) or 1e9) < (hd(t) or 1e9))
+        row("E2 velocity sampling", "e_r 0.1, f_r 0.9, b_r 0, sigma 0.1 (little exploration): rank among the adaptive (1 = best)",
+            "diminished performance", f"cross-track {r_ct} of {len(adaptive)}, heading {r_hd} of {len(adaptive)} "
+            f"({fmt(ct(t), 4)} m, {fmt(hd(t), 2)} deg)")
+    else:
+        row("E2 velocity sampling", "e_r 0.1, f_r 0.9, b_r 0, sigma 0.1 (little exploration): rank among the adaptive (1 = best)",
+            "diminished performance", NOT_RUN)
+    def fb_tag(t):
+        m = re.search(r"f\d+_b\d+", name_of_set(t))
+        return m.group(0) if m else name_of_set(t)
+
+    fb = sorted([t for t in adaptive if re.search(r"e50_f\d+_b\d+_s10", name_of_set(t))], key=name_of_set)
+    if len(fb) > 1:
+        row("E2 velocity sampling", "f_r / b_r varied at e_r 0.5, sigma 0.1 (cross-track / heading)", "no clear trend",
+            "; ".join(f"{fb_tag(t)}: {fmt(ct(t), 4)} m / {fmt(hd(t), 2)} deg" for t in fb))
+        if uni5:
+            u = uni5[0]
+            both = [t for t in fb if (ct(t) or 1e9) <= (ct(u) or 0) and (hd(t) or 1e9) <= (hd(u) or 0)]
+            row("E2 velocity sampling", "all e_r 0.5, sigma 0.1 configurations vs uniform 5,000: lower in both metrics",
+                "on par or better", f"{len(both)} of {len(fb)}")
+    else:
+        row("E2 velocity sampling", "f_r / b_r varied at e_r 0.5, sigma 0.1 (cross-track / heading)", "no clear trend", NOT_RUN)
     chosen = [t for t in adaptive if re.search(r"e50_f25_b25_s10", name_of_set(t))]
     if not chosen or not uni5:
         row("E2 velocity sampling", "e_r 0.5, sigma 0.1 vs uniform 5,000 (cross-track / heading)", "on par or better", NOT_RUN)
@@ -666,60 +1009,208 @@ def table_rows(res):
             second.append(f"w_head {head_of(t)}: {n2}/{n} ({ours_trials(t)})")
         row("E5 slot gaps", "45 deg gap passed", "all configurations", "; ".join(first))
         row("E5 slot gaps", "90 deg gap passed", "w_head 30 halts before it; lower w_head passes", "; ".join(second))
+        near = []
+        for t in gaps:
+            v = per_trial_values(t, "min_clearance_m")
+            if v:
+                near.append(f"w_head {head_of(t)}: {sum(1 for x in v if x < INFLATION_M)}/{len(v)} (min {min(v):.3f} m)")
+        row("E5 slot gaps", f"trials whose body came closer than r_inf = {INFLATION_M} m to the walls (ground truth)",
+            "occasionally (controller overshoot)", "; ".join(near) if near else NOT_RUN)
     else:
         row("E5 slot gaps", "45 deg gap passed", "all configurations", NOT_RUN)
         row("E5 slot gaps", "90 deg gap passed", "w_head 30 halts before it; lower w_head passes", NOT_RUN)
-    # E6: trial sets of e6_* scenarios (off-centre iff the name says "off"), their Agile
-    # weights from scenario.json (else from name tokens clear<N>, head<N>), and the
-    # configurations of sweeps over e6_* scenarios (e.g. --grid agile.clear=1:5:1,...).
-    cands = []
-    for t in res.sets_named(r"^e6_"):
-        n = name_of_set(t)
-        agile = ((t.get("scenario") or {}).get("planner") or {}).get("weights", {}).get("agile")
-        c = re.search(r"clear_?(\d+)", n)
-        h = re.search(r"head_?(\d+)", n)
-        clear = agile.get("clear") if agile else (float(c.group(1)) if c else None)
-        head = agile.get("head") if agile else (float(h.group(1)) if h else None)
-        d = t["data"]
-        cands.append((bool(re.search(r"off", n)), clear, head, int(d.get("successes", 0)), int(d.get("trials", 0)), n))
-    for p, d in res.sweeps:
-        n = str(d.get("scenario", ""))
-        if not n.startswith("e6_"):
-            continue
-        for c in d.get("configs", []):
-            agile = c.get("weights", {}).get("agile", {})
-            trials = c.get("trials", [])
-            succ = sum(1 for tr in trials if tr.get("outcome") == "success")
-            cands.append((bool(re.search(r"off", n)), agile.get("clear"), agile.get("head"), succ, len(trials),
-                          f"{n} #{c.get('index')} in {os.path.basename(p)}"))
+        row("E5 slot gaps", f"trials whose body came closer than r_inf = {INFLATION_M} m to the walls (ground truth)",
+            "occasionally (controller overshoot)", NOT_RUN)
+    # E6 (III-E): the configurations of e6_candidates (trial sets of e6_* scenarios, else sweep
+    # configurations over them), matched on their Agile weights; w_face 10 unless a row says.
+    cands = e6_candidates(res)
+    with_logs = [c for c in cands if c["ts"] is not None]
 
-    def e6_pick(off, clear, head):
-        for is_off, c, h, succ, n, label in cands:
-            if is_off == off and c is not None and abs(c - clear) < 1e-9 and (head is None or (h is not None and abs(h - head) < 1e-9)):
-                return succ, n, label
-        return None
+    def e6_rate(off, clear, head=None, face=10.0, label_head=False):
+        found = e6_match(cands, off, clear, head, face)
+        if not found:
+            return None
+        if head is not None:
+            found = found[:1]
+        return "; ".join((f"w_head {num(c['head'])}: " if label_head or head is None else "") + rate_text(c["succ"], c["n"])
+                         for c in found)
 
-    for off, clear, head, what, paper in ((True, 1, 30, "off-centre unknown box: success, w_clear 1, w_head 30", "72.2 %"),
-                                          (True, 1, 0, "off-centre unknown box: success, w_clear 1, w_head 0", "79.3 %"),
-                                          (True, 5, None, "off-centre unknown box: success, w_clear 5", "0 %"),
-                                          (False, 1, 0, "centred unknown box: success, w_clear 1, w_head 0", "41.4 %")):
-        pick = e6_pick(off, clear, head)
-        if pick is None:
-            others = [f"{label}: w_clear {fmt(c, 2)}, w_head {fmt(h, 1)}, {succ}/{n}" for is_off, c, h, succ, n, label in cands
-                      if is_off == off]
-            ours = NOT_RUN + (f" with these weights (other {'off-centre' if off else 'centred'} runs: "
-                              f"{'; '.join(others[:4])})" if others else "")
-        else:
-            succ, n, label = pick
-            lo, hi = wilson(succ, n)
-            ours = f"{100.0 * succ / max(n, 1):.1f} % [{100 * lo:.1f}, {100 * hi:.1f}] ({succ}/{n}, {label})"
+    def e6_row(what, paper, ours, others_off=None):
+        if ours is None:
+            ours = NOT_RUN
+            if others_off is not None:
+                others = [f"{c['label']}: {c['succ']}/{c['n']}" for c in cands if c["off"] == others_off]
+                if others:
+                    ours += f" with these weights (other {'off-centre' if others_off else 'centred'} runs: {'; '.join(others[:4])})"
         row("E6 Agile mode", what, paper, ours)
-    e7 = res.sets_named(r"^e7_")
-    if e7:
-        row("E7 evasion", "trials with a successful evasion", "all",
-            "; ".join(f"{name_of_set(t)}: {ours_trials(t)}" for t in e7))
+
+    off_sets = [c for c in with_logs if c["off"]]
+    cen_sets = [c for c in with_logs if not c["off"]]
+    if with_logs:
+        parts = []
+        for label, sets in (("off-centre", off_sets), ("centred", cen_sets)):
+            tr = [recs for c in sets for _, recs, _ in trial_pairs(c["ts"]) if recs]
+            if not tr:
+                continue
+            agile = sum(1 for recs in tr if any(str(r.get("mode")) == "agile" for r in recs))
+            parts.append(f"{label}: {agile} of {len(tr)} trials (all weights)")
+        e6_row("unknown box detected, Agile mode activated", "consistently (off-centre)", "; ".join(parts) or None)
     else:
-        row("E7 evasion", "trials with a successful evasion", "all", NOT_RUN)
+        e6_row("unknown box detected, Agile mode activated", "consistently (off-centre)", None)
+    e6_row("off-centre: success, w_clear 1, w_head 30", "72.2 % (w_head not stated: the Standard 30 assumed)",
+           e6_rate(True, 1, 30), True)
+    e6_row("off-centre: success, w_clear 1, w_head 0", "79.3 %", e6_rate(True, 1, 0), True)
+    e6_row("off-centre: success, w_clear 2 (beyond 1)", "lower than at w_clear 1", e6_rate(True, 2, None), True)
+    e6_row("off-centre: success, w_clear 5", "0 %", e6_rate(True, 5, None), True)
+    sep = sorted([c for c in e6_match(cands, True, head=0) if c["clear"] is not None and c["trials"]], key=lambda c: float(c["clear"]))
+    if sep:
+        txt = []
+        for c in sep:
+            v = [float(tr["metrics"]["min_clearance_m"]) for tr in c["trials"] if "min_clearance_m" in tr.get("metrics", {})]
+            if v:
+                txt.append(f"{num(c['clear'])}: {float(np.median(v)):.2f} m ({c['succ']}/{c['n']} successful)")
+        e6_row("off-centre: separation from the box against w_clear (w_head 0; median min clearance)",
+               "larger with higher w_clear", "w_clear " + ", ".join(txt) if txt else None)
+    else:
+        e6_row("off-centre: separation from the box against w_clear (w_head 0; median min clearance)", "larger with higher w_clear", None)
+    hi = [c for c in e6_match(cands, True) if c["clear"] is not None and float(c["clear"]) >= 1.0]
+    if hi:
+        outc = {}
+        for c in hi:
+            for tr in c["trials"]:
+                if tr.get("outcome") != "success":
+                    outc[tr.get("outcome", "?")] = outc.get(tr.get("outcome", "?"), 0) + 1
+        n_all = sum(c["n"] for c in hi)
+        e6_row("off-centre: how the trials with w_clear >= 1 fail", "stall or timeout (excessive repulsion)",
+               f"{sum(outc.values())} of {n_all} failed: " + (", ".join(f"{k} {v}" for k, v in sorted(outc.items())) or "none"))
+    else:
+        e6_row("off-centre: how the trials with w_clear >= 1 fail", "stall or timeout (excessive repulsion)", None)
+    e6_row("centred: success, w_clear 1, w_head 0", "41.4 %", e6_rate(False, 1, 0), False)
+    big = [e6_rate(False, c, None) for c in (2, 5)]
+    e6_row("centred: success, w_clear 2 and 5", "failure (consistently)",
+           "; ".join(f"w_clear {c}: {b}" for c, b in zip((2, 5), big) if b) or None, False)
+    if cen_sets:
+        plus = minus = 0
+        for c in cen_sets:
+            for r, recs, sc in trial_pairs(c["ts"]):
+                if r.get("outcome") == "success":
+                    side, _ = passes_box(recs, box_of(sc))
+                    plus += side > 0
+                    minus += side < 0
+        e6_row("centred: side of the successful avoidances (all weights)",
+               "predominantly one side (+x in the paper's frame; initial orientation)",
+               f"+y (left of the path): {plus}, -y (right): {minus} (our path runs along +x)")
+    else:
+        e6_row("centred: side of the successful avoidances (all weights)",
+               "predominantly one side (+x in the paper's frame; initial orientation)", None)
+    shipped = {True: None, False: None}
+    for c in with_logs:
+        if c["label"] in ("e6_offcentre", "e6_centred"):
+            shipped[c["off"]] = c
+    face_sets = []
+    if shipped[True] is not None:
+        s = shipped[True]
+        face_sets = sorted([c for c in e6_match(cands, True, s["clear"], s["head"], face=None)
+                            if c["ts"] is not None and c["face"] is not None], key=lambda c: float(c["face"]))
+    if len({float(c["face"]) for c in face_sets}) > 1:
+        uniq = {}
+        for c in face_sets:
+            uniq.setdefault(float(c["face"]), c)
+        txt, late = [], []
+        for f, c in sorted(uniq.items()):
+            txt.append(f"w_face {f:g}: {rate_text(c['succ'], c['n'])}")
+            secs = [a for r, recs, sc in trial_pairs(c["ts"]) for _, a in [passes_box(recs, box_of(sc))] if a is not None]
+            late.append(f"w_face {f:g}: {np.mean(secs):.1f} s" if secs else f"w_face {f:g}: n/a")
+        e6_row(f"off-centre: success against w_face (w_clear {num(shipped[True]['clear'])}, w_head {num(shipped[True]['head'])})",
+               "no significant effect (w_face 10 sufficient)", "; ".join(txt))
+        means = [float(x.split(": ")[1].split(" ")[0]) for x in late if not x.endswith("n/a")]
+        note = (" (equal: our Agile switch also needs an O_u point within agile_trigger_radius_m of the vehicle, "
+                "which ends Agile mode whatever w_face; docs/experiments.md)" if len(means) > 1 and max(means) - min(means) < 0.3 else "")
+        e6_row("off-centre: Agile time after passing the box against w_face (mean)", "longer with higher w_face", "; ".join(late) + note)
+    else:
+        e6_row("off-centre: success against w_face", "no significant effect (w_face 10 sufficient)", None)
+        e6_row("off-centre: Agile time after passing the box against w_face (mean)", "longer with higher w_face", None)
+    for off in (True, False):
+        s = shipped[off]
+        what = f"{'off-centre' if off else 'centred'}: success with our shipped Agile weights"
+        paper = "(not in the paper: w_clear 1 is its best)"
+        if s is None:
+            e6_row(what, paper, None)
+            continue
+        txt = f"{rate_text(s['succ'], s['n'])} at w_clear {num(s['clear'])}, w_head {num(s['head'])} ({s['label']})"
+        o = s["ts"]["data"].get("outcomes", {})
+        if s["succ"] < s["n"]:
+            txt += "; failures: " + ", ".join(f"{k} {v}" for k, v in o.items() if k != "success" and v)
+        e6_row(what, paper, txt)
+    for off in (True, False):
+        s = shipped[off]
+        if s is None:
+            continue
+        h30 = e6_match(cands, off, s["clear"], 30)
+        h0 = e6_match(cands, off, s["clear"], 0)
+        if h30 and h0 and not same(s["head"], 30):
+            e6_row(f"{'off-centre' if off else 'centred'}: w_head 0 vs 30 at our w_clear {num(s['clear'])}",
+                   "w_head 0 better (79.3 vs 72.2 % off-centre, w_clear 1)",
+                   f"w_head 0: {rate_text(h0[0]['succ'], h0[0]['n'])}; w_head 30: {rate_text(h30[0]['succ'], h30[0]['n'])}")
+    # E7 (III-F): trial sets of e7_* scenarios ("static" in the name: the blocked first
+    # candidate; "path": evasion during path following), e8_* (beyond the paper).
+    def evasion_stats(t):
+        st = {"n": 0, "evaded": 0, "blocked_first": 0, "labels": {}, "aborts": 0, "returned": 0, "contact": 0,
+              "success": 0, "clear": []}
+        for r, recs, _ in trial_pairs(t):
+            st["n"] += 1
+            f = evasion_facts(recs)
+            st["evaded"] += f["evasions"] > 0
+            st["blocked_first"] += bool(f["first_blocked"]) and (f["first_chosen"] or 0) > 0
+            if f["first_label"]:
+                st["labels"][f["first_label"]] = st["labels"].get(f["first_label"], 0) + 1
+            st["aborts"] += f["aborts"] > 0
+            st["returned"] += f["returned"] > 0
+            st["contact"] += r.get("outcome") == "collision"
+            st["success"] += r.get("outcome") == "success"
+            v = r.get("metrics", {}).get("min_clearance_m")
+            if isinstance(v, (int, float)):
+                st["clear"].append(float(v))
+        return st
+
+    def clr(st):
+        return f"min clearance {float(np.median(st['clear'])):.2f} m (median)" if st["clear"] else "min clearance n/a"
+
+    e7 = res.sets_named(r"^e7_")
+    e7_static = [t for t in e7 if "static" in name_of_set(t)]
+    e7_path = [t for t in e7 if "path" in name_of_set(t)]
+    if e7_static:
+        t = e7_static[0]
+        st = evasion_stats(t)
+        common = max(st["labels"].items(), key=lambda kv: kv[1])[0] if st["labels"] else "?"
+        row("E7 evasion, static obstacles", "first evasion candidate blocked by the static map, a rotated one flown",
+            "yes (Fig. 13)", f"{st['blocked_first']} of {st['n']} trials (most often {common}); evaded in {st['evaded']}")
+        row("E7 evasion, static obstacles", "collision-free direction found and flown, no contact", "all trials",
+            f"{st['evaded'] - st['aborts']} of {st['n']} trials evaded without an abort; contacts: {st['contact']}; {clr(st)} "
+            f"({ours_trials(t)})")
+    else:
+        row("E7 evasion, static obstacles", "first evasion candidate blocked by the static map, a rotated one flown", "yes (Fig. 13)", NOT_RUN)
+        row("E7 evasion, static obstacles", "collision-free direction found and flown, no contact", "all trials", NOT_RUN)
+    if e7_path:
+        t = e7_path[0]
+        st = evasion_stats(t)
+        row("E7 evasion during path following", "threat pre-empts the 6D-DWA, avoided without contact", "all trials",
+            f"evaded in {st['evaded']} of {st['n']} trials; contacts: {st['contact']}; {clr(st)}")
+        row("E7 evasion during path following", "control back to the 6D-DWA, path resumed to its end", "all trials",
+            f"back to path following in {st['returned']} of {st['n']}; goal reached in {st['success']} of {st['n']}")
+    else:
+        row("E7 evasion during path following", "threat pre-empts the 6D-DWA, avoided without contact", "all trials", NOT_RUN)
+        row("E7 evasion during path following", "control back to the 6D-DWA, path resumed to its end", "all trials", NOT_RUN)
+    for t in [t for t in e7 if t not in e7_static and t not in e7_path]:
+        st = evasion_stats(t)
+        row("E7 evasion", f"{name_of_set(t)}: evaded without contact, goal reached", "all trials",
+            f"evaded in {st['evaded']} of {st['n']}; contacts {st['contact']}; {ours_trials(t)}")
+    e8 = res.sets_named(r"^e8_")
+    for t in e8:
+        st = evasion_stats(t)
+        row("E8 tracked threat (beyond the paper)", "threat from the camera's clusters and Kalman tracks, evaded",
+            "future work (paper: artificial threat messages)",
+            f"evaded in {st['evaded']} of {st['n']} trials; contacts: {st['contact']}; {ours_trials(t)}; {clr(st)}")
     return rows
 
 
@@ -774,6 +1265,11 @@ def main(argv):
         plot_weights(complete or res.sweeps, out("e3_weight_tuning.png"))
     if res.trial_sets:
         plot_success(res.trial_sets, out("success_rates.png"))
+    e6c = e6_candidates(res)
+    if any(c["n"] for c in e6c):
+        plot_e6_success(e6c, out("e6_agile_success.png"))
+    if any(c["ts"] is not None for c in e6c):
+        plot_e6_trajectories(e6c, out("e6_trajectories_wclear.png"))
 
     lines = [f"# omnidwa results: {os.path.abspath(root)}", "",
              "Generated by `omnidwa report` (tools/report.py). \"not run\" means the results folder holds no input",

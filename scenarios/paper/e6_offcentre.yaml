@@ -2,6 +2,8 @@
 # in the world but not in the planner's map; the depth camera finds it, O_u becomes non-empty
 # and the planner switches to Agile weights (eq. 9): w_path = 0, w_clear = 0.1 (our O_u holds ~10x the points per obstacle of the paper's, see docs/evasion.md), w_head = 0
 # (the paper's best: 79.3 % success), w_face = 10.
+# With the paper's w_clear 1 (and 2, 5) every trial stalls in front of the box; scripts/paper.sh
+# flies copies of this file with the paper's Agile weights beside it (docs/experiments.md, E6).
 name: e6_offcentre
 seed: 1
 vehicle: ../../vehicles/omnicopter.yaml

@@ -22,8 +22,14 @@ if(CMAKE_SCRIPT_MODE_FILE)
     message(STATUS "${png}.png: PNG, ${size} bytes")
   endforeach()
   file(READ ${DIR}/report.md md)
-  foreach(needle "| experiment | metric | paper | ours |" "| E6 Agile mode | off-centre unknown box: success, w_clear 1, w_head 30 | 72.2 % | not run |"
-                 "| report_short | 2 |" "| E1 computational performance |")
+  # Every experiment E1-E7 has its rows, "not run" when the folder holds no input for them.
+  foreach(needle "| experiment | metric | paper | ours |" "| E1 computational performance |" "| E2 velocity sampling |"
+                 "| E3 weight tuning |" "| E4 dense-waypoint path |" "| E5 slot gaps |"
+                 "| E6 Agile mode | off-centre: success, w_clear 1, w_head 0 | 79.3 % | not run |"
+                 "| E6 Agile mode | centred: success, w_clear 1, w_head 0 | 41.4 % | not run |"
+                 "| E7 evasion, static obstacles | collision-free direction found and flown, no contact | all trials | not run |"
+                 "| E7 evasion during path following | control back to the 6D-DWA, path resumed to its end | all trials | not run |"
+                 "| report_short | 2 |")
     string(FIND "${md}" "${needle}" at)
     if(at LESS 0)
       message(FATAL_ERROR "report: report.md lacks '${needle}'")
@@ -110,6 +116,12 @@ set_tests_properties(report.report PROPERTIES FIXTURES_REQUIRED report_inputs FI
   PASS_REGULAR_EXPRESSION "wrote .*report.md")
 add_test(NAME report.check_outputs COMMAND ${CMAKE_COMMAND} -DDIR=${omnidwa_report_dir} -P ${CMAKE_CURRENT_LIST_FILE})
 set_tests_properties(report.check_outputs PROPERTIES FIXTURES_REQUIRED report_done)
+
+# scripts/paper.sh checks PAPER_ONLY before it builds, runs or deletes anything.
+add_test(NAME report.paper_sh_bad_stage
+  COMMAND ${CMAKE_COMMAND} -E env PAPER_ONLY=e6,e9 PAPER_SKIP_BUILD=1 PAPER_OUT=${CMAKE_CURRENT_BINARY_DIR}/paper_never
+          bash ${PROJECT_SOURCE_DIR}/scripts/paper.sh)
+set_tests_properties(report.paper_sh_bad_stage PROPERTIES PASS_REGULAR_EXPRESSION "PAPER_ONLY: unknown stage 'e9'")
 
 # Bad input fails with a message naming it.
 add_test(NAME report.missing_dir_fails COMMAND $<TARGET_FILE:omnidwa_cli> report ${omnidwa_report_dir}/does_not_exist)
