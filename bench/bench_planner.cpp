@@ -34,8 +34,9 @@ const Prepared& prepared(sim::SceneKind kind, std::size_t points, bool field) {
   return *slot;
 }
 
-// Args: samples, obstacle points, backend (0 kdtree paper-faithful, 1 distance field with
-// early-out), scene (0 room, 1 clutter), threads.
+// Args: samples, obstacle points, backend (0 kdtree paper-faithful: per-sphere queries, plain
+// C_path, no pruning; 1 distance field with the planner's defaults: both collision early-outs,
+// path grid, cost-bound pruning), scene (0 room, 1 clutter), threads.
 void BM_PlanningCycle(benchmark::State& st) {
   const int samples = static_cast<int>(st.range(0));
   const auto points = static_cast<std::size_t>(st.range(1));
@@ -45,7 +46,11 @@ void BM_PlanningCycle(benchmark::State& st) {
   PlannerConfig c;
   c.sampler.samples = samples;
   c.threads = static_cast<int>(st.range(4));
-  c.collision.bounding_sphere_early_out = field;
+  if (!field) {  // the paper-faithful evaluation (cmd_bench.cpp does the same)
+    c.collision = {};
+    c.path_grid_cell_m = 0.0;
+    c.prune_by_cost_bound = false;
+  }
   c.agile = {40, 20, 30, 10, 1, 10};  // all six terms on (O_u is non-empty: Agile mode)
   Planner planner(sim::bench_vehicle(), c);
   Rng rng(1);

@@ -1,5 +1,7 @@
 #include "omnidwa/collision.hpp"
 
+#include <algorithm>
+
 namespace omnidwa {
 
 CollisionChecker::CollisionChecker(const VehicleModel& vehicle, CollisionOptions options)
@@ -7,6 +9,7 @@ CollisionChecker::CollisionChecker(const VehicleModel& vehicle, CollisionOptions
   for (std::size_t i = 0; i < vehicle.spheres.size(); ++i) {
     centers_B_.push_back(vehicle.spheres[i].center_B);
     r_inf_.push_back(vehicle.inflated_radius(i));
+    reach_ = std::max(reach_, vehicle.spheres[i].center_B.norm() + r_inf_.back());
   }
   const Sphere b = vehicle.bounding_sphere();
   bound_center_B_ = b.center_B;

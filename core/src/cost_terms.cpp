@@ -1,5 +1,7 @@
 #include "omnidwa/cost_terms.hpp"
 
+#include "omnidwa/path_distance.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -51,19 +53,42 @@ double cost_path(const RolloutBatch& r, std::size_t i, const GlobalPath& path, s
   }
   for (std::size_t k = 0; k < r.poses_per_rollout; ++k) {
     const Vec3 p = r.position(i, k);
-    for (std::size_t s = seg_first; s < seg_last; ++s) best = std::min(best, path.project_on_segment(s, p, nullptr));
+    for (std::size_t s = seg_first; s < seg_last; ++s) best = std::min(best, segment_squared_distance(path, s, p));
   }
-  return best;
+  return std::sqrt(best);
 }
 
 double cost_path(const RolloutBatch& r, std::size_t i, const PathDistanceGrid& grid) {
-  // Poses whose lower bound cannot beat the running minimum are skipped: their distance is
-  // >= the bound >= the minimum, so the result equals the full minimum.
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < r.poses_per_rollout; ++k) {
-    const Vec3 p = r.position(i, k);
-    if (grid.lower_bound(p) >= best) continue;
-    best = std::min(best, grid.distance(p));
+  // The pose with the lowest lower bound first, then the others; a pose whose lower bound
+  // cannot beat the running minimum is skipped (its distance is >= the bound >= the minimum),
+  // so the result is the full minimum. Up to 64 poses get the ordering; more are plain.
+  constexpr std::size_t kMaxOrdered = 64;
+  const std::size_t K = r.poses_per_rollout;
+  double lb[kMaxOrdered];
+  int cell[kMaxOrdered];
+  double best2 = std::numeric_limits<double>::infinity(), best = best2;
+  if (K > kMaxOrdered) {
+    for (std::size_t k = 0; k < K; ++k) {
+      const Vec3 p = r.position(i, k);
+      double l;
+      const int c = grid.locate(p, &l);
+      if (l >= best) continue;
+      best2 = std::min(best2, grid.squared_distance_in_cell(p, c));
+      best = std::sqrt(best2);
+    }
+    return best;
+  }
+  std::size_t first = 0;
+  for (std::size_t k = 0; k < K; ++k) {
+    cell[k] = grid.locate(r.position(i, k), &lb[k]);
+    if (lb[k] < lb[first]) first = k;
+  }
+  best2 = grid.squared_distance_in_cell(r.position(i, first), cell[first]);
+  best = std::sqrt(best2);
+  for (std::size_t k = 0; k < K; ++k) {
+    if (k == first || lb[k] >= best) continue;
+    const double d2 = grid.squared_distance_in_cell(r.position(i, k), cell[k]);
+    if (d2 < best2) best2 = d2, best = std::sqrt(d2);
   }
   return best;
 }
@@ -121,6 +146,43 @@ double cost_face(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, co
   return 1.0 - (q_S * camera_axis_B).dot(v);
 }
 
+double cost_path(const CostContext& c, const RolloutBatch& r, std::size_t i) {
+  if (!c.path) return 0.0;
+  if (c.path_grid && c.path->segment_count() > 0) return cost_path(r, i, *c.path_grid);
+  return cost_path(r, i, *c.path, c.path_segment_first, c.path_segment_last);
+}
+
+void cost_clear_face(const Vec3& p_S, const Quat& q_S, const CostContext& c, double* clear, double* face) {
+  const DistanceQuery* unknown = c.unknown;
+  if (!unknown || unknown->size() == 0) {
+    *clear = *face = 0.0;
+    return;
+  }
+  if (unknown->size() > kSmallUnknownSet) {
+    *clear = cost_clear(p_S, unknown, c.field_radius_m, c.clearance_min_distance_m);
+    *face = cost_face(p_S, q_S, c.camera_axis_B, unknown);
+    return;
+  }
+  // The loops of cost_clear and cost_face fused: the same expressions in the same order.
+  const double dmin2 = c.clearance_min_distance_m * c.clearance_min_distance_m;
+  const double rf2 = c.field_radius_m * c.field_radius_m;
+  const auto& pts = unknown->points();
+  double sum = 0.0, d2 = std::numeric_limits<double>::infinity();
+  std::size_t idx = 0;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const double dk = squared_distance(p_S, pts[k]);
+    if (dk < rf2) sum += 1.0 / std::max(dk, dmin2);
+    if (dk < d2) d2 = dk, idx = k;
+  }
+  *clear = sum;
+  if (!(d2 > 1e-18)) {
+    *face = 0.0;
+    return;
+  }
+  const Vec3 v = (pts[idx] - p_S) / std::sqrt(d2);
+  *face = 1.0 - (q_S * c.camera_axis_B).dot(v);
+}
+
 namespace {
 
 template <CostTermId Id, class F>
@@ -150,9 +212,7 @@ std::vector<std::unique_ptr<CostTerm>> make_cost_terms() {
     return cost_goal(r.position(i, r.poses_per_rollout - 1), c.p_goal_W);
   }));
   t.push_back(make_term<CostTermId::Path>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
-    if (!c.path) return 0.0;
-    if (c.path_grid && c.path->segment_count() > 0) return cost_path(r, i, *c.path_grid);
-    return cost_path(r, i, *c.path, c.path_segment_first, c.path_segment_last);
+    return cost_path(c, r, i);
   }));
   t.push_back(make_term<CostTermId::Head>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
     return cost_head(r.orientation(i, r.poses_per_rollout - 1), c.q_goal_W);

@@ -25,8 +25,14 @@ void PathDistanceGrid::build(const GlobalPath& path, std::size_t first, std::siz
   // cycles never allocate (a few hundred kB for the default window and grid).
   // Growing by 2x absorbs the window's length changing by a few segments from cycle to cycle.
   if (cand_.capacity() < cells * segs) cand_.reserve(2 * cells * segs);
-  if (scratch_.capacity() < segs) scratch_.reserve(2 * segs);
+  if (scratch_.capacity() < segs) scratch_.reserve(2 * segs), segs_.reserve(2 * segs);
   scratch_.resize(segs);
+  segs_.resize(segs);
+  for (std::size_t s = 0; s < segs; ++s) {
+    const Vec3& a = path.waypoints()[first_ + s].p_W;
+    const Vec3 ab = path.waypoints()[first_ + s + 1].p_W - a;
+    segs_[s] = {a, ab, ab.squaredNorm()};
+  }
   std::size_t c = 0;
   for (int iz = 0; iz < n_; ++iz)
     for (int iy = 0; iy < n_; ++iy)
@@ -34,14 +40,14 @@ void PathDistanceGrid::build(const GlobalPath& path, std::size_t first, std::siz
         const Vec3 x = lo_ + cell * Vec3(ix + 0.5, iy + 0.5, iz + 0.5);
         double best = std::numeric_limits<double>::infinity();
         for (std::size_t s = 0; s < segs; ++s) {
-          scratch_[s] = path.project_on_segment(first_ + s, x, nullptr);
+          scratch_[s] = std::sqrt(segment_squared_distance(segs_[s].a, segs_[s].ab, segs_[s].l2, x));
           best = std::min(best, scratch_[s]);
         }
         d_center_[c] = best;
         cand_begin_[c] = static_cast<std::uint32_t>(cand_.size());
         const double band = best + 2.0 * half_diag_;
         for (std::size_t s = 0; s < segs; ++s)
-          if (scratch_[s] <= band) cand_.push_back(static_cast<std::uint32_t>(first_ + s));
+          if (scratch_[s] <= band) cand_.push_back(static_cast<std::uint32_t>(s));
       }
   cand_begin_[cells] = static_cast<std::uint32_t>(cand_.size());
 }
@@ -54,27 +60,35 @@ int PathDistanceGrid::cell_index(const Vec3& p, Vec3* center) const {
   return (iz * n_ + iy) * n_ + ix;
 }
 
-double PathDistanceGrid::brute(const Vec3& p) const {
+double PathDistanceGrid::brute(const Vec3& p) const { return std::sqrt(squared_distance_in_cell(p, -1)); }
+
+double PathDistanceGrid::squared_distance_in_cell(const Vec3& p, int c) const {
   double best = std::numeric_limits<double>::infinity();
-  for (std::size_t s = first_; s < last_; ++s) best = std::min(best, path_->project_on_segment(s, p, nullptr));
+  if (c < 0) {
+    for (const Segment& s : segs_) best = std::min(best, segment_squared_distance(s.a, s.ab, s.l2, p));
+    return best;
+  }
+  for (std::uint32_t k = cand_begin_[c]; k < cand_begin_[c + 1]; ++k) {
+    const Segment& s = segs_[cand_[k]];
+    best = std::min(best, segment_squared_distance(s.a, s.ab, s.l2, p));
+  }
   return best;
 }
 
-double PathDistanceGrid::distance(const Vec3& p) const {
-  const int c = cell_index(p, nullptr);
-  if (c < 0) return brute(p);
-  double best = std::numeric_limits<double>::infinity();
-  for (std::uint32_t k = cand_begin_[c]; k < cand_begin_[c + 1]; ++k)
-    best = std::min(best, path_->project_on_segment(cand_[k], p, nullptr));
-  return best;
+double PathDistanceGrid::distance(const Vec3& p) const { return std::sqrt(squared_distance_in_cell(p, cell_index(p, nullptr))); }
+
+int PathDistanceGrid::locate(const Vec3& p, double* lower) const {
+  Vec3 x;
+  const int c = cell_index(p, &x);
+  // 1-Lipschitz: d(p) >= d(x) - |p - x|; the margin covers rounding.
+  *lower = c < 0 ? -std::numeric_limits<double>::infinity() : d_center_[c] - (p - x).norm() - 1e-9;
+  return c;
 }
 
 double PathDistanceGrid::lower_bound(const Vec3& p) const {
-  Vec3 x;
-  const int c = cell_index(p, &x);
-  if (c < 0) return -std::numeric_limits<double>::infinity();
-  // 1-Lipschitz: d(p) >= d(x) - |p - x|; the margin covers rounding.
-  return d_center_[c] - (p - x).norm() - 1e-9;
+  double lb;
+  locate(p, &lb);
+  return lb;
 }
 
 }  // namespace omnidwa

@@ -68,6 +68,9 @@ struct Planner::Impl {
   std::vector<double> total;
   std::vector<std::uint32_t> feasible_idx;   // per chunk, written at the chunk's offset
   std::vector<std::uint32_t> feasible_count; // per chunk
+  std::vector<std::uint32_t> pruned_count;   // per chunk
+  std::vector<std::uint8_t> pruned;          // per sample
+  std::vector<SampleStage> stage_order;      // assign_stages(config), computed once
   PathDistanceGrid path_grid;
   bool recorded = false;
 
@@ -84,6 +87,8 @@ struct Planner::Impl {
     total.resize(n);
     feasible_idx.resize(n);
     feasible_count.resize((n + kChunk - 1) / kChunk);
+    pruned_count.resize((n + kChunk - 1) / kChunk);
+    pruned.resize(n);
   }
 };
 
@@ -92,6 +97,7 @@ Planner::Planner(VehicleModel vehicle, PlannerConfig config)
   problems_ = vehicle_.validate();
   for (auto& e : config_.validate()) problems_.push_back(std::move(e));
   impl_ = std::make_unique<Impl>(vehicle_, config_);
+  if (problems_.empty()) assign_stages(config_.sampler, impl_->stage_order);
 }
 
 Planner::~Planner() = default;
@@ -176,7 +182,16 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   const std::size_t n = static_cast<std::size_t>(config_.sampler.samples) + 2;
   const std::size_t K = static_cast<std::size_t>(config_.poses_per_rollout);
   m.resize(n, K);
-  sample_twists(config_.sampler, window, state.twist_B, previous_best_, rng, m.twists, m.stages);
+  m.rollouts.horizon_s = config_.horizon_s;
+  const bool streams = config_.sampler.parallel_streams;
+  std::uint64_t stream_seed = 0;
+  if (streams) {
+    stream_seed = rng();  // one draw per cycle; every sample's stream derives from it
+    m.stages.assign(m.stage_order.begin(), m.stage_order.end());
+    sample_twists_streams(config_.sampler, window, state.twist_B, previous_best_, stream_seed, m.stages, m.twists, 0, 2);
+  } else {
+    sample_twists(config_.sampler, window, state.twist_B, previous_best_, rng, m.twists, m.stages);
+  }
 
   CostContext ctx;
   ctx.p_goal_W = out.local_goal.p_W;
@@ -189,10 +204,12 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   }
   if (path.segment_count() > 0 && config_.path_grid_cell_m > 0.0 &&
       ((out.mode == PlannerMode::Agile ? config_.agile.path : config_.standard.path) != 0.0 || config_.record_all_rollouts)) {
-    // Rollout positions stay within |v_max| H of the vehicle (the body origin moves at most
-    // that fast); outside the grid the exact loop is used anyway.
-    const auto& vm = vehicle_.limits.velocity_max;
-    const double reach = std::sqrt(vm[0] * vm[0] + vm[1] * vm[1] + vm[2] * vm[2]) * config_.horizon_s + 0.05;
+    // Rollout positions stay within |v| H of the vehicle (the body origin moves at |v_B|), and
+    // every sampled |v_B| is at most the window's largest; outside the grid the exact loop is
+    // used anyway.
+    double vmax2 = 0.0;
+    for (int d = 0; d < 3; ++d) vmax2 += std::max(window.lo[d] * window.lo[d], window.hi[d] * window.hi[d]);
+    const double reach = std::sqrt(vmax2) * config_.horizon_s + 0.05;
     m.path_grid.build(path, ctx.path_segment_first, ctx.path_segment_last, state.T_W_B.p_W, reach, config_.path_grid_cell_m);
     ctx.path_grid = &m.path_grid;
   }
@@ -206,21 +223,47 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   const DistanceQuery* unk = (has_unknown && config_.unknown_as_hard_constraint) ? obstacles.unknown : nullptr;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
+  const double H = config_.horizon_s;
+  const Pose& T0 = state.T_W_B;
 
-  auto eval_chunk = [&](std::size_t c) {
+  // Exact clearance of the start position to each set, once per cycle, for the whole-rollout
+  // bound (CollisionOptions::rollout_bound_early_out).
+  double d0_static = 0.0, d0_unknown = 0.0;
+  if (config_.collision.rollout_bound_early_out) {
+    if (stat && stat->size() > 0) d0_static = std::sqrt(stat->nearest_squared(T0.p_W));
+    if (unk && unk->size() > 0) d0_unknown = std::sqrt(unk->nearest_squared(T0.p_W));
+  }
+  auto speed = [&](std::size_t i) {
+    const double vx = m.twists.v[0][i], vy = m.twists.v[1][i], vz = m.twists.v[2][i];
+    return std::sqrt(vx * vx + vy * vy + vz * vz);
+  };
+  // eq. 1 against O_obs, then O_u: first colliding pose or -1.
+  auto first_hit = [&](std::size_t i, const DistanceQuery* map, double d0) {
+    if (!map || map->size() == 0) return -1;
+    if (m.checker.rollout_clear_by_bound(d0, speed(i), H)) return -1;
+    return m.checker.first_collision(m.rollouts, i, *map);
+  };
+  auto reject = [&](std::size_t i) {
+    for (auto& cc : m.costs) cc[i] = nan;
+    m.total[i] = inf;
+  };
+
+  // Plain evaluation of a chunk: every rollout, then every term over the valid ones (also the
+  // record_all_rollouts path).
+  auto eval_chunk_plain = [&](std::size_t c) {
     const std::size_t first = c * kChunk, last = std::min(n, first + kChunk);
-    compute_rollouts(state.T_W_B, m.twists, config_.horizon_s, m.rollouts, first, last);
+    if (streams) sample_twists_streams(config_.sampler, window, state.twist_B, previous_best_, stream_seed, m.stages, m.twists, std::max<std::size_t>(first, 2), last);
+    compute_rollouts(T0, m.twists, H, m.rollouts, first, last);
     std::uint32_t nf = 0;
     for (std::size_t i = first; i < last; ++i) {
-      m.hit_static[i] = stat ? m.checker.first_collision(m.rollouts, i, *stat) : -1;  // eq. 1, O_obs
-      m.hit_unknown[i] = (m.hit_static[i] < 0 && unk) ? m.checker.first_collision(m.rollouts, i, *unk) : -1;  // eq. 1, O_u
+      m.pruned[i] = 0;
+      m.hit_static[i] = first_hit(i, stat, d0_static);                              // eq. 1, O_obs
+      m.hit_unknown[i] = m.hit_static[i] < 0 ? first_hit(i, unk, d0_unknown) : -1;  // eq. 1, O_u
       if (m.hit_static[i] < 0 && m.hit_unknown[i] < 0) m.feasible_idx[first + nf++] = static_cast<std::uint32_t>(i);
-      else {
-        for (auto& cc : m.costs) cc[i] = nan;
-        m.total[i] = inf;
-      }
+      else reject(i);
     }
     m.feasible_count[c] = nf;
+    m.pruned_count[c] = 0;
     const std::span<const std::uint32_t> idx(m.feasible_idx.data() + first, nf);
     for (const auto& term : m.terms) {
       const int t = static_cast<int>(term->id());
@@ -236,6 +279,109 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
       m.total[i] = J;
     }
   };
+
+  // Branch-and-bound evaluation of one sample (PlannerConfig::prune_by_cost_bound): the same
+  // values as eval_chunk_plain for every sample it does not prune. Returns J (+inf if invalid
+  // or pruned).
+  constexpr int kGoal = 0, kPath = 1, kHead = 2, kLook = 3, kClear = 4, kFace = 5;
+  // Pruned only if the partial sum exceeds the bound by more than the rounding of the skipped
+  // terms can explain (C_face >= -1e-15; every other skipped term >= 0).
+  auto beyond = [&](double partial, double bound) {
+    return partial > bound + 1e-12 * (1.0 + std::abs(bound)) + w[kFace] * 1e-15;
+  };
+  // O_u's enclosing ball for the C_clear lower bound (centroid and farthest point), once per cycle.
+  Vec3 clear_lb_center = Vec3::Zero();
+  double clear_lb_radius = 0.0, clear_lb_count = 0.0;
+  const double dmin2 = config_.clearance_min_distance_m * config_.clearance_min_distance_m;
+  if (w[kClear] != 0.0 && ctx.unknown && config_.prune_by_cost_bound) {
+    const auto& pts = ctx.unknown->points();
+    for (const Vec3& o : pts) clear_lb_center += o;
+    clear_lb_center /= static_cast<double>(pts.size());
+    for (const Vec3& o : pts) clear_lb_radius = std::max(clear_lb_radius, (o - clear_lb_center).norm());
+    clear_lb_radius = clear_lb_radius * (1.0 + 1e-12) + 1e-12;
+    clear_lb_count = static_cast<double>(pts.size());
+  }
+  auto eval_one_pruned = [&](std::size_t i, double bound, bool& was_pruned) {
+    was_pruned = false;
+    const Twist xi = m.twists.get(i);
+    const Pose end = integrate_twist(T0, xi, H);
+    m.rollouts.set_pose(i, K - 1, end);
+    const Vec3 pS = m.rollouts.position(i, K - 1);
+    const Quat qS = m.rollouts.orientation(i, K - 1);
+    double cst[kCostTermCount] = {0, 0, 0, 0, 0, 0};
+    if (w[kGoal] != 0.0) cst[kGoal] = cost_goal(pS, ctx.p_goal_W);
+    if (w[kHead] != 0.0) cst[kHead] = cost_head(qS, ctx.q_goal_W);
+    if (w[kLook] != 0.0) cst[kLook] = cost_look(pS, qS, ctx.camera_axis_B, ctx.p_look_W);
+    double P = 0.0;
+    P += w[kGoal] * cst[kGoal];
+    P += w[kHead] * cst[kHead];
+    P += w[kLook] * cst[kLook];
+    if (clear_lb_count > 0) {
+      // Lower bound of eq. 7 from O_u's enclosing ball (centre c, radius r): if |p_S - c| + r
+      // < r_field every point counts, and each 1/max(d^2, d_min^2) >= 1/max((|p_S - c| + r)^2, d_min^2).
+      const double D = (pS - clear_lb_center).norm() + clear_lb_radius;
+      if (D < ctx.field_radius_m * (1.0 - 1e-12))
+        P += w[kClear] * (clear_lb_count / std::max(D * D, dmin2) * (1.0 - 1e-9));
+    }
+    auto prune = [&] {
+      was_pruned = true;
+      m.hit_static[i] = m.hit_unknown[i] = -1;
+      reject(i);
+      return inf;
+    };
+    if (beyond(P, bound)) return prune();
+    compute_rollout(T0, xi, end, H, m.rollouts, i);
+    if (w[kPath] != 0.0) cst[kPath] = cost_path(ctx, m.rollouts, i);
+    double J = 0.0;  // eq. 2, summed in CostTermId order (the same sums as the plain path)
+    for (int t = kGoal; t <= kLook; ++t) J += w[t] * cst[t];
+    if (beyond(J, bound)) return prune();
+    m.hit_static[i] = first_hit(i, stat, d0_static);                              // eq. 1, O_obs
+    m.hit_unknown[i] = m.hit_static[i] < 0 ? first_hit(i, unk, d0_unknown) : -1;  // eq. 1, O_u
+    if (m.hit_static[i] >= 0 || m.hit_unknown[i] >= 0) {
+      reject(i);
+      return inf;
+    }
+    if (w[kClear] != 0.0 || w[kFace] != 0.0) {
+      double cl, fa;
+      cost_clear_face(pS, qS, ctx, &cl, &fa);
+      if (w[kClear] != 0.0) cst[kClear] = cl;
+      if (w[kFace] != 0.0) cst[kFace] = fa;
+    }
+    J += w[kClear] * cst[kClear];
+    J += w[kFace] * cst[kFace];
+    for (int t = 0; t < kCostTermCount; ++t) m.costs[t][i] = cst[t];
+    m.total[i] = J;
+    return J;
+  };
+  const bool prune = config_.prune_by_cost_bound && !config_.record_all_rollouts;
+  // The bound every chunk starts from: the better of the current and previous-best commands
+  // (slots 0 and 1, evaluated in full first), so it is the same for any thread count.
+  double seed_bound = inf;
+  if (prune) {
+    bool dummy;
+    for (std::size_t i = 0; i < std::min<std::size_t>(2, n); ++i) seed_bound = std::min(seed_bound, eval_one_pruned(i, inf, dummy));
+  }
+  auto eval_chunk_pruned = [&](std::size_t c) {
+    const std::size_t first = c * kChunk, last = std::min(n, first + kChunk);
+    if (streams) sample_twists_streams(config_.sampler, window, state.twist_B, previous_best_, stream_seed, m.stages, m.twists, std::max<std::size_t>(first, 2), last);
+    std::uint32_t nf = 0, np = 0;
+    double bound = seed_bound;
+    for (std::size_t i = first; i < last; ++i) {
+      double J;
+      bool was_pruned = false;
+      if (i < 2) J = m.total[i];  // evaluated for the seed bound
+      else J = eval_one_pruned(i, bound, was_pruned);
+      m.pruned[i] = was_pruned;
+      np += was_pruned;
+      if (J < inf) {
+        m.feasible_idx[first + nf++] = static_cast<std::uint32_t>(i);
+        bound = std::min(bound, J);
+      }
+    }
+    m.feasible_count[c] = nf;
+    m.pruned_count[c] = np;
+  };
+  auto eval_chunk = [&](std::size_t c) { prune ? eval_chunk_pruned(c) : eval_chunk_plain(c); };
 
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   std::size_t done_chunks = chunks;
@@ -273,6 +419,7 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   const std::size_t n_eval = std::min(n, done_chunks * kChunk);
   for (std::size_t i = n_eval; i < n; ++i) {  // not evaluated (deadline): neither valid nor rejected
     m.hit_static[i] = m.hit_unknown[i] = -1;
+    m.pruned[i] = 0;
     for (auto& cc : m.costs) cc[i] = nan;
     m.total[i] = inf;
   }
@@ -291,7 +438,8 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
     out.counts.rejected_static += m.hit_static[i] >= 0;
     out.counts.rejected_unknown += m.hit_unknown[i] >= 0;
   }
-  out.counts.feasible = n_eval - out.counts.rejected_static - out.counts.rejected_unknown;
+  for (std::size_t c = 0; c < done_chunks; ++c) out.counts.pruned += m.pruned_count[c];
+  out.counts.feasible = n_eval - out.counts.rejected_static - out.counts.rejected_unknown - out.counts.pruned;
   m.recorded = config_.record_all_rollouts;
 
   if (best == n) {

@@ -19,21 +19,27 @@ void RolloutBatch::set_pose(std::size_t i, std::size_t k, const Pose& T) {
   qz[j] = T.q_W_B.z();
 }
 
+void compute_rollout(const Pose& T_W_B0, const Twist& xi, const Pose& end_W, double horizon_s,
+                     RolloutBatch& rollouts, std::size_t i) {
+  const std::size_t K = rollouts.poses_per_rollout;
+  const Pose inc = twist_increment(xi, horizon_s / static_cast<double>(K));
+  Vec3 p = T_W_B0.p_W;
+  Quat q = T_W_B0.q_W_B;
+  for (std::size_t k = 0; k + 1 < K; ++k) {
+    // T_{k+1} = T_k * inc
+    p = p + q * inc.p_W;
+    q = q * inc.q_W_B;
+    rollouts.set_pose(i, k, {p, q});
+  }
+  rollouts.set_pose(i, K - 1, end_W);
+}
+
 void compute_rollouts(const Pose& T_W_B0, const TwistBatch& twists, double horizon_s,
                       RolloutBatch& rollouts, std::size_t first, std::size_t last) {
-  const std::size_t K = rollouts.poses_per_rollout;
   rollouts.horizon_s = horizon_s;
-  const double dt = horizon_s / static_cast<double>(K);
   for (std::size_t i = first; i < last; ++i) {
-    const Pose inc = twist_increment(twists.get(i), dt);
-    Vec3 p = T_W_B0.p_W;
-    Quat q = T_W_B0.q_W_B;
-    for (std::size_t k = 0; k < K; ++k) {
-      // T_{k+1} = T_k * inc
-      p = p + q * inc.p_W;
-      q = q * inc.q_W_B;
-      rollouts.set_pose(i, k, {p, q});
-    }
+    const Twist xi = twists.get(i);
+    compute_rollout(T_W_B0, xi, integrate_twist(T_W_B0, xi, horizon_s), horizon_s, rollouts, i);
   }
 }
 

@@ -62,6 +62,7 @@ void read_planner(const Value& v, PlannerConfig& c) {
   if (auto x = m.optional("clearance_min_distance_m")) c.clearance_min_distance_m = x->as_double();
   if (auto x = m.optional("path_window_behind_m")) c.path_window_behind_m = x->as_double();
   if (auto x = m.optional("path_window_ahead_m")) c.path_window_ahead_m = x->as_double();
+  if (auto x = m.optional("prune_by_cost_bound")) c.prune_by_cost_bound = x->as_bool();
   if (auto x = m.optional("sampler")) {
     StrictMap s = x->as_map();
     if (auto k = s.optional("kind")) c.sampler.kind = k->as_one_of({"adaptive", "uniform"}) == "uniform" ? SamplerKind::Uniform : SamplerKind::Adaptive;
@@ -70,6 +71,7 @@ void read_planner(const Value& v, PlannerConfig& c) {
     if (auto k = s.optional("focused_ratio")) c.sampler.focused_ratio = k->as_double();
     if (auto k = s.optional("boundary_ratio")) c.sampler.boundary_ratio = k->as_double();
     if (auto k = s.optional("focused_sigma")) c.sampler.focused_sigma = k->as_double();
+    if (auto k = s.optional("parallel_streams")) c.sampler.parallel_streams = k->as_bool();
     s.finish();
   }
   if (auto x = m.optional("weights")) {
@@ -90,6 +92,7 @@ void read_planner(const Value& v, PlannerConfig& c) {
   if (auto x = m.optional("collision")) {
     StrictMap p = x->as_map();
     if (auto k = p.optional("bounding_sphere_early_out")) c.collision.bounding_sphere_early_out = k->as_bool();
+    if (auto k = p.optional("rollout_bound_early_out")) c.collision.rollout_bound_early_out = k->as_bool();
     p.finish();
   }
   m.finish();

@@ -17,6 +17,14 @@ struct CollisionOptions {
   //! Never changes an answer (each inflated sphere lies inside the inflated bounding
   //! sphere); only saves queries. Off = the paper's per-sphere test.
   bool bounding_sphere_early_out = false;
+  //! Whole-rollout bound (beyond the paper): the body origin of a constant body twist moves at
+  //! the speed |v_B|, so every inflated sphere of every pose up to time t lies within
+  //! |v_B| t + rho of the start position (rho = reach_radius()). If the start position's exact
+  //! clearance d0 to the map is >= |v_B| H + rho + 1e-9 m, the whole rollout is valid under
+  //! eq. 1 without a single query (the 1e-9 m covers the rounding of the computed poses and
+  //! distances, ~1e-15 m). Never changes an answer. Used by the planner, which measures d0
+  //! once per cycle.
+  bool rollout_bound_early_out = false;
 };
 
 class CollisionChecker {
@@ -35,12 +43,23 @@ class CollisionChecker {
              std::size_t first, std::size_t last) const;
 
   std::size_t sphere_count() const { return centers_B_.size(); }
+  //! rho = max over spheres of |c_i| + r_inf,i: a ball of this radius around the body origin
+  //! holds every inflated sphere.
+  double reach_radius() const { return reach_; }
+  //! The whole-rollout bound (CollisionOptions::rollout_bound_early_out): true if a rollout of
+  //! speed |v_B| over horizon H from a start position with exact clearance d0 is certainly
+  //! valid. Always false when the option is off.
+  bool rollout_clear_by_bound(double start_clearance_m, double speed_mps, double horizon_s) const {
+    return options_.rollout_bound_early_out && speed_mps * horizon_s + reach_ + 1e-9 <= start_clearance_m;
+  }
+  const CollisionOptions& options() const { return options_; }
 
  private:
   std::vector<Vec3> centers_B_;
   std::vector<double> r_inf_;
   Vec3 bound_center_B_;
   double bound_r_inf_;
+  double reach_ = 0.0;
   CollisionOptions options_;
 };
 

@@ -72,5 +72,10 @@ double cost_head(const Quat& q_S, const Quat& q_goal);                          
 double cost_look(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, const Vec3& p_look); // eq. 6
 double cost_clear(const Vec3& p_S, const DistanceQuery* unknown, double r_field, double d_min);     // eq. 7
 double cost_face(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, const DistanceQuery* unknown); // eq. 8
+//! eq. 4 as the Path term computes it from the context (grid if any, else the window loop).
+double cost_path(const CostContext& ctx, const RolloutBatch& r, std::size_t i);
+//! eqs. 7 and 8 in one pass over a small O_u: *clear and *face are bit for bit cost_clear and
+//! cost_face of the same arguments.
+void cost_clear_face(const Vec3& p_S, const Quat& q_S, const CostContext& ctx, double* clear, double* face);
 
 }  // namespace omnidwa

@@ -7,12 +7,29 @@
 // <= d_c + 2 h, so it is a candidate and min over the candidates is the exact distance, bit
 // for bit the same double as the brute-force minimum over the whole window. The grid also gives
 // the lower bound d_c - |p - c| used to skip poses that cannot lower a running minimum.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
 #include "omnidwa/global_path.hpp"
 
 namespace omnidwa {
+
+//! The distance C_path (eq. 4) is made of: the squared distance from p to the segment a + u ab,
+//! u in [0, 1], l2 = |ab|^2 (a zero-length segment is the point a). Every C_path evaluation
+//! (the plain window loop, the grid, its build) uses exactly this expression, so they agree
+//! bit for bit; C_path = sqrt(min d^2) = min d (sqrt is monotonic and correctly rounded).
+inline double segment_squared_distance(const Vec3& a, const Vec3& ab, double l2, const Vec3& p) {
+  const Vec3 ap = p - a;
+  const double u = l2 > 0.0 ? std::clamp(ap.dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (ap - u * ab).squaredNorm();
+}
+//! The same for segment i of `path` (ab and l2 computed with the same expressions).
+inline double segment_squared_distance(const GlobalPath& path, std::size_t i, const Vec3& p) {
+  const Vec3& a = path.waypoints()[i].p_W;
+  const Vec3 ab = path.waypoints()[i + 1].p_W - a;
+  return segment_squared_distance(a, ab, ab.squaredNorm(), p);
+}
 
 class PathDistanceGrid {
  public:
@@ -23,8 +40,12 @@ class PathDistanceGrid {
 
   //! Exact distance from p to the window (brute force outside the box).
   double distance(const Vec3& p_W) const;
+  //! Squared distance(p), from the candidates of cell c (-1: every segment of the window).
+  double squared_distance_in_cell(const Vec3& p_W, int cell) const;
   //! A lower bound of distance(p) (never above it); -inf outside the box.
   double lower_bound(const Vec3& p_W) const;
+  //! Cell of p (-1 outside the box) and the lower bound d_c - |p - x_c| (-inf outside).
+  int locate(const Vec3& p_W, double* lower) const;
   bool valid() const { return path_ != nullptr; }
 
  private:
@@ -36,9 +57,14 @@ class PathDistanceGrid {
   Vec3 lo_ = Vec3::Zero();
   double cell_ = 0.25, inv_cell_ = 4.0, half_diag_ = 0.0;
   int n_ = 0;
+  struct Segment {
+    Vec3 a, ab;
+    double l2;
+  };
+  std::vector<Segment> segs_;               // the window [first, last), local indices
   std::vector<double> d_center_;
   std::vector<std::uint32_t> cand_begin_;  // per cell, offsets into cand_
-  std::vector<std::uint32_t> cand_;
+  std::vector<std::uint32_t> cand_;  // local segment indices
   std::vector<double> scratch_;
 };
 

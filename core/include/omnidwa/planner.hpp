@@ -38,9 +38,17 @@ struct PlannerConfig {
   double path_window_ahead_m = 3.0;
   //! Cell of the C_path accelerator grid (path_distance.hpp; same costs bit for bit);
   //! 0 = the plain per-segment loop.
-  double path_grid_cell_m = 0.3;
+  double path_grid_cell_m = 0.1;
   PathTrackingParams path;
-  CollisionOptions collision;
+  //! Both early-outs on (same answers as the paper's per-sphere test, far fewer queries).
+  CollisionOptions collision{.bounding_sphere_early_out = true, .rollout_bound_early_out = true};
+  //! Branch and bound over the cost (beyond the paper; same command bit for bit): a sample
+  //! whose partial J (the terms computed so far, summed in eq. 2's order) already exceeds the
+  //! best J found so far in its chunk (seeded with the current and previous-best commands) cannot
+  //! win, because every skipped term is >= 0 (C_face >= -1e-15, covered by a margin); it is
+  //! dropped before its remaining terms, its full rollout and its collision test. Pruned samples
+  //! are counted in PlanCounts::pruned and get no costs. Off when record_all_rollouts is on.
+  bool prune_by_cost_bound = true;
   int threads = 1;                 //!< evaluation threads (results identical for any count)
   //! Anytime budget [s] for evaluating rollouts (0 = none): when it runs out the planner stops
   //! and returns the best rollout found so far (PlanResult::deadline_hit, counts.evaluated).
@@ -72,8 +80,10 @@ struct PlanCounts {
   std::size_t sampled = 0;           //!< commands evaluated (N + 2)
   std::size_t rejected_static = 0;   //!< invalid against O_obs (eq. 1)
   std::size_t rejected_unknown = 0;  //!< valid against O_obs but invalid against O_u
-  std::size_t feasible = 0;
+  std::size_t feasible = 0;          //!< shown valid (and scored)
+  std::size_t pruned = 0;            //!< dropped by the cost bound before their validity was known
   std::size_t evaluated = 0;         //!< commands evaluated before the deadline (= sampled without one)
+                                     //!< = feasible + rejected_static + rejected_unknown + pruned
 };
 
 struct PlanResult {

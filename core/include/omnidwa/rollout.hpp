@@ -54,10 +54,17 @@ struct RolloutBatch {
   }
 };
 
-//! Fills rollouts[first, last) from twists[first, last): the exact exponential of
-//! each twist over dt = H/K, composed K times from T_W_B0 (exp(k dt xi) = exp(dt xi)^k, so
-//! this is the closed form up to rounding). rollouts must be resized first. No allocation.
+//! Fills rollouts[first, last) from twists[first, last): poses k < K-1 compose the exact
+//! exponential of each twist over dt = H/K from T_W_B0 (exp(k dt xi) = exp(dt xi)^k, so this
+//! is the closed form up to rounding); the end pose K-1 is the closed form itself,
+//! integrate_twist(T_W_B0, xi, H), the same double values the planner's cost terms see when it
+//! computes end poses first (compute_rollout). rollouts must be resized first. No allocation.
 void compute_rollouts(const Pose& T_W_B0, const TwistBatch& twists, double horizon_s,
                       RolloutBatch& rollouts, std::size_t first, std::size_t last);
+
+//! One rollout i of twist xi whose end pose end_W = integrate_twist(T_W_B0, xi, H) is already
+//! known: the same poses as compute_rollouts. rollouts.horizon_s must already be H.
+void compute_rollout(const Pose& T_W_B0, const Twist& xi, const Pose& end_W, double horizon_s,
+                     RolloutBatch& rollouts, std::size_t i);
 
 }  // namespace omnidwa

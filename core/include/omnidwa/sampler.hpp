@@ -5,6 +5,7 @@
 // (b_r, on the window's limits), with e_r + f_r + b_r = 1.
 #include <cstdint>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,12 @@ struct SamplerConfig {
   //! sigma of Focused-Search, as a FRACTION OF EACH AXIS'S WINDOW WIDTH (dimensionless):
   //! the std dev on axis a is sigma * (hi_a - lo_a).
   double focused_sigma = 0.1;
+  //! true (default): every sample draws from its own counter-based stream seeded by one draw
+  //! of the caller's generator per cycle (sample_twists_streams), so sampling runs inside the
+  //! parallel evaluation and is identical for any thread count. false: the original sequential
+  //! std::mt19937_64 stream through the standard distributions (sample_twists), as in the
+  //! first releases. Both draw from the same distributions; only the random numbers differ.
+  bool parallel_streams = true;
   std::vector<std::string> validate() const;
 };
 
@@ -47,5 +54,16 @@ StageCounts stage_counts(const SamplerConfig& c);
 void sample_twists(const SamplerConfig& c, const DynamicWindow& w, const Twist& current,
                    const Twist& previous_best, Rng& rng, TwistBatch& twists,
                    std::vector<SampleStage>& stages);
+
+//! The stage of every slot [0, N + 2): Current, PreviousBest, then the interleaved stages
+//! (largest-deficit order). Depends on the configuration alone.
+void assign_stages(const SamplerConfig& c, std::vector<SampleStage>& stages);
+
+//! Fills twists[first, last) (twists already sized N + 2, stages from assign_stages) with the
+//! same slots and distributions as sample_twists, each sample from its own counter-based
+//! stream of (seed, index). Thread-safe for disjoint ranges; no allocation.
+void sample_twists_streams(const SamplerConfig& c, const DynamicWindow& w, const Twist& current,
+                           const Twist& previous_best, std::uint64_t seed, std::span<const SampleStage> stages,
+                           TwistBatch& twists, std::size_t first, std::size_t last);
 
 }  // namespace omnidwa

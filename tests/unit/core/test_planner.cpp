@@ -219,7 +219,9 @@ TEST(Planner, AnytimeDeadlineReturnsTheBestSoFar) {
   EXPECT_TRUE(r.deadline_hit);
   EXPECT_EQ(r.counts.sampled, 5002u);
   EXPECT_EQ(r.counts.evaluated, 256u);
-  EXPECT_EQ(r.counts.feasible, 256u);
+  // No obstacles: every evaluated command is valid or pruned by the cost bound.
+  EXPECT_EQ(r.counts.feasible + r.counts.pruned, 256u);
+  EXPECT_GT(r.counts.feasible, 0u);
   EXPECT_LT(r.best_index, 256);
   // Without a deadline every command is evaluated.
   PlannerConfig free_cfg = c;
