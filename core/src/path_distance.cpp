@@ -33,21 +33,53 @@ void PathDistanceGrid::build(const GlobalPath& path, std::size_t first, std::siz
     const Vec3 ab = path.waypoints()[first_ + s + 1].p_W - a;
     segs_[s] = {a, ab, ab.squaredNorm()};
   }
-  std::size_t c = 0;
-  for (int iz = 0; iz < n_; ++iz)
-    for (int iy = 0; iy < n_; ++iy)
-      for (int ix = 0; ix < n_; ++ix, ++c) {
-        const Vec3 x = lo_ + cell * Vec3(ix + 0.5, iy + 0.5, iz + 0.5);
+  // Two levels: a coarse grid of 3 x 3 x 3 cells over all segments, then each fine cell from
+  // its coarse cell's candidates. Every point of a fine cell lies in its coarse cell, so its
+  // nearest segment is a coarse candidate: the fine centre's distance and the fine candidates
+  // (the segments with dist(centre, s) <= d_c + 2 h that can be nearest anywhere in the cell)
+  // are the same as from all segments.
+  constexpr int kF = 3;
+  const int nc = (n_ + kF - 1) / kF;
+  const double coarse_band = 2.0 * half_diag_ * kF;
+  const std::size_t coarse_cells = static_cast<std::size_t>(nc) * nc * nc;
+  if (coarse_begin_.capacity() < coarse_cells + 1) coarse_begin_.reserve(2 * coarse_cells + 1);
+  coarse_begin_.resize(coarse_cells + 1);
+  coarse_cand_.clear();
+  if (coarse_cand_.capacity() < coarse_begin_.size() * segs) coarse_cand_.reserve(2 * coarse_begin_.size() * segs);
+  std::size_t cc = 0;
+  for (int iz = 0; iz < nc; ++iz)
+    for (int iy = 0; iy < nc; ++iy)
+      for (int ix = 0; ix < nc; ++ix, ++cc) {
+        const Vec3 x = lo_ + (cell * kF) * Vec3(ix + 0.5, iy + 0.5, iz + 0.5);
         double best = std::numeric_limits<double>::infinity();
         for (std::size_t s = 0; s < segs; ++s) {
           scratch_[s] = std::sqrt(segment_squared_distance(segs_[s].a, segs_[s].ab, segs_[s].l2, x));
           best = std::min(best, scratch_[s]);
         }
+        coarse_begin_[cc] = static_cast<std::uint32_t>(coarse_cand_.size());
+        const double band = best + coarse_band;
+        for (std::size_t s = 0; s < segs; ++s)
+          if (scratch_[s] <= band) coarse_cand_.push_back(static_cast<std::uint32_t>(s));
+      }
+  coarse_begin_[cc] = static_cast<std::uint32_t>(coarse_cand_.size());
+  std::size_t c = 0;
+  for (int iz = 0; iz < n_; ++iz)
+    for (int iy = 0; iy < n_; ++iy)
+      for (int ix = 0; ix < n_; ++ix, ++c) {
+        const Vec3 x = lo_ + cell * Vec3(ix + 0.5, iy + 0.5, iz + 0.5);
+        const std::size_t co = (static_cast<std::size_t>(iz / kF) * nc + iy / kF) * nc + ix / kF;
+        const std::uint32_t b = coarse_begin_[co], e = coarse_begin_[co + 1];
+        double best = std::numeric_limits<double>::infinity();
+        for (std::uint32_t k = b; k < e; ++k) {
+          const Segment& sg = segs_[coarse_cand_[k]];
+          scratch_[k - b] = std::sqrt(segment_squared_distance(sg.a, sg.ab, sg.l2, x));
+          best = std::min(best, scratch_[k - b]);
+        }
         d_center_[c] = best;
         cand_begin_[c] = static_cast<std::uint32_t>(cand_.size());
         const double band = best + 2.0 * half_diag_;
-        for (std::size_t s = 0; s < segs; ++s)
-          if (scratch_[s] <= band) cand_.push_back(static_cast<std::uint32_t>(s));
+        for (std::uint32_t k = b; k < e; ++k)
+          if (scratch_[k - b] <= band) cand_.push_back(coarse_cand_[k]);
       }
   cand_begin_[cells] = static_cast<std::uint32_t>(cand_.size());
 }

@@ -65,6 +65,7 @@ class PathDistanceGrid {
   std::vector<double> d_center_;
   std::vector<std::uint32_t> cand_begin_;  // per cell, offsets into cand_
   std::vector<std::uint32_t> cand_;  // local segment indices
+  std::vector<std::uint32_t> coarse_begin_, coarse_cand_;  // the build's coarse level
   std::vector<double> scratch_;
 };
 
