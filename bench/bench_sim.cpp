@@ -1,5 +1,6 @@
 // Simulator costs: a depth-camera frame (160 x 120) in a ~100k-triangle world, one
-// ground-truth check, one physics second of the vehicle.
+// ground-truth check, one simulated second of ground truth with and without conservative
+// skipping, one physics second of the vehicle.
 #include <benchmark/benchmark.h>
 
 #include "omnidwa/mesh.hpp"
@@ -63,6 +64,42 @@ void BM_GroundTruthCheck(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(gt.check(T));
 }
 BENCHMARK(BM_GroundTruthCheck)->Unit(benchmark::kMicrosecond);
+
+// One simulated second (1000 steps at 1 kHz) of ground truth along a scripted flight in the
+// 101,400-triangle room with a pillar: 0.5 m/s along +x while yawing at 0.5 rad/s, window
+// restarted every 200 steps (one planning cycle), as the scenario runner does.
+// Arg 0: skip (0 = exact check every step, 1 = conservative skipping);
+// Arg 1: 0 = open room (>= 1.3 m from everything), 1 = passing the pillar at ~0.15 m.
+void BM_GroundTruthOneSimSecond(benchmark::State& st) {
+  sim::World world;
+  world.add_static_mesh(tessellated_room());
+  world.add_box(Vec3(1.2, 0, 1.5), Vec3(0.4, 0.4, 3));
+  sim::GroundTruthSkipParams skip;
+  skip.enabled = st.range(0) != 0;
+  sim::GroundTruthMonitor gt(sim::BodyGeometry::omnicopter_default(), world, 2.0, skip);
+  const Vec3 p0 = st.range(1) != 0 ? Vec3(0.95, -0.9, 1.5) : Vec3(-1.5, -1.2, 1.5);
+  const std::int64_t checks0 = gt.exact_checks();
+  std::int64_t seconds = 0;
+  for (auto _ : st) {
+    for (int k = 0; k < 1000; ++k) {
+      if (k % 200 == 0) gt.start_window();
+      const double t = 1e-3 * k;
+      world.advance_to(t);
+      const Pose T{p0 + Vec3(0.5 * t, 0, 0), Quat(Eigen::AngleAxisd(0.5 * t, Vec3::UnitZ()))};
+      benchmark::DoNotOptimize(gt.update(T));
+    }
+    ++seconds;
+  }
+  st.counters["exact_checks_per_s"] = seconds > 0 ? double(gt.exact_checks() - checks0) / double(seconds) : 0.0;
+  st.counters["min_clearance_m"] = gt.min_m();
+}
+BENCHMARK(BM_GroundTruthOneSimSecond)
+    ->ArgNames({"skip", "near"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_VehicleOneSecond(benchmark::State& st) {
   sim::VehicleSimulator v(sim::VehicleSimParams::omnicopter_default());

@@ -338,3 +338,95 @@ const BodyGeometry& GroundTruthChecker::body() const { return impl_->body; }
 double GroundTruthChecker::distance_cap_m() const { return impl_->cap_m; }
 
 }  // namespace omnidwa::sim
+
+namespace omnidwa::sim {
+
+std::vector<std::string> GroundTruthSkipParams::validate(const std::string& prefix) const {
+  std::vector<std::string> p;
+  auto check = [&](const char* n, double v, bool allow_zero) {
+    if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0))
+      p.push_back(prefix + n + (allow_zero ? " must be finite and >= 0, got " : " must be finite and > 0, got ") +
+                  num(v));
+  };
+  check("tolerance_m", tolerance_m, true);
+  check("tolerance_fraction", tolerance_fraction, true);
+  if (std::isfinite(tolerance_fraction) && tolerance_fraction >= 1.0)
+    p.push_back(prefix + "tolerance_fraction must be < 1, got " + num(tolerance_fraction));
+  check("contact_band_m", contact_band_m, false);
+  check("max_interval_s", max_interval_s, false);
+  return p;
+}
+
+GroundTruthMonitor::GroundTruthMonitor(BodyGeometry body, const World& world, double distance_cap_m,
+                                       GroundTruthSkipParams params)
+    : checker_(std::move(body), world, distance_cap_m), world_(&world), params_(params) {
+  throw_if_invalid(params_.validate(), "GroundTruthMonitor");
+  body_radius_m_ = checker_.body().bounding_radius_m();
+  window_min_m_ = min_m_ = checker_.distance_cap_m();
+  step_.result.min_distance_m = checker_.distance_cap_m();
+  step_.lower_bound_m = 0.0;
+}
+
+void GroundTruthMonitor::start_window() { window_min_m_ = checker_.distance_cap_m(); }
+
+double GroundTruthMonitor::lower_bound(const Pose& T_W_B) const {
+  const double d0 = step_.result.min_distance_m;
+  // Largest displacement of any body point between T0 and T: |dp| + |(R0^T R - I) x| with
+  // |x| <= R_max, and |(R0^T R - I) x| <= 2 sin(theta / 2) |x| = 2 |vec(q0^-1 q)| |x|.
+  const Quat dq = T0_.q_W_B.conjugate() * T_W_B.q_W_B;
+  const double body_move = (T_W_B.p_W - T0_.p_W).norm() + 2.0 * dq.vec().norm() * body_radius_m_;
+  double lb = d0 - body_move;  // static objects (and every object, if nothing moved)
+  const World& w = *world_;
+  std::size_t k = 0;
+  for (const auto& s : w.moving_spheres()) {
+    const double moved = (s.p_W - moving0_W_[k++]).norm();
+    if (moved == 0.0) continue;
+    // The body lies in the ball of radius R_max about its origin.
+    lb = std::min(lb, std::max(d0 - body_move - moved, (s.p_W - T_W_B.p_W).norm() - s.radius_m - body_radius_m_));
+  }
+  for (const auto& b : w.moving_boxes()) {
+    const double moved = (b.p_W - moving0_W_[k++]).norm();
+    if (moved == 0.0) continue;
+    const Vec3 h = b.q_W_O.toRotationMatrix().cwiseAbs() * (0.5 * b.size_m);
+    const Vec3 e = ((b.p_W - T_W_B.p_W).cwiseAbs() - h).cwiseMax(Vec3::Zero());
+    lb = std::min(lb, std::max(d0 - body_move - moved, e.norm() - body_radius_m_));
+  }
+  return lb;
+}
+
+const GroundTruthStep& GroundTruthMonitor::update(const Pose& T_W_B_in) {
+  ++updates_;
+  const World& w = *world_;
+  const Pose T_W_B{T_W_B_in.p_W, T_W_B_in.q_W_B.normalized()};
+  bool exact = !params_.enabled || !have_exact_ || w.structure_revision() != revision0_ ||
+               std::abs(w.time_s() - t0_s_) >= params_.max_interval_s;
+  double lb = 0.0;
+  if (!exact) {
+    lb = lower_bound(T_W_B);
+    const double r = window_min_m_;
+    const double tol = std::max(params_.tolerance_m, params_.tolerance_fraction * r);
+    // Skip only if the bound proves clearance above the contact band AND no new window
+    // minimum below r - tol(r) is possible.
+    exact = !(lb > params_.contact_band_m && lb >= r - tol);
+  }
+  step_.exact = exact;
+  if (!exact) {
+    step_.lower_bound_m = lb;
+    return step_;
+  }
+  ++exact_checks_;
+  step_.result = checker_.check(T_W_B);
+  step_.lower_bound_m = step_.result.min_distance_m;
+  window_min_m_ = std::min(window_min_m_, step_.result.min_distance_m);
+  min_m_ = std::min(min_m_, step_.result.min_distance_m);
+  have_exact_ = true;
+  T0_ = T_W_B;
+  t0_s_ = w.time_s();
+  revision0_ = w.structure_revision();
+  moving0_W_.clear();  // capacity kept: no allocation once the object count is stable
+  for (const auto& s : w.moving_spheres()) moving0_W_.push_back(s.p_W);
+  for (const auto& b : w.moving_boxes()) moving0_W_.push_back(b.p_W);
+  return step_;
+}
+
+}  // namespace omnidwa::sim

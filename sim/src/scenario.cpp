@@ -16,6 +16,7 @@ std::vector<std::string> SimulationSpec::validate() const {
     p.push_back("simulation.stall_progress_m must be finite and >= 0, got " + std::to_string(stall_progress_m));
   if (!std::isfinite(latency.fixed_s) || latency.fixed_s < 0.0)
     p.push_back("simulation.latency.fixed_s must be finite and >= 0, got " + std::to_string(latency.fixed_s));
+  for (auto& e : ground_truth.validate("simulation.ground_truth_")) p.push_back(std::move(e));
   return p;
 }
 

@@ -175,6 +175,11 @@ void read_simulation(const Value& v, SimulationSpec& s) {
   if (auto x = m.optional("stall_time_s")) s.stall_time_s = x->as_double();
   if (auto x = m.optional("stall_progress_m")) s.stall_progress_m = x->as_double();
   if (auto x = m.optional("ground_truth_cap_m")) s.ground_truth_cap_m = x->as_double();
+  if (auto x = m.optional("ground_truth_skip")) s.ground_truth.enabled = x->as_bool();
+  if (auto x = m.optional("ground_truth_tolerance_m")) s.ground_truth.tolerance_m = x->as_double();
+  if (auto x = m.optional("ground_truth_tolerance_fraction")) s.ground_truth.tolerance_fraction = x->as_double();
+  if (auto x = m.optional("ground_truth_contact_band_m")) s.ground_truth.contact_band_m = x->as_double();
+  if (auto x = m.optional("ground_truth_max_interval_s")) s.ground_truth.max_interval_s = x->as_double();
   if (auto x = m.optional("latency")) {
     StrictMap l = x->as_map();
     if (auto k = l.optional("mode")) s.latency.mode = k->as_one_of({"fixed", "measured"}) == "measured" ? LatencySpec::Measured : LatencySpec::Fixed;

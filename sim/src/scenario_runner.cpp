@@ -90,7 +90,9 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   sup_params.stall_progress_m = spec.sim.stall_progress_m;
   Supervisor supervisor(spec.vehicle, spec.planner, spec.evasion, sup_params);
   throw_if_invalid(supervisor.problems(), "scenario '" + spec.name + "' planner");
-  GroundTruthChecker truth(spec.body, world, spec.sim.ground_truth_cap_m);
+  // Ground truth at every physics step; the exact FCL check runs only when the conservative
+  // bound cannot rule out a contact or a new per-cycle minimum (simulation.ground_truth_skip).
+  GroundTruthMonitor truth(spec.body, world, spec.sim.ground_truth_cap_m, spec.sim.ground_truth);
 
   VehicleSimulator vehicle(spec.dynamics);
   RigidBodyState s0;
@@ -241,6 +243,7 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
         log->write(r);
       }
       clearance_since_cycle = 1e300;
+      truth.start_window();  // the tolerance on clearance_m holds per cycle (and so overall)
       if (opt.on_cycle)
         opt.on_cycle({t, out.planned ? plan.progress_m : 0.0, spec.path.length(), out.planned ? plan.status : PlanStatus::Ok,
                       out.mode, compute_s * 1e3});
@@ -265,14 +268,19 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
     vehicle.advance(dt);
     world.advance_to((step + 1) * dt);
     metrics.add_distance((vehicle.state().T_W_B.p_W - p_before).norm());
-    const GroundTruthResult g = truth.check(vehicle.state().T_W_B);
-    metrics.add_clearance(g.min_distance_m);
-    clearance_since_cycle = std::min(clearance_since_cycle, g.min_distance_m);
-    if (g.contact) {
-      res.outcome = Outcome::Collision;
-      res.collisions = 1;
-      res.events.push_back({(step + 1) * dt, "collision with object " + std::to_string(g.closest_object_id)});
-      done = true;
+    // A skipped step has clearance provably > contact band and >= the cycle's minimum minus
+    // the tolerance: it can neither be a contact nor lower the metrics beyond the tolerance.
+    const GroundTruthStep& gs = truth.update(vehicle.state().T_W_B);
+    if (gs.exact) {
+      const GroundTruthResult& g = gs.result;
+      metrics.add_clearance(g.min_distance_m);
+      clearance_since_cycle = std::min(clearance_since_cycle, g.min_distance_m);
+      if (g.contact) {
+        res.outcome = Outcome::Collision;
+        res.collisions = 1;
+        res.events.push_back({(step + 1) * dt, "collision with object " + std::to_string(g.closest_object_id)});
+        done = true;
+      }
     }
   }
   if (!done && res.outcome != Outcome::Success && res.outcome != Outcome::Stalled) {

@@ -2,6 +2,7 @@
 // The vehicle's TRUE geometry (boxes, cylinders, spheres; distinct from the planner's sphere
 // approximation) and the ground-truth collision / clearance check against the World with FCL
 // 0.7 (kept private: pimpl).
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -88,6 +89,88 @@ class GroundTruthChecker {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+//! When GroundTruthMonitor may skip the exact check (docs/simulator.md, "Conservative
+//! skipping"). With `enabled`, the exact FCL check runs at a step only when the rigorous
+//! lower bound L on the clearance (from the last exact check and the motion since) is at or
+//! below max(contact_band_m, r - tol(r)), r = the window's smallest exact clearance so far,
+//! tol(r) = max(tolerance_m, tolerance_fraction * r); or when max_interval_s of world time
+//! passed since the last exact check; or when objects were added to the world. Guarantees:
+//! every contact is reported at the step it starts (L > contact_band_m > 0 proves clearance);
+//! a window's reported minimum m (the smallest exact clearance in it) satisfies
+//! m_true <= m <= m_true + max(tolerance_m, tolerance_fraction * m).
+struct GroundTruthSkipParams {
+  bool enabled = true;               //!< false: an exact check at every update (no skipping)
+  double tolerance_m = 0.005;        //!< absolute part of the min-clearance tolerance [m]
+  double tolerance_fraction = 0.05;  //!< relative part of the min-clearance tolerance
+  double contact_band_m = 0.02;      //!< exact check whenever L <= this [m] (> 0)
+  double max_interval_s = 0.5;       //!< exact check at least this often (world time) [s]
+  //! Every problem (tolerances finite and >= 0, band and interval finite and > 0), naming the
+  //! field with `prefix` (e.g. "simulation.ground_truth_").
+  std::vector<std::string> validate(const std::string& prefix = "") const;
+};
+
+//! One update of GroundTruthMonitor.
+struct GroundTruthStep {
+  bool exact = false;  //!< an exact check ran at this update (`result` is fresh)
+  //! The exact result when `exact`; otherwise the last exact result (stale, for diagnostics).
+  GroundTruthResult result;
+  //! A rigorous lower bound on the capped clearance at this update (the exact value when
+  //! `exact`); > contact_band_m at every skipped update.
+  double lower_bound_m = 0.0;
+};
+
+//! Ground truth along a trajectory: call update() once per simulation step with the body
+//! pose at the world's current time. Runs GroundTruthChecker::check() only when the
+//! conservative bound cannot rule out a contact or a new window minimum (see
+//! GroundTruthSkipParams); otherwise returns the bound. The bound after an exact check at
+//! (T0, t0) with capped clearance d0, at (T, t):
+//!   body motion  D_b = |p - p0| + 2 |vec(q0^-1 q)| R_max   (>= every body point's displacement;
+//!                      2 |vec| = 2 sin(theta / 2), R_max = body bounding radius)
+//!   static part  >= d0 - D_b
+//!   moving j     >= max(d0 - D_b - |p_j(t) - p_j(t0)|, dist(p, AABB_j(t)) - R_max)
+//!   L = min of these. Moving objects only translate, so |p_j(t) - p_j(t0)| bounds their motion.
+//! Does not allocate in update() beyond what check() does. Not thread-safe.
+class GroundTruthMonitor {
+ public:
+  //! `world` must outlive the monitor. Throws std::invalid_argument for a bad body, cap or
+  //! params.
+  GroundTruthMonitor(BodyGeometry body, const World& world, double distance_cap_m = 2.0,
+                     GroundTruthSkipParams params = {});
+
+  //! Ground truth of the body at T_W_B at the world's current time.
+  const GroundTruthStep& update(const Pose& T_W_B);
+  //! Starts a new window for the min-clearance tolerance (e.g. each planning cycle): the
+  //! window minimum restarts at the cap, and the tolerance refers to it from now on.
+  void start_window();
+
+  std::int64_t updates() const { return updates_; }
+  std::int64_t exact_checks() const { return exact_checks_; }
+  //! Smallest exact clearance since start_window() (the cap if none).
+  double window_min_m() const { return window_min_m_; }
+  //! Smallest exact clearance since construction (the cap if none).
+  double min_m() const { return min_m_; }
+  const GroundTruthSkipParams& params() const { return params_; }
+  GroundTruthChecker& checker() { return checker_; }
+
+ private:
+  double lower_bound(const Pose& T_W_B) const;
+
+  GroundTruthChecker checker_;
+  const World* world_;
+  GroundTruthSkipParams params_;
+  double body_radius_m_;
+  GroundTruthStep step_;
+  bool have_exact_ = false;
+  Pose T0_;                       // pose at the last exact check
+  double t0_s_ = 0.0;             // world time at the last exact check
+  std::uint64_t revision0_ = 0;   // world structure revision at the last exact check
+  std::vector<Vec3> moving0_W_;   // moving objects' positions at the last exact check
+  double window_min_m_;
+  double min_m_;
+  std::int64_t updates_ = 0;
+  std::int64_t exact_checks_ = 0;
 };
 
 }  // namespace omnidwa::sim

@@ -57,6 +57,9 @@ struct SimulationSpec {
   double stall_progress_m = 0.1;
   LatencySpec latency;
   double ground_truth_cap_m = 2.0; //!< clearance above this is reported as this
+  //! Conservative skipping of exact ground-truth checks (YAML: ground_truth_skip,
+  //! ground_truth_tolerance_m, ..._tolerance_fraction, ..._contact_band_m, ..._max_interval_s).
+  GroundTruthSkipParams ground_truth;
   std::vector<std::string> validate() const;
 };
 
