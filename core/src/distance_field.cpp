@@ -48,42 +48,68 @@ std::vector<std::string> DistanceFieldParams::validate() const {
 }
 
 DistanceField::DistanceField(const std::vector<Vec3>& points, const Vec3& center, const DistanceFieldParams& params)
-    : center_(center), cell_(params.cell_m), inv_cell_(1.0 / params.cell_m) {
+    : center_(center), cell_(params.cell_m), inv_cell_(1.0 / params.cell_m), clip_(params.clip_to_box) {
   throw_if_invalid(params.validate(), "DistanceField");
   const int n = static_cast<int>(std::ceil(2.0 * params.half_extent_m / cell_));
   nx_ = ny_ = nz_ = n;
   lo_ = center - Vec3::Constant(0.5 * n * cell_);
   const std::size_t cells = static_cast<std::size_t>(n) * n * n;
-  std::vector<double> g(cells, kInf);
+  // Squared distances in cell units are integers below 3 n^2 <= 3e6 < 2^24: exact in float.
+  constexpr float kInfF = static_cast<float>(kInf);
+  std::vector<float> g(cells, kInfF);
   for (const auto& o : points) {
     const Vec3 f = (o - lo_) * inv_cell_;
-    if (!(f.array() >= 0.0).all() || !(f.array() < n).all())
+    if (!(f.array() >= 0.0).all() || !(f.array() < n).all()) {
+      if (params.clip_to_box) continue;  // left out; bounds() accounts for it
       throw std::invalid_argument("DistanceField: obstacle point outside the field's box");
+    }
     const int ix = static_cast<int>(f.x()), iy = static_cast<int>(f.y()), iz = static_cast<int>(f.z());
-    g[(static_cast<std::size_t>(iz) * n + iy) * n + ix] = 0.0;
+    g[(static_cast<std::size_t>(iz) * n + iy) * n + ix] = 0.0f;
     const Vec3 c = lo_ + cell_ * Vec3(ix + 0.5, iy + 0.5, iz + 0.5);
     point_offset_ = std::max(point_offset_, (o - c).norm());
   }
   // Rounding of the bounds themselves: cover it with a tiny absolute slack.
   point_offset_ += 1e-9;
-  std::vector<double> f(n), d(n), z(n + 1);
+  // Lines are copied out in batches of kBatch neighbours (adjacent in memory for the strided
+  // y and z passes), transformed one by one, and written back: cache-friendly, same values.
+  constexpr int kBatch = 16;
+  std::vector<double> f(static_cast<std::size_t>(n) * kBatch), d(n), z(n + 1);
   std::vector<int> v(n);
+  std::vector<char> any(kBatch);
   auto pass = [&](std::size_t stride, std::size_t outer_a, std::size_t stride_a, std::size_t outer_b, std::size_t stride_b) {
     for (std::size_t a = 0; a < outer_a; ++a)
-      for (std::size_t b = 0; b < outer_b; ++b) {
-        const std::size_t base = a * stride_a + b * stride_b;
-        for (int i = 0; i < n; ++i) f[i] = g[base + i * stride];
-        edt_1d(f.data(), n, d.data(), v.data(), z.data());
-        for (int i = 0; i < n; ++i) g[base + i * stride] = d[i];
+      for (std::size_t b0 = 0; b0 < outer_b; b0 += kBatch) {
+        const int nb = static_cast<int>(std::min<std::size_t>(kBatch, outer_b - b0));
+        const std::size_t base0 = a * stride_a + b0 * stride_b;
+        std::fill(any.begin(), any.end(), 0);
+        for (int i = 0; i < n; ++i)
+          for (int j = 0; j < nb; ++j) {
+            const float x = g[base0 + j * stride_b + i * stride];
+            const double fx = x >= kInfF ? kInf : x;
+            f[static_cast<std::size_t>(j) * n + i] = fx;
+            any[j] |= fx < kInf;
+          }
+        for (int j = 0; j < nb; ++j) {
+          if (!any[j]) continue;  // an empty line stays empty: the transform of all-inf is all-inf
+          edt_1d(f.data() + static_cast<std::size_t>(j) * n, n, d.data(), v.data(), z.data());
+          std::copy(d.begin(), d.end(), f.begin() + static_cast<std::ptrdiff_t>(j) * n);
+        }
+        for (int i = 0; i < n; ++i)
+          for (int j = 0; j < nb; ++j) {
+            if (!any[j]) continue;
+            const double dv = f[static_cast<std::size_t>(j) * n + i];
+            g[base0 + j * stride_b + i * stride] = dv >= kInf ? kInfF : static_cast<float>(dv);
+          }
       }
   };
   const std::size_t sn = n, sn2 = sn * n;
-  pass(1, sn, sn2, sn, sn);    // along x
-  pass(sn, sn, sn2, sn, 1);    // along y
+  pass(1, sn2, sn, 1, 0);      // along x: one line per (y, z), contiguous already
+  pass(sn, sn, sn2, sn, 1);    // along y: lines at x, x+1, ... are neighbours
   pass(sn2, sn, sn, sn, 1);    // along z
-  dist_.resize(cells);
+  // In place: squared cell distances -> metres.
   for (std::size_t i = 0; i < cells; ++i)
-    dist_[i] = g[i] >= 0.5 * kInf ? 1e30f : static_cast<float>(std::sqrt(g[i]) * cell_);
+    g[i] = g[i] >= 0.5f * kInfF ? 1e30f : static_cast<float>(std::sqrt(static_cast<double>(g[i])) * cell_);
+  dist_ = std::move(g);
   // float rounding of D: relative 6e-8, absolute < 1e-6 for D < 16 m; fold it into the slack.
   point_offset_ += 1e-6;
 }

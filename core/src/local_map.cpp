@@ -19,6 +19,8 @@ std::vector<std::string> LocalMapParams::validate() const {
                 std::to_string(refresh_distance_m));
   if (!std::isfinite(field_cell_m) || field_cell_m <= 0.0)
     p.push_back("local_map.field_cell_m must be finite and > 0, got " + std::to_string(field_cell_m));
+  if (!std::isfinite(field_half_extent_m) || field_half_extent_m < 0.0)
+    p.push_back("local_map.field_half_extent_m must be finite and >= 0, got " + std::to_string(field_half_extent_m));
   if (background && (!std::isfinite(background_slack_m) || background_slack_m < 0.0 ||
                      refresh_distance_m + background_slack_m >= radius_m))
     p.push_back("local_map.background_slack_m must be >= 0 with refresh_distance_m + background_slack_m < radius_m, got " +
@@ -46,10 +48,12 @@ LocalMap::Built LocalMap::build(const Vec3& p_W) const {
     return a.z() < b.z();
   });
   Built b{p_W, nullptr};
-  if (params_.backend == StaticBackend::DistanceField)
-    b.map = std::make_shared<FieldBackedMap>(std::move(pts), p_W, DistanceFieldParams{params_.field_cell_m, params_.radius_m});
-  else
+  if (params_.backend == StaticBackend::DistanceField) {
+    const double half = params_.field_half_extent_m > 0.0 ? std::min(params_.field_half_extent_m, params_.radius_m) : params_.radius_m;
+    b.map = std::make_shared<FieldBackedMap>(std::move(pts), p_W, DistanceFieldParams{params_.field_cell_m, half, half < params_.radius_m});
+  } else {
     b.map = std::make_shared<KdTreeMap>(std::move(pts));
+  }
   return b;
 }
 

@@ -362,6 +362,7 @@ ScenarioSpec parse_scenario_yaml(std::string_view text, std::string_view source,
     if (auto k = p.optional("backend"))
       s.local_map.backend = k->as_one_of({"kdtree", "distance-field"}) == "kdtree" ? StaticBackend::KdTree : StaticBackend::DistanceField;
     if (auto k = p.optional("field_cell_m")) s.local_map.field_cell_m = k->as_double();
+    if (auto k = p.optional("field_half_extent_m")) s.local_map.field_half_extent_m = k->as_double();
     if (auto k = p.optional("background")) s.local_map.background = k->as_bool();
     if (auto k = p.optional("background_slack_m")) s.local_map.background_slack_m = k->as_double();
     p.finish();

@@ -11,6 +11,7 @@
 //   D_c - e_P - |p - x_c|  <=  d(p)  <=  D_c + e_P + |p - x_c|.
 // any_closer_than(p, r): false if the lower bound >= r, true if the upper bound < r, else
 // the exact query decides. Outside the box: the exact query.
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,6 +23,11 @@ namespace omnidwa {
 struct DistanceFieldParams {
   double cell_m = 0.05;         //!< grid cell edge [m]
   double half_extent_m = 4.0;   //!< the box is centre +- this on every axis
+  //! false: every point must lie in the box (std::invalid_argument otherwise). true: points
+  //! outside are allowed and left out of the transform; a point outside is at least as far from
+  //! a query p as the box's boundary, so the lower bound becomes min(D_c - e_P - |p - x_c|,
+  //! distance from p to the boundary), and the upper bound (from the points inside) stays valid.
+  bool clip_to_box = false;
   std::vector<std::string> validate() const;
 };
 
@@ -44,6 +50,10 @@ class DistanceField {
     const double D = dist_[(static_cast<std::size_t>(iz) * ny_ + iy) * nx_ + ix];
     *lower = D - off;
     *upper = D + off;
+    if (clip_) {
+      const double edge = std::min({fx, fy, fz, nx_ - fx, ny_ - fy, nz_ - fz}) * cell_ - 1e-9;
+      *lower = std::min(*lower, edge);
+    }
     return true;
   }
 
@@ -57,6 +67,7 @@ class DistanceField {
   Vec3 center_, lo_;
   double cell_, inv_cell_, point_offset_ = 0.0;
   int nx_, ny_, nz_;
+  bool clip_ = false;
   std::vector<float> dist_;  // metres; +inf-like (1e30) when there are no points
 };
 

@@ -22,6 +22,12 @@ struct LocalMapParams {
   double refresh_distance_m = 0.5;  //!< start a rebuild when the vehicle moved this far
   StaticBackend backend = StaticBackend::DistanceField;
   double field_cell_m = 0.05;       //!< distance-field cell edge [m]
+  //! The field's box is the centre +- this (capped at radius_m; 0 = radius_m). Rollouts stay
+  //! within about refresh + slack + |v| H + the vehicle's reach of the centre (~2.7 m by
+  //! default); queries nearer the box's edge than the field can decide go to the exact
+  //! KD-tree, and points outside the box still count (DistanceFieldParams::clip_to_box), so
+  //! decisions never depend on it: only the build time (cells ~ extent^3) and the fallbacks do.
+  double field_half_extent_m = 3.0;
   //! Rebuild in a background thread and swap it in when ready. The old local set stays in
   //! use meanwhile; only if the vehicle gets background_slack_m beyond refresh_distance_m
   //! before the new one is ready does update() wait for it.

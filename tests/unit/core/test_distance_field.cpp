@@ -42,6 +42,35 @@ TEST(DistanceField, BoundsContainTheTrueDistance) {
   }
 }
 
+// A box smaller than the point set (clip_to_box): points outside are left out of the transform,
+// and the bounds still contain the true distance to ALL points; the field-backed map decides
+// exactly as the brute-force oracle.
+TEST(DistanceField, ClippedBoxBoundsStillContainTheTrueDistance) {
+  std::mt19937_64 rng(81);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 600; ++i) pts.push_back(test::random_vec(rng, -3.5, 3.5));
+  EXPECT_THROW(DistanceField(pts, Vec3::Zero(), {.cell_m = 0.07, .half_extent_m = 2.0}), std::invalid_argument);
+  DistanceField f(pts, Vec3::Zero(), {.cell_m = 0.07, .half_extent_m = 2.0, .clip_to_box = true});
+  FieldBackedMap m(pts, Vec3::Zero(), {.cell_m = 0.07, .half_extent_m = 2.0, .clip_to_box = true});
+  BruteForceMap brute(pts);
+  int decided = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 p = test::random_vec(rng, -2.1, 2.1);
+    const double d = std::sqrt(brute.nearest_squared(p));
+    double lo, hi;
+    if (f.bounds(p, &lo, &hi)) {
+      ASSERT_LE(lo, d);
+      ASSERT_GE(hi, d);
+    }
+    const double r = 0.05 + 0.3 * (i % 7) / 6.0;
+    ASSERT_EQ(m.any_closer_than(p, r), brute.any_closer_than(p, r)) << i;
+    decided += m.classify(p, r) != 2;
+  }
+  // Points near the box's edge see the outside points (lower bound = edge distance); the
+  // field still decides most queries.
+  EXPECT_GT(decided, 10000);
+}
+
 // >= 100,000 random rollouts: the field-backed backend gives the same first-collision index as
 // the KD-tree (and the brute-force oracle), including spheres exactly at the threshold.
 TEST(DistanceField, IdenticalDecisionsToKdTreeOn100kRollouts) {
