@@ -15,25 +15,20 @@
 #       threat)                          -> results/paper/e7/NAME/
 # and `omnidwa report results/paper` (report.md: paper vs ours, plots/*.png).
 #
-# Size (PAPER_SIZE). Wall times of each stage at the small size on 2 cores, measured on a
-# shared machine (E6/E7: load average ~5 from other jobs, so an upper bound; E1-E5: one run of
-# the E1-E5 suite, ~11 min); paper_sh.txt records the stage times of every run:
-#   small (default)  finishes in < 30 min on 2 cores (measured total ~20 min):
-#                      E1  bench, 3 repeats                                  ~0.2 min
-#                      E2  8 configurations x 5 trials                       ~3 min
-#                      E3  81-configuration grid x 1 trial                   ~5.5 min
-#                      E4  5 trials                                          ~0.5 min
-#                      E5  4 trials per scenario (2 per gap scenario)        ~2 min
-#                      E6  22 sets: 10 trials per shipped scenario, 5 per
-#                          weight copy (110 trials; most copies stall early) ~7 min
-#                      E7  6 trials per e7 scenario, 4 of e8                 ~1.5 min
-#                      report                                                ~0.5-1 min
-#   full             the statistics the paper's figures deserve (hours on 2 cores; shard E3
-#                    across machines instead, docs/experiments.md): 20 trials per E2
-#                    configuration, a 625-configuration E3 grid with 3 trials each, 20 E4 and
-#                    10 E5 trials, 30 trials per E6 set (the paper's ~29; 660 trials, ~40 min
-#                    at the load above), 20 per E7 scenario and 10 of e8 (~5 min), the bench
-#                    with 10 repeats.
+# Size (PAPER_SIZE). paper_sh.txt in the results folder records the stage times of every run.
+#   small (default)  finishes in < 30 min on 2 cores: measured 7.3 min on 2026-12-15 with a
+#                    fresh-root build running beside it (per-stage times in docs/experiments.md):
+#                      E1  bench, 5 repeats
+#                      E2  8 configurations x 20 trials
+#                      E3  the 625-configuration grid x 1 trial
+#                      E4  20 trials
+#                      E5  10 trials per scenario (also per gap scenario)
+#                      E6  22 sets: 30 trials per shipped scenario, 20 per weight copy
+#                      E7  20 trials per e7 scenario, 10 of e8
+#   full             3 trials per E3 configuration (shard E3 across machines instead,
+#                    docs/experiments.md), 50 trials per E2 configuration and of E4, 30 per E5
+#                    scenario, 100 per shipped E6 scenario and 50 per weight copy, 50 per E7
+#                    scenario and 30 of e8, the bench with 10 repeats (about 3x the small size).
 # Environment: JOBS (parallel trials and build jobs, default 2), PAPER_OUT (default
 # results/paper; emptied first), BUILD_DIR (default build), PAPER_SKIP_BUILD=1 (use the
 # existing BUILD_DIR/bin/omnidwa as it is), PAPER_ONLY (comma-separated stages, e.g.
@@ -53,10 +48,10 @@ run() { echo "+ $*" >&2; "$@"; }
 
 case "${size}" in
   small)
-    n_e2=5 n_e3=1 n_e4=5 n_e5=4 n_gaps=2 bench_repeats=3 n_e6=10 n_e6_var=5 n_e7=6 n_e8=4
-    grid='goal=20:60:20,head=10:50:20,path=10:30:10,look=5:15:5' ;;
+    n_e2=20 n_e3=1 n_e4=20 n_e5=10 n_gaps=10 bench_repeats=5 n_e6=30 n_e6_var=20 n_e7=20 n_e8=10
+    grid='goal=10:50:10,head=0:40:10,path=0:40:10,look=0:40:10' ;;
   full)
-    n_e2=20 n_e3=3 n_e4=20 n_e5=10 n_gaps=10 bench_repeats=10 n_e6=30 n_e6_var=30 n_e7=20 n_e8=10
+    n_e2=50 n_e3=3 n_e4=50 n_e5=30 n_gaps=30 bench_repeats=10 n_e6=100 n_e6_var=50 n_e7=50 n_e8=30
     grid='goal=10:50:10,head=0:40:10,path=0:40:10,look=0:40:10' ;;
   *) echo "paper.sh: PAPER_SIZE must be small or full, got '${size}'" >&2; exit 2 ;;
 esac
