@@ -66,6 +66,43 @@ void BM_PlanningCycle(benchmark::State& st) {
   st.SetLabel(std::string(sim::to_string(kind)) + (field ? "/distance-field" : "/kdtree"));
 }
 
+// Steady state: the same scene, but the planner keeps its previous best command from cycle to
+// cycle (no reset), as in flight after the first cycle, so the cost-bound pruning starts from a
+// good bound. Args as BM_PlanningCycle.
+void BM_PlanningCycleWarm(benchmark::State& st) {
+  const int samples = static_cast<int>(st.range(0));
+  const auto points = static_cast<std::size_t>(st.range(1));
+  const bool field = st.range(2) == 1;
+  const auto kind = st.range(3) == 0 ? sim::SceneKind::Room : sim::SceneKind::Clutter;
+  const Prepared& p = prepared(kind, points, field);
+  PlannerConfig c;
+  c.sampler.samples = samples;
+  c.threads = static_cast<int>(st.range(4));
+  if (!field) {
+    c.collision = {};
+    c.path_grid_cell_m = 0.0;
+    c.prune_by_cost_bound = false;
+  }
+  c.agile = {40, 20, 30, 10, 1, 10};
+  Planner planner(sim::bench_vehicle(), c);
+  Rng rng(1);
+  PlanResult r;
+  for (int k = 0; k < 3; ++k) planner.plan(p.scene.state, p.scene.path, {p.map.get(), p.unknown.get()}, rng, r);
+  for (auto _ : st) {
+    planner.plan(p.scene.state, p.scene.path, {p.map.get(), p.unknown.get()}, rng, r);
+    benchmark::DoNotOptimize(r.command);
+  }
+  st.counters["feasible"] = static_cast<double>(r.counts.feasible);
+  st.counters["pruned"] = static_cast<double>(r.counts.pruned);
+  st.SetLabel(std::string(sim::to_string(kind)) + (field ? "/distance-field" : "/kdtree") + "/warm");
+}
+
+void warm_grid(benchmark::internal::Benchmark* b) {
+  for (int scene : {0, 1})
+    for (int backend : {0, 1})
+      for (int points : {54, 100000}) b->Args({20000, points, backend, scene, 1});
+}
+
 void grid(benchmark::internal::Benchmark* b) {
   for (int scene : {0, 1})
     for (int backend : {0, 1})
@@ -77,5 +114,6 @@ void grid(benchmark::internal::Benchmark* b) {
 }  // namespace
 
 BENCHMARK(BM_PlanningCycle)->Apply(grid)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlanningCycleWarm)->Apply(warm_grid)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
