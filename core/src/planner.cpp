@@ -387,11 +387,19 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   std::size_t done_chunks = chunks;
   const bool deadline = config_.deadline_s > 0.0;
   const auto t_stop = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(config_.deadline_s));
+  // With pruning, chunk 0 runs first and alone, and its best J tightens the bound every later
+  // chunk starts from (the same for any thread count: chunk 0's result does not depend on it).
+  std::size_t first_chunk = 0;
+  if (prune && chunks > 1) {
+    eval_chunk(0);
+    for (std::uint32_t j = 0; j < m.feasible_count[0]; ++j) seed_bound = std::min(seed_bound, m.total[m.feasible_idx[j]]);
+    first_chunk = 1;
+  }
   if (config_.threads > 1) {
     // Chunks in order, one wave of `threads` chunks at a time; with a deadline the wave in
     // flight finishes and no further wave starts.
     const std::size_t wave = static_cast<std::size_t>(config_.threads);
-    for (std::size_t c0 = 0; c0 < chunks; c0 += wave) {
+    for (std::size_t c0 = first_chunk; c0 < chunks; c0 += wave) {
       if (deadline && c0 > 0 && std::chrono::steady_clock::now() >= t_stop) {
         done_chunks = c0;
         out.deadline_hit = true;
@@ -407,7 +415,7 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
       c0 = c1 - wave;
     }
   } else {
-    for (std::size_t c = 0; c < chunks; ++c) {
+    for (std::size_t c = first_chunk; c < chunks; ++c) {
       if (deadline && c > 0 && std::chrono::steady_clock::now() >= t_stop) {
         done_chunks = c;
         out.deadline_hit = true;
