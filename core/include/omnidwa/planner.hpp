@@ -44,7 +44,7 @@ struct PlannerConfig {
   CollisionOptions collision{.bounding_sphere_early_out = true, .rollout_bound_early_out = true};
   //! Branch and bound over the cost (beyond the paper; same command bit for bit): a sample
   //! whose partial J (the terms computed so far, summed in eq. 2's order) already exceeds the
-  //! best J found so far in its chunk (seeded with the current and previous-best commands) cannot
+  //! best J found so far in its chunk (seeded with the current and previous-best commands and chunk 0's best) cannot
   //! win, because every skipped term is >= 0 (C_face >= -1e-15, covered by a margin); it is
   //! dropped before its remaining terms, its full rollout and its collision test. Pruned samples
   //! are counted in PlanCounts::pruned and get no costs. Off when record_all_rollouts is on.
