@@ -37,7 +37,10 @@ const Prepared& prepared(sim::SceneKind kind, std::size_t points, bool field) {
 // Args: samples, obstacle points, backend (0 kdtree paper-faithful: per-sphere queries, plain
 // C_path, no pruning; 1 distance field with the planner's defaults: both collision early-outs,
 // path grid, cost-bound pruning), scene (0 room, 1 clutter), threads.
-void BM_PlanningCycle(benchmark::State& st) {
+// warm = false (BM_PlanningCycle): the planner is reset before every measured cycle, the first
+// cycle of a flight. warm = true (BM_PlanningCycleWarm): it keeps its previous best command from
+// cycle to cycle, as in flight, so the cost-bound pruning starts from a good bound.
+void run_cycles(benchmark::State& st, bool warm) {
   const int samples = static_cast<int>(st.range(0));
   const auto points = static_cast<std::size_t>(st.range(1));
   const bool field = st.range(2) == 1;
@@ -46,56 +49,26 @@ void BM_PlanningCycle(benchmark::State& st) {
   PlannerConfig c;
   c.sampler.samples = samples;
   c.threads = static_cast<int>(st.range(4));
-  if (!field) {  // the paper-faithful evaluation (cmd_bench.cpp does the same)
-    c.collision = {};
-    c.path_grid_cell_m = 0.0;
-    c.prune_by_cost_bound = false;
-  }
   c.agile = {40, 20, 30, 10, 1, 10};  // all six terms on (O_u is non-empty: Agile mode)
+  if (!field) c = c.paper_faithful();
   Planner planner(sim::bench_vehicle(), c);
   Rng rng(1);
   PlanResult r;
-  planner.plan(p.scene.state, p.scene.path, {p.map.get(), p.unknown.get()}, rng, r);
+  const Obstacles obstacles{p.map.get(), p.unknown.get()};
+  for (int k = 0; k < (warm ? 3 : 1); ++k) planner.plan(p.scene.state, p.scene.path, obstacles, rng, r);
   for (auto _ : st) {
-    planner.reset();
-    planner.plan(p.scene.state, p.scene.path, {p.map.get(), p.unknown.get()}, rng, r);
+    if (!warm) planner.reset();
+    planner.plan(p.scene.state, p.scene.path, obstacles, rng, r);
     benchmark::DoNotOptimize(r.command);
   }
   st.counters["feasible"] = static_cast<double>(r.counts.feasible);
   st.counters["rejected"] = static_cast<double>(r.counts.rejected_static + r.counts.rejected_unknown);
-  st.SetLabel(std::string(sim::to_string(kind)) + (field ? "/distance-field" : "/kdtree"));
+  st.counters["pruned"] = static_cast<double>(r.counts.pruned);
+  st.SetLabel(std::string(sim::to_string(kind)) + (field ? "/distance-field" : "/kdtree") + (warm ? "/warm" : ""));
 }
 
-// Steady state: the same scene, but the planner keeps its previous best command from cycle to
-// cycle (no reset), as in flight after the first cycle, so the cost-bound pruning starts from a
-// good bound. Args as BM_PlanningCycle.
-void BM_PlanningCycleWarm(benchmark::State& st) {
-  const int samples = static_cast<int>(st.range(0));
-  const auto points = static_cast<std::size_t>(st.range(1));
-  const bool field = st.range(2) == 1;
-  const auto kind = st.range(3) == 0 ? sim::SceneKind::Room : sim::SceneKind::Clutter;
-  const Prepared& p = prepared(kind, points, field);
-  PlannerConfig c;
-  c.sampler.samples = samples;
-  c.threads = static_cast<int>(st.range(4));
-  if (!field) {
-    c.collision = {};
-    c.path_grid_cell_m = 0.0;
-    c.prune_by_cost_bound = false;
-  }
-  c.agile = {40, 20, 30, 10, 1, 10};
-  Planner planner(sim::bench_vehicle(), c);
-  Rng rng(1);
-  PlanResult r;
-  for (int k = 0; k < 3; ++k) planner.plan(p.scene.state, p.scene.path, {p.map.get(), p.unknown.get()}, rng, r);
-  for (auto _ : st) {
-    planner.plan(p.scene.state, p.scene.path, {p.map.get(), p.unknown.get()}, rng, r);
-    benchmark::DoNotOptimize(r.command);
-  }
-  st.counters["feasible"] = static_cast<double>(r.counts.feasible);
-  st.counters["pruned"] = static_cast<double>(r.counts.pruned);
-  st.SetLabel(std::string(sim::to_string(kind)) + (field ? "/distance-field" : "/kdtree") + "/warm");
-}
+void BM_PlanningCycle(benchmark::State& st) { run_cycles(st, false); }
+void BM_PlanningCycleWarm(benchmark::State& st) { run_cycles(st, true); }
 
 void warm_grid(benchmark::internal::Benchmark* b) {
   for (int scene : {0, 1})

@@ -56,11 +56,7 @@ int bench(const BenchArgs& a) {
           cfg.sampler.samples = s;
           cfg.threads = threads;
           const bool fast = backend == "distance-field";
-          if (!fast) {  // the paper-faithful evaluation: per-sphere KD-tree queries, every term in full
-            cfg.collision = {};
-            cfg.path_grid_cell_m = 0.0;
-            cfg.prune_by_cost_bound = false;
-          }
+          if (!fast) cfg = cfg.paper_faithful();  // per-sphere KD-tree queries, every term in full
           Planner planner(sim::bench_vehicle(), cfg);
           const DistanceQuery* map = fast ? static_cast<const DistanceQuery*>(&field) : &tree;
           Rng rng(1);

@@ -50,6 +50,14 @@ std::vector<std::string> PlannerConfig::validate() const {
   return p;
 }
 
+PlannerConfig PlannerConfig::paper_faithful() const {
+  PlannerConfig c = *this;
+  c.collision = {};
+  c.path_grid_cell_m = 0.0;
+  c.prune_by_cost_bound = false;
+  return c;
+}
+
 namespace {
 // Rollouts are evaluated in fixed chunks so the work split never depends on the thread
 // count (each rollout's result depends only on its own inputs anyway).

@@ -58,6 +58,10 @@ struct PlannerConfig {
   bool record_all_rollouts = false;  //!< keep every rollout's costs for visualisation
   double max_quaternion_norm_error = 1e-3;  //!< state quaternion must have |norm - 1| <= this
   std::vector<std::string> validate() const;
+  //! This configuration with every speed-up that the paper does not have turned off (per-sphere
+  //! eq. 1 queries, the plain C_path loop, no cost-bound pruning): the faithful reference the
+  //! benchmarks and exactness tests compare against. Same decisions as the original.
+  PlannerConfig paper_faithful() const;
 };
 
 struct VehicleState {

@@ -30,14 +30,6 @@ int cases(int fallback) {
   return fallback;
 }
 
-PlannerConfig faithful_config() {
-  PlannerConfig c;
-  c.prune_by_cost_bound = false;
-  c.collision = {};            // per-sphere test only
-  c.path_grid_cell_m = 0.0;    // the plain segment loop
-  return c;
-}
-
 void expect_same_decision(const PlanResult& a, const PlanResult& b, int n) {
   ASSERT_EQ(a.status, b.status) << "case " << n;
   ASSERT_EQ(a.best_index, b.best_index) << "case " << n;
@@ -63,8 +55,10 @@ TEST(PlannerPruning, FastPathsDecideExactlyAsTheFaithfulEvaluation) {
   fast.sampler.samples = 400;
   PlannerConfig plain = fast;
   plain.prune_by_cost_bound = false;
-  PlannerConfig faithful = faithful_config();
-  faithful.sampler.samples = 400;
+  const PlannerConfig faithful = fast.paper_faithful();
+  // paper_faithful(): per-sphere test only, the plain segment loop, no pruning.
+  EXPECT_FALSE(faithful.prune_by_cost_bound || faithful.collision.bounding_sphere_early_out ||
+               faithful.collision.rollout_bound_early_out || faithful.path_grid_cell_m != 0.0);
   std::size_t pruned = 0, rejected = 0, ok = 0;
   const int n_cases = cases(120);
   for (int n = 0; n < n_cases; ++n) {
