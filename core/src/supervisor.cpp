@@ -1,17 +1,12 @@
 #include "omnidwa/supervisor.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 
+#include "omnidwa/vehicle.hpp"  // format_number
+
 namespace omnidwa {
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -50,7 +45,7 @@ std::vector<std::string> SupervisorParams::validate() const {
   auto check = [&](const char* n, double v, bool allow_zero) {
     if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0))
       p.push_back(std::string("supervisor.") + n + " must be finite and " + (allow_zero ? ">= 0" : "> 0") +
-                  ", got " + num(v));
+                  ", got " + format_number(v));
   };
   check("stall_time_s", stall_time_s, false);
   check("stall_progress_m", stall_progress_m, true);

@@ -1,21 +1,15 @@
 #include "omnidwa/tracking.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 
 #include <Eigen/Cholesky>
 
 #include "omnidwa/obstacle_map.hpp"
+#include "omnidwa/vehicle.hpp"  // format_number
 
 namespace omnidwa {
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 }  // namespace
 
@@ -120,15 +114,15 @@ double ConstantVelocityKF::mahalanobis_squared(const Vec3& z) const {
 std::vector<std::string> ThreatTrackerParams::validate() const {
   std::vector<std::string> p;
   auto positive = [&](const char* n, double v) {
-    if (!std::isfinite(v) || v <= 0.0) p.push_back(std::string("tracker.") + n + " must be finite and > 0, got " + num(v));
+    if (!std::isfinite(v) || v <= 0.0) p.push_back(std::string("tracker.") + n + " must be finite and > 0, got " + format_number(v));
   };
   auto non_negative = [&](const char* n, double v) {
-    if (!std::isfinite(v) || v < 0.0) p.push_back(std::string("tracker.") + n + " must be finite and >= 0, got " + num(v));
+    if (!std::isfinite(v) || v < 0.0) p.push_back(std::string("tracker.") + n + " must be finite and >= 0, got " + format_number(v));
   };
   positive("gate_chi2", gate_chi2);
   if (!std::isfinite(spawn_gate_chi2) || spawn_gate_chi2 < gate_chi2)
-    p.push_back("tracker.spawn_gate_chi2 must be finite and >= gate_chi2 (" + num(gate_chi2) + "), got " +
-                num(spawn_gate_chi2));
+    p.push_back("tracker.spawn_gate_chi2 must be finite and >= gate_chi2 (" + format_number(gate_chi2) + "), got " +
+                format_number(spawn_gate_chi2));
   if (confirm_hits < 1) p.push_back("tracker.confirm_hits must be >= 1, got " + std::to_string(confirm_hits));
   if (max_misses < 0) p.push_back("tracker.max_misses must be >= 0, got " + std::to_string(max_misses));
   non_negative("speed_threshold_mps", speed_threshold_mps);

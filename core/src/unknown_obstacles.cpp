@@ -1,18 +1,13 @@
 #include "omnidwa/unknown_obstacles.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <numeric>
 
+#include "omnidwa/vehicle.hpp"  // format_number
+
 namespace omnidwa {
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 constexpr double kMaxOriginNorm_m = 1e9;  // keeps voxel keys far from int64 overflow
 
@@ -23,13 +18,13 @@ std::vector<std::string> UnknownObstacleParams::validate() const {
   auto finite_ge = [&](const char* n, double v, double lo, bool strict) {
     if (!std::isfinite(v) || (strict ? !(v > lo) : !(v >= lo)))
       p.push_back(std::string("unknown_obstacles.") + n + " must be finite and " + (strict ? "> " : ">= ") +
-                  num(lo) + ", got " + num(v));
+                  format_number(lo) + ", got " + format_number(v));
   };
   finite_ge("range_min_m", range_min_m, 0.0, false);
   finite_ge("range_max_m", range_max_m, 0.0, true);
   if (std::isfinite(range_min_m) && std::isfinite(range_max_m) && range_max_m < range_min_m)
-    p.push_back("unknown_obstacles.range_max_m must be >= range_min_m (" + num(range_min_m) + "), got " +
-                num(range_max_m));
+    p.push_back("unknown_obstacles.range_max_m must be >= range_min_m (" + format_number(range_min_m) + "), got " +
+                format_number(range_max_m));
   finite_ge("voxel_size_m", voxel_size_m, 0.0, true);
   finite_ge("static_detection_threshold_m", static_detection_threshold_m, 0.0, false);
   finite_ge("ttl_s", ttl_s, 0.0, true);
