@@ -11,6 +11,7 @@ add_library(omnidwa_core
   src/dynamic_window.cpp
   src/sampler.cpp
   src/global_path.cpp
+  src/cost_bounds.cpp
   src/cost_terms.cpp
   src/planner.cpp
   src/path_generation.cpp

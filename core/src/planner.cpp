@@ -1,9 +1,12 @@
 #include "omnidwa/planner.hpp"
 
+#include "omnidwa/cost_bounds.hpp"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -79,7 +82,11 @@ struct Planner::Impl {
   std::vector<std::uint32_t> pruned_count;   // per chunk
   std::vector<std::uint8_t> pruned;          // per sample
   std::vector<SampleStage> stage_order;      // assign_stages(config), computed once
+  std::vector<double> lower;                 // best-first pass 1: lower bound of J per sample
+  std::vector<std::uint32_t> heap;           // best-first pass 2: samples not yet decided
+  std::vector<std::uint32_t> batch;          // best-first pass 2: the batch in evaluation
   PathDistanceGrid path_grid;
+  UnknownCostBounds unknown_bounds;
   bool recorded = false;
 
   Impl(const VehicleModel& v, const PlannerConfig& c)
@@ -97,6 +104,9 @@ struct Planner::Impl {
     feasible_count.resize((n + kChunk - 1) / kChunk);
     pruned_count.resize((n + kChunk - 1) / kChunk);
     pruned.resize(n);
+    lower.resize(n);
+    heap.reserve(n);
+    batch.reserve(n);
   }
 };
 
@@ -210,8 +220,11 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
     ctx.path_segment_first = path.segment_at(tracker_.progress_m() - config_.path_window_behind_m);
     ctx.path_segment_last = path.segment_at(tracker_.progress_m() + config_.path_window_ahead_m) + 1;
   }
-  if (path.segment_count() > 0 && config_.path_grid_cell_m > 0.0 &&
-      ((out.mode == PlannerMode::Agile ? config_.agile.path : config_.standard.path) != 0.0 || config_.record_all_rollouts)) {
+  const bool want_path_grid =
+      path.segment_count() > 0 && config_.path_grid_cell_m > 0.0 &&
+      ((out.mode == PlannerMode::Agile ? config_.agile.path : config_.standard.path) != 0.0 || config_.record_all_rollouts);
+  auto build_path_grid = [&] {
+    if (!want_path_grid || ctx.path_grid) return;
     // Rollout positions stay within |v| H of the vehicle (the body origin moves at |v_B|), and
     // every sampled |v_B| is at most the window's largest; outside the grid the exact loop is
     // used anyway.
@@ -220,7 +233,7 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
     const double reach = std::sqrt(vmax2) * config_.horizon_s + 0.05;
     m.path_grid.build(path, ctx.path_segment_first, ctx.path_segment_last, state.T_W_B.p_W, reach, config_.path_grid_cell_m);
     ctx.path_grid = &m.path_grid;
-  }
+  };
   ctx.camera_axis_B = vehicle_.camera.optical_axis_B();
   ctx.unknown = has_unknown ? obstacles.unknown : nullptr;
   ctx.field_radius_m = config_.field_radius_m;
@@ -297,40 +310,28 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   auto beyond = [&](double partial, double bound) {
     return partial > bound + 1e-12 * (1.0 + std::abs(bound)) + w[kFace] * 1e-15;
   };
-  // O_u's enclosing ball for the C_clear lower bound (centroid and farthest point), once per cycle.
-  Vec3 clear_lb_center = Vec3::Zero();
-  double clear_lb_radius = 0.0, clear_lb_count = 0.0;
-  const double dmin2 = config_.clearance_min_distance_m * config_.clearance_min_distance_m;
-  if (w[kClear] != 0.0 && ctx.unknown && config_.prune_by_cost_bound) {
-    const auto& pts = ctx.unknown->points();
-    for (const Vec3& o : pts) clear_lb_center += o;
-    clear_lb_center /= static_cast<double>(pts.size());
-    for (const Vec3& o : pts) clear_lb_radius = std::max(clear_lb_radius, (o - clear_lb_center).norm());
-    clear_lb_radius = clear_lb_radius * (1.0 + 1e-12) + 1e-12;
-    clear_lb_count = static_cast<double>(pts.size());
-  }
-  auto eval_one_pruned = [&](std::size_t i, double bound, bool& was_pruned) {
+  // Lower bounds of eqs. 7 and 8 over this cycle's O_u (cost_bounds.hpp), built once.
+  const bool clear_face_bounds = (w[kClear] != 0.0 || w[kFace] != 0.0) && ctx.unknown && config_.prune_by_cost_bound;
+  if (clear_face_bounds) m.unknown_bounds.build(ctx.unknown->points(), ctx.field_radius_m, ctx.clearance_min_distance_m);
+  auto clear_lower_bound = [&](const Vec3& pS) {
+    return clear_face_bounds && w[kClear] != 0.0 ? w[kClear] * m.unknown_bounds.clear_lower_bound(pS) : 0.0;
+  };
+  auto face_lower_bound = [&](const Vec3& pS, const Quat& qS) {
+    return clear_face_bounds && w[kFace] != 0.0 ? w[kFace] * m.unknown_bounds.face_lower_bound(pS, qS * ctx.camera_axis_B) : 0.0;
+  };
+  // The rest of a sample's evaluation once its end pose (slot K-1) and cst[kGoal], cst[kHead],
+  // cst[kLook] are known: J, or +inf if pruned against `bound` or invalid (eq. 1).
+  auto finish_pruned = [&](std::size_t i, double* cst, double bound, bool& was_pruned) {
     was_pruned = false;
-    const Twist xi = m.twists.get(i);
-    const Pose end = integrate_twist(T0, xi, H);
-    m.rollouts.set_pose(i, K - 1, end);
     const Vec3 pS = m.rollouts.position(i, K - 1);
     const Quat qS = m.rollouts.orientation(i, K - 1);
-    double cst[kCostTermCount] = {0, 0, 0, 0, 0, 0};
-    if (w[kGoal] != 0.0) cst[kGoal] = cost_goal(pS, ctx.p_goal_W);
-    if (w[kHead] != 0.0) cst[kHead] = cost_head(qS, ctx.q_goal_W);
-    if (w[kLook] != 0.0) cst[kLook] = cost_look(pS, qS, ctx.camera_axis_B, ctx.p_look_W);
+    const Twist xi = m.twists.get(i);
     double P = 0.0;
     P += w[kGoal] * cst[kGoal];
     P += w[kHead] * cst[kHead];
     P += w[kLook] * cst[kLook];
-    if (clear_lb_count > 0) {
-      // Lower bound of eq. 7 from O_u's enclosing ball (centre c, radius r): if |p_S - c| + r
-      // < r_field every point counts, and each 1/max(d^2, d_min^2) >= 1/max((|p_S - c| + r)^2, d_min^2).
-      const double D = (pS - clear_lb_center).norm() + clear_lb_radius;
-      if (D < ctx.field_radius_m * (1.0 - 1e-12))
-        P += w[kClear] * (clear_lb_count / std::max(D * D, dmin2) * (1.0 - 1e-9));
-    }
+    P += clear_lower_bound(pS);
+    P += face_lower_bound(pS, qS);
     auto prune = [&] {
       was_pruned = true;
       m.hit_static[i] = m.hit_unknown[i] = -1;
@@ -338,7 +339,7 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
       return inf;
     };
     if (beyond(P, bound)) return prune();
-    compute_rollout(T0, xi, end, H, m.rollouts, i);
+    compute_rollout(T0, xi, {pS, qS}, H, m.rollouts, i);
     if (w[kPath] != 0.0) cst[kPath] = cost_path(ctx, m.rollouts, i);
     double J = 0.0;  // eq. 2, summed in CostTermId order (the same sums as the plain path)
     for (int t = kGoal; t <= kLook; ++t) J += w[t] * cst[t];
@@ -361,101 +362,233 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
     m.total[i] = J;
     return J;
   };
-  const bool prune = config_.prune_by_cost_bound && !config_.record_all_rollouts;
-  // The bound every chunk starts from: the better of the current and previous-best commands
-  // (slots 0 and 1, evaluated in full first), so it is the same for any thread count.
-  double seed_bound = inf;
-  if (prune) {
-    bool dummy;
-    for (std::size_t i = 0; i < std::min<std::size_t>(2, n); ++i) seed_bound = std::min(seed_bound, eval_one_pruned(i, inf, dummy));
-  }
-  auto eval_chunk_pruned = [&](std::size_t c) {
-    const std::size_t first = c * kChunk, last = std::min(n, first + kChunk);
-    if (streams) sample_twists_streams(config_.sampler, window, state.twist_B, previous_best_, stream_seed, m.stages, m.twists, std::max<std::size_t>(first, 2), last);
-    std::uint32_t nf = 0, np = 0;
-    double bound = seed_bound;
-    for (std::size_t i = first; i < last; ++i) {
-      double J;
-      bool was_pruned = false;
-      if (i < 2) J = m.total[i];  // evaluated for the seed bound
-      else J = eval_one_pruned(i, bound, was_pruned);
-      m.pruned[i] = was_pruned;
-      np += was_pruned;
-      if (J < inf) {
-        m.feasible_idx[first + nf++] = static_cast<std::uint32_t>(i);
-        bound = std::min(bound, J);
-      }
-    }
-    m.feasible_count[c] = nf;
-    m.pruned_count[c] = np;
+  auto eval_one_pruned = [&](std::size_t i, double bound, bool& was_pruned) {
+    const Pose end = integrate_twist(T0, m.twists.get(i), H);
+    m.rollouts.set_pose(i, K - 1, end);
+    const Vec3 pS = m.rollouts.position(i, K - 1);
+    const Quat qS = m.rollouts.orientation(i, K - 1);
+    double cst[kCostTermCount] = {0, 0, 0, 0, 0, 0};
+    if (w[kGoal] != 0.0) cst[kGoal] = cost_goal(pS, ctx.p_goal_W);
+    if (w[kHead] != 0.0) cst[kHead] = cost_head(qS, ctx.q_goal_W);
+    if (w[kLook] != 0.0) cst[kLook] = cost_look(pS, qS, ctx.camera_axis_B, ctx.p_look_W);
+    return finish_pruned(i, cst, bound, was_pruned);
   };
-  auto eval_chunk = [&](std::size_t c) { prune ? eval_chunk_pruned(c) : eval_chunk_plain(c); };
-
+  const bool prune = config_.prune_by_cost_bound && !config_.record_all_rollouts;
+  const bool best_first = prune && config_.best_first;
+  // Best-first evaluates few rollouts in full: the C_path grid (same costs bit for bit) is built
+  // only once that count passes kPathGridAfter, where it starts to pay for its build.
+  constexpr std::size_t kPathGridAfter = 256;
+  if (!best_first) build_path_grid();
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  std::size_t done_chunks = chunks;
   const bool deadline = config_.deadline_s > 0.0;
   const auto t_stop = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(config_.deadline_s));
-  // With pruning, chunk 0 runs first and alone, and its best J tightens the bound every later
-  // chunk starts from (the same for any thread count: chunk 0's result does not depend on it).
-  std::size_t first_chunk = 0;
-  if (prune && chunks > 1) {
-    eval_chunk(0);
-    for (std::uint32_t j = 0; j < m.feasible_count[0]; ++j) seed_bound = std::min(seed_bound, m.total[m.feasible_idx[j]]);
-    first_chunk = 1;
-  }
-  if (config_.threads > 1) {
-    // Chunks in order, one wave of `threads` chunks at a time; with a deadline the wave in
-    // flight finishes and no further wave starts.
-    const std::size_t wave = static_cast<std::size_t>(config_.threads);
-    for (std::size_t c0 = first_chunk; c0 < chunks; c0 += wave) {
-      if (deadline && c0 > 0 && std::chrono::steady_clock::now() >= t_stop) {
-        done_chunks = c0;
-        out.deadline_hit = true;
-        break;
-      }
-      const std::size_t c1 = std::min(chunks, c0 + (deadline ? wave : chunks));
-      m.arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(c0, c1, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-          for (std::size_t c = r.begin(); c != r.end(); ++c) eval_chunk(c);
+  auto past_deadline = [&] { return deadline && std::chrono::steady_clock::now() >= t_stop; };
+  // Runs chunk(c) for c in [first_chunk, chunks) and returns the number of chunks done (all of
+  // them unless the deadline ran out). Parallel: one wave of `threads` chunks at a time with a
+  // deadline (the wave in flight finishes, no further wave starts), else all at once.
+  auto run_chunks = [&](std::size_t first_chunk, auto&& chunk) {
+    if (config_.threads > 1) {
+      const std::size_t wave = static_cast<std::size_t>(config_.threads);
+      for (std::size_t c0 = first_chunk; c0 < chunks;) {
+        if (c0 > 0 && past_deadline()) return c0;
+        const std::size_t c1 = std::min(chunks, c0 + (deadline ? wave : chunks));
+        m.arena.execute([&] {
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(c0, c1, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t c = r.begin(); c != r.end(); ++c) chunk(c);
+          });
         });
-      });
-      if (!deadline) break;
-      c0 = c1 - wave;
-    }
-  } else {
-    for (std::size_t c = first_chunk; c < chunks; ++c) {
-      if (deadline && c > 0 && std::chrono::steady_clock::now() >= t_stop) {
-        done_chunks = c;
-        out.deadline_hit = true;
-        break;
+        c0 = c1;
       }
-      eval_chunk(c);
+      return chunks;
     }
-  }
-  const std::size_t n_eval = std::min(n, done_chunks * kChunk);
-  for (std::size_t i = n_eval; i < n; ++i) {  // not evaluated (deadline): neither valid nor rejected
-    m.hit_static[i] = m.hit_unknown[i] = -1;
-    m.pruned[i] = 0;
-    for (auto& cc : m.costs) cc[i] = nan;
-    m.total[i] = inf;
-  }
-
-  // Deterministic reduction: lowest J, ties to the lowest index.
+    for (std::size_t c = first_chunk; c < chunks; ++c) {
+      if (c > 0 && past_deadline()) return c;
+      chunk(c);
+    }
+    return chunks;
+  };
   std::size_t best = n;
   double best_J = inf;
-  for (std::size_t c = 0; c < done_chunks; ++c)
-    for (std::uint32_t j = 0; j < m.feasible_count[c]; ++j) {
-      const std::uint32_t i = m.feasible_idx[c * kChunk + j];
-      if (m.total[i] < best_J || (m.total[i] == best_J && i < best)) best_J = m.total[i], best = i;
-    }
   out.counts.sampled = n;
-  out.counts.evaluated = n_eval;
-  for (std::size_t i = 0; i < n_eval; ++i) {
-    out.counts.rejected_static += m.hit_static[i] >= 0;
-    out.counts.rejected_unknown += m.hit_unknown[i] >= 0;
+
+  if (best_first) {
+    // Pass 1 (PlannerConfig::best_first): every sample's end pose and lower bound L of J,
+    // summed in eq. 2's order. Slots 0 and 1 (current and previous-best commands) are evaluated
+    // in full first; their best J is the seed bound, and a sample whose partial L already
+    // exceeds it stops there (it can never be taken in pass 2, whose bound is at most the
+    // seed). The survivors are kept per chunk, in index order.
+    auto lower_bound_of = [&](std::size_t i, double bound) {
+      const Pose end = integrate_twist(T0, m.twists.get(i), H);
+      m.rollouts.set_pose(i, K - 1, end);
+      const Vec3 pS = m.rollouts.position(i, K - 1);
+      const Quat qS = m.rollouts.orientation(i, K - 1);
+      double g = 0.0, l = 0.0;
+      if (w[kGoal] != 0.0) g = cost_goal(pS, ctx.p_goal_W);
+      m.costs[kGoal][i] = g;
+      double L = w[kGoal] * g;
+      if (beyond(L, bound)) return L;
+      if (w[kHead] != 0.0) L += w[kHead] * cost_head_lower_bound(qS, ctx.q_goal_W);
+      if (beyond(L, bound)) return L;
+      if (w[kLook] != 0.0) l = cost_look(pS, qS, ctx.camera_axis_B, ctx.p_look_W);
+      m.costs[kLook][i] = l;
+      L += w[kLook] * l;
+      if (beyond(L, bound)) return L;
+      L += clear_lower_bound(pS);
+      if (beyond(L, bound)) return L;
+      L += face_lower_bound(pS, qS);
+      return L;
+    };
+    auto finish_one = [&](std::uint32_t i, double bound) {
+      double cst[kCostTermCount] = {m.costs[kGoal][i], 0, 0, m.costs[kLook][i], 0, 0};
+      if (w[kHead] != 0.0) cst[kHead] = cost_head(m.rollouts.orientation(i, K - 1), ctx.q_goal_W);
+      bool was_pruned;
+      finish_pruned(i, cst, bound, was_pruned);
+      m.pruned[i] = was_pruned;
+    };
+    std::size_t decided = 0;
+    auto tally = [&](std::uint32_t i) {
+      out.counts.pruned += m.pruned[i];
+      out.counts.rejected_static += m.hit_static[i] >= 0;
+      out.counts.rejected_unknown += m.hit_unknown[i] >= 0;
+      if (m.total[i] < best_J || (m.total[i] == best_J && m.total[i] < inf && i < best)) best_J = m.total[i], best = i;
+      ++decided;
+    };
+    for (std::uint32_t i = 0; i < std::min<std::size_t>(2, n); ++i) {
+      m.lower[i] = lower_bound_of(i, inf);
+      finish_one(i, inf);
+      tally(i);
+    }
+    const double seed = best_J;
+    auto bound_chunk = [&](std::size_t c) {
+      const std::size_t first = std::max<std::size_t>(c * kChunk, 2), last = std::min(n, c * kChunk + kChunk);
+      if (streams) sample_twists_streams(config_.sampler, window, state.twist_B, previous_best_, stream_seed, m.stages, m.twists, first, last);
+      std::uint32_t kept = 0;
+      for (std::size_t i = first; i < last; ++i) {
+        const double L = lower_bound_of(i, seed);
+        m.lower[i] = L;
+        if (!beyond(L, seed)) m.feasible_idx[c * kChunk + kept++] = static_cast<std::uint32_t>(i);
+      }
+      m.feasible_count[c] = kept;
+    };
+    const std::size_t done_chunks = run_chunks(0, bound_chunk);
+    const std::size_t n_bound = std::min(n, done_chunks * kChunk);
+    out.deadline_hit = n_bound < n;
+    // Pass 2: a min-heap on (L, index) of the survivors; batches of 8, 16, ... 512 samples with
+    // the smallest L, each evaluated in full against the best J of the earlier batches.
+    auto& heap = m.heap;
+    heap.clear();
+    for (std::size_t c = 0; c < done_chunks; ++c) {
+      heap.insert(heap.end(), m.feasible_idx.begin() + static_cast<std::ptrdiff_t>(c * kChunk),
+                  m.feasible_idx.begin() + static_cast<std::ptrdiff_t>(c * kChunk + m.feasible_count[c]));
+    }
+    const std::size_t pass1_pruned = (n_bound > 2 ? n_bound - 2 : 0) - heap.size();
+    out.counts.pruned += pass1_pruned;
+    decided += pass1_pruned;
+    const double* L = m.lower.data();
+    auto after = [L](std::uint32_t a, std::uint32_t b) { return L[a] > L[b] || (L[a] == L[b] && a > b); };
+    std::make_heap(heap.begin(), heap.end(), after);
+    std::size_t batch_size = 8, full = 0;  // full: samples of pass 2 so far
+    bool stopped = false;
+    for (std::size_t batches = 0; !heap.empty(); ++batches) {
+      if (batches > 0 && past_deadline()) {  // at least one batch, as pass 1 does one chunk
+        stopped = true;
+        out.deadline_hit = true;
+        break;
+      }
+      auto& batch = m.batch;
+      batch.clear();
+      while (!heap.empty() && batch.size() < batch_size && !beyond(L[heap.front()], best_J)) {
+        std::pop_heap(heap.begin(), heap.end(), after);
+        batch.push_back(heap.back());
+        heap.pop_back();
+      }
+      if (batch.empty()) break;  // the smallest remaining L exceeds the best J: all pruned
+      full += batch.size();
+      if (full > kPathGridAfter) build_path_grid();
+      const double bound = best_J;
+      if (config_.threads > 1 && batch.size() >= 32) {
+        m.arena.execute([&] {
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 8), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t j = r.begin(); j != r.end(); ++j) finish_one(batch[j], bound);
+          });
+        });
+      } else {
+        for (const std::uint32_t i : batch) finish_one(i, bound);
+      }
+      for (const std::uint32_t i : batch) tally(i);
+      batch_size = std::min<std::size_t>(2 * batch_size, 512);
+    }
+    // Samples left in the heap: pruned (their L exceeds best J), or undecided at a deadline.
+    // No per-sample array is written for pruned samples: those arrays are only read when every
+    // rollout is recorded, which turns pruning off.
+    if (!stopped) {
+      out.counts.pruned += heap.size();
+      decided += heap.size();
+    }
+    out.counts.evaluated = decided;
+    out.counts.feasible = decided - out.counts.rejected_static - out.counts.rejected_unknown - out.counts.pruned;
+  } else {
+    // The bound every chunk starts from: the better of the current and previous-best commands
+    // (slots 0 and 1, evaluated in full first), so it is the same for any thread count.
+    double seed_bound = inf;
+    if (prune) {
+      bool dummy;
+      for (std::size_t i = 0; i < std::min<std::size_t>(2, n); ++i) seed_bound = std::min(seed_bound, eval_one_pruned(i, inf, dummy));
+    }
+    auto eval_chunk_pruned = [&](std::size_t c) {
+      const std::size_t first = c * kChunk, last = std::min(n, first + kChunk);
+      if (streams) sample_twists_streams(config_.sampler, window, state.twist_B, previous_best_, stream_seed, m.stages, m.twists, std::max<std::size_t>(first, 2), last);
+      std::uint32_t nf = 0, np = 0;
+      double bound = seed_bound;
+      for (std::size_t i = first; i < last; ++i) {
+        double J;
+        bool was_pruned = false;
+        if (i < 2) J = m.total[i];  // evaluated for the seed bound
+        else J = eval_one_pruned(i, bound, was_pruned);
+        m.pruned[i] = was_pruned;
+        np += was_pruned;
+        if (J < inf) {
+          m.feasible_idx[first + nf++] = static_cast<std::uint32_t>(i);
+          bound = std::min(bound, J);
+        }
+      }
+      m.feasible_count[c] = nf;
+      m.pruned_count[c] = np;
+    };
+    auto eval_chunk = [&](std::size_t c) { prune ? eval_chunk_pruned(c) : eval_chunk_plain(c); };
+
+    // With pruning, chunk 0 runs first and alone, and its best J tightens the bound every later
+    // chunk starts from (the same for any thread count: chunk 0's result does not depend on it).
+    std::size_t first_chunk = 0;
+    if (prune && chunks > 1) {
+      eval_chunk(0);
+      for (std::uint32_t j = 0; j < m.feasible_count[0]; ++j) seed_bound = std::min(seed_bound, m.total[m.feasible_idx[j]]);
+      first_chunk = 1;
+    }
+    const std::size_t done_chunks = run_chunks(first_chunk, eval_chunk);
+    out.deadline_hit = done_chunks < chunks;
+    const std::size_t n_eval = std::min(n, done_chunks * kChunk);
+    for (std::size_t i = n_eval; i < n; ++i) {  // not evaluated (deadline): neither valid nor rejected
+      m.hit_static[i] = m.hit_unknown[i] = -1;
+      m.pruned[i] = 0;
+      for (auto& cc : m.costs) cc[i] = nan;
+      m.total[i] = inf;
+    }
+
+    // Deterministic reduction: lowest J, ties to the lowest index.
+    for (std::size_t c = 0; c < done_chunks; ++c)
+      for (std::uint32_t j = 0; j < m.feasible_count[c]; ++j) {
+        const std::uint32_t i = m.feasible_idx[c * kChunk + j];
+        if (m.total[i] < best_J || (m.total[i] == best_J && i < best)) best_J = m.total[i], best = i;
+      }
+    out.counts.evaluated = n_eval;
+    for (std::size_t i = 0; i < n_eval; ++i) {
+      out.counts.rejected_static += m.hit_static[i] >= 0;
+      out.counts.rejected_unknown += m.hit_unknown[i] >= 0;
+    }
+    for (std::size_t c = 0; c < done_chunks; ++c) out.counts.pruned += m.pruned_count[c];
+    out.counts.feasible = n_eval - out.counts.rejected_static - out.counts.rejected_unknown - out.counts.pruned;
   }
-  for (std::size_t c = 0; c < done_chunks; ++c) out.counts.pruned += m.pruned_count[c];
-  out.counts.feasible = n_eval - out.counts.rejected_static - out.counts.rejected_unknown - out.counts.pruned;
   m.recorded = config_.record_all_rollouts;
 
   if (best == n) {

@@ -49,6 +49,15 @@ struct PlannerConfig {
   //! dropped before its remaining terms, its full rollout and its collision test. Pruned samples
   //! are counted in PlanCounts::pruned and get no costs. Off when record_all_rollouts is on.
   bool prune_by_cost_bound = true;
+  //! With prune_by_cost_bound (beyond the paper; same command bit for bit): two passes instead
+  //! of one. Pass 1 computes for every sample its end pose and a lower bound L of J (C_goal,
+  //! C_look exact; C_head and C_clear bounded below without acos or O_u scans). Pass 2 takes
+  //! the samples in ascending L, in batches of a fixed size schedule, and evaluates each in full
+  //! (rollout, C_path, eq. 1, eqs. 7-8) unless L already exceeds the best J found in earlier
+  //! batches; once the smallest remaining L exceeds it, every remaining sample is pruned. The
+  //! batches do not depend on the thread count, so neither do the command or the counts.
+  //! false = the one-pass chunked pruning (each chunk prunes against its own running best).
+  bool best_first = true;
   int threads = 1;                 //!< evaluation threads (results identical for any count)
   //! Anytime budget [s] for evaluating rollouts (0 = none): when it runs out the planner stops
   //! and returns the best rollout found so far (PlanResult::deadline_hit, counts.evaluated).

@@ -209,17 +209,36 @@ TEST(Planner, OpenLoopKinematicPathFollowing) {
 TEST(Planner, AnytimeDeadlineReturnsTheBestSoFar) {
   PlannerConfig c;
   c.sampler.samples = 5000;
-  c.deadline_s = 1e-9;  // expires at once: only the first chunk (256 commands) is evaluated
-  Planner planner(test::omnicopter(), c);
+  c.deadline_s = 1e-9;  // expires at once
   VehicleState s;
   s.T_W_B.p_W = Vec3(0, 0, 1.5);
+  // Best-first (default): slots 0 and 1 in full, pass 1 bounds the first chunk (256 commands)
+  // and prunes those already above the seed bound, pass 2 decides its first batch (the 8
+  // survivors with the smallest lower bound of J) and stops: the rest of the chunk is undecided.
+  {
+    Planner planner(test::omnicopter(), c);
+    Rng rng(3);
+    const auto r = planner.plan(s, s_curve(), {}, rng);
+    EXPECT_EQ(r.status, PlanStatus::Ok);
+    EXPECT_TRUE(r.deadline_hit);
+    EXPECT_EQ(r.counts.sampled, 5002u);
+    EXPECT_GE(r.counts.evaluated, 2u + 8u);
+    EXPECT_LT(r.counts.evaluated, 256u);
+    // No obstacles: every decided command is valid or pruned by the cost bound.
+    EXPECT_EQ(r.counts.feasible + r.counts.pruned, r.counts.evaluated);
+    EXPECT_GT(r.counts.feasible, 2u);  // the two slots and at least one of the batch
+    EXPECT_LT(r.best_index, 256);
+  }
+  // One-pass chunked pruning: only the first chunk (256 commands) is evaluated.
+  PlannerConfig chunked = c;
+  chunked.best_first = false;
+  Planner planner(test::omnicopter(), chunked);
   Rng rng(3);
   const auto r = planner.plan(s, s_curve(), {}, rng);
   EXPECT_EQ(r.status, PlanStatus::Ok);
   EXPECT_TRUE(r.deadline_hit);
   EXPECT_EQ(r.counts.sampled, 5002u);
   EXPECT_EQ(r.counts.evaluated, 256u);
-  // No obstacles: every evaluated command is valid or pruned by the cost bound.
   EXPECT_EQ(r.counts.feasible + r.counts.pruned, 256u);
   EXPECT_GT(r.counts.feasible, 0u);
   EXPECT_LT(r.best_index, 256);

@@ -31,7 +31,7 @@ int cases(int fallback) {
 }
 
 void expect_same_decision(const PlanResult& a, const PlanResult& b, int n) {
-  ASSERT_EQ(a.status, b.status) << "case " << n;
+  ASSERT_EQ(a.status, b.status) << "case " << n << " " << a.best_index << " " << a.counts.feasible << "/" << a.counts.rejected_static << "/" << a.counts.pruned << "/" << a.counts.evaluated << " vs " << b.counts.feasible << "/" << b.counts.rejected_static << " " << a.best_total;
   ASSERT_EQ(a.best_index, b.best_index) << "case " << n;
   const auto xa = a.command.to_array(), xb = b.command.to_array();
   for (int d = 0; d < 6; ++d) ASSERT_EQ(xa[d], xb[d]) << "case " << n << " axis " << d;  // bit for bit

@@ -1,0 +1,57 @@
+#pragma once
+// Lower bounds of the cost terms that are cheap to evaluate for every sample (beyond the
+// paper; used by the planner's best-first evaluation, PlannerConfig::best_first). Each bound
+// is <= the exact term of cost_terms.hpp for the same end pose, including rounding, so a
+// sample whose bounded J already exceeds a feasible J cannot be the minimum of eq. 2.
+#include <cstddef>
+#include <vector>
+
+#include "omnidwa/geometry.hpp"
+
+namespace omnidwa {
+
+//! eq. 5: 2 sqrt(2 (1 - u)) (1 - 1e-9) <= 2 acos(u) for the same clamped u = |q_S . q_goal|
+//! (u = cos t: sqrt(2 (1 - cos t)) = 2 sin(t / 2) <= t). No acos; tight for small angles.
+double cost_head_lower_bound(const Quat& q_S, const Quat& q_goal);
+
+//! Bounds of eqs. 7 and 8 over a fixed O_u, built once per cycle.
+//!
+//! eq. 7: O_u is split (median cuts along the widest axis) into at most kMaxGroups groups g of
+//! m_g points with centroid c_g, mean squared spread s2_g = mean |o - c_g|^2 and radius r_g.
+//! For a group wholly inside r_field (|p - c_g| + r_g < r_field), with a = d_min^2:
+//!   sum_g 1/max(|p - o|^2, a) >= sum_g 1/(|p - o|^2 + a) >= m_g^2 / sum_g (|p - o|^2 + a)
+//!                            = m_g / (|p - c_g|^2 + s2_g + a)
+//! (max(x, a) <= x + a; then the harmonic-arithmetic mean inequality; then
+//! sum |p - o|^2 = m |p - c|^2 + sum |o - c|^2 for the centroid c). A group not wholly inside
+//! contributes 0. The sum over groups is scaled by (1 - 1e-9) for rounding.
+//!
+//! eq. 8: every O_u point, the nearest included, lies in the enclosing ball (centre c, radius
+//! r) of O_u, so the direction v from p_S to it is within beta = asin(r / |c - p_S|) of the
+//! direction to c; with alpha the angle between n_fwd and c - p_S,
+//!   C_face = 1 - cos(angle(n_fwd, v)) >= 1 - cos(max(0, alpha - beta)), minus 1e-9.
+class UnknownCostBounds {
+ public:
+  static constexpr std::size_t kMaxGroups = 16;
+  //! Builds the groups and ball of `points` (may be empty: both bounds are then 0, as are the
+  //! exact terms). Allocates only when the point count grows.
+  void build(const std::vector<Vec3>& points, double field_radius_m, double clearance_min_distance_m);
+  //! <= cost_clear(p_S, O_u, r_field, d_min).
+  double clear_lower_bound(const Vec3& p_S) const;
+  //! <= cost_face(p_S, q_S, camera axis, O_u), with n_fwd = q_S * camera axis (unit).
+  double face_lower_bound(const Vec3& p_S, const Vec3& n_fwd) const;
+  std::size_t group_count() const { return count_; }
+
+ private:
+  struct Group {
+    Vec3 c;
+    double m, s2_plus_a, inside2;  //!< inside2: |p - c|^2 below this means wholly inside r_field
+  };
+  Group groups_[kMaxGroups];
+  std::size_t count_ = 0;
+  Vec3 ball_c_ = Vec3::Zero();
+  double ball_r_ = 0.0;
+  bool empty_ = true;
+  std::vector<std::size_t> order_;
+};
+
+}  // namespace omnidwa
