@@ -91,4 +91,95 @@ double UnknownCostBounds::face_lower_bound(const Vec3& p_S, const Vec3& n_fwd) c
   return std::max(0.0, 1.0 - (cos_a * cos_b + sin_a * sin_b) - 1e-9);
 }
 
+void UnknownCostBounds::add_clear_lower_bounds(const double* px, const double* py, const double* pz, std::size_t m,
+                                               double weight, double* L) const {
+  constexpr std::size_t kBlock = 128;
+  alignas(64) double sum[kBlock];
+  const double scale = weight * (1.0 - 1e-9);
+  for (std::size_t b0 = 0; b0 < m; b0 += kBlock) {
+    const std::size_t n = std::min(kBlock, m - b0);
+    for (std::size_t j = 0; j < n; ++j) sum[j] = 0.0;
+    for (std::size_t g = 0; g < count_; ++g) {
+      const double cx = groups_[g].c.x(), cy = groups_[g].c.y(), cz = groups_[g].c.z();
+      const double gm = groups_[g].m, s2a = groups_[g].s2_plus_a, in2 = groups_[g].inside2;
+      for (std::size_t j = 0; j < n; ++j) {
+        const double dx = px[b0 + j] - cx, dy = py[b0 + j] - cy, dz = pz[b0 + j] - cz;
+        const double D2 = dx * dx + dy * dy + dz * dz;
+        sum[j] += D2 < in2 ? gm / (D2 + s2a) : 0.0;
+      }
+    }
+    for (std::size_t j = 0; j < n; ++j) L[b0 + j] += scale * sum[j];
+  }
+}
+
+void UnknownCostBounds::add_face_lower_bounds(const double* px, const double* py, const double* pz, const double* nx,
+                                              const double* ny, const double* nz, std::size_t m, double weight,
+                                              double* L) const {
+  if (empty_) return;
+  const double cx = ball_c_.x(), cy = ball_c_.y(), cz = ball_c_.z(), r = ball_r_, rin = ball_r_ * (1.0 + 1e-9);
+  for (std::size_t j = 0; j < m; ++j) {
+    // face_lower_bound, branch-free
+    const double dx = cx - px[j], dy = cy - py[j], dz = cz - pz[j];
+    const double D = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const bool inside = D <= rin;
+    const double Ds = inside ? 1.0 : D;
+    const double sin_b = r / Ds, cos_b = std::sqrt(std::max(0.0, 1.0 - sin_b * sin_b));
+    const double cos_a = std::clamp((nx[j] * dx + ny[j] * dy + nz[j] * dz) / Ds, -1.0, 1.0);
+    const double sin_a = std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
+    const double lb = std::max(0.0, 1.0 - (cos_a * cos_b + sin_a * sin_b) - 1e-9);
+    L[j] += (inside || cos_a >= cos_b) ? 0.0 : weight * lb;
+  }
+}
+
+void cost_lower_bounds(const LowerBoundContext& ctx, const EndPoses& e, std::size_t first, std::size_t last,
+                       double* L) {
+  constexpr int kGoal = 0, kHead = 2, kLook = 3, kClear = 4, kFace = 5;
+  const auto& w = ctx.w;
+  const std::size_t m = last - first;
+  const double* px = e.px.data() + first;
+  const double* py = e.py.data() + first;
+  const double* pz = e.pz.data() + first;
+  const double* qw = e.qw.data() + first;
+  const double* qx = e.qx.data() + first;
+  const double* qy = e.qy.data() + first;
+  const double* qz = e.qz.data() + first;
+  double* out = L + first;
+  const double gx = ctx.p_goal_W.x(), gy = ctx.p_goal_W.y(), gz = ctx.p_goal_W.z();
+  const double hw = ctx.q_goal_W.w(), hx = ctx.q_goal_W.x(), hy = ctx.q_goal_W.y(), hz = ctx.q_goal_W.z();
+  const double lx = ctx.p_look_W.x(), ly = ctx.p_look_W.y(), lz = ctx.p_look_W.z();
+  const double ax = ctx.camera_axis_B.x(), ay = ctx.camera_axis_B.y(), az = ctx.camera_axis_B.z();
+  const double wg = w[kGoal] * (1.0 - 1e-12), wh = w[kHead] * (1.0 - 1e-9), wl = w[kLook];
+  constexpr std::size_t kBlock = 128;
+  alignas(64) double nx[kBlock], ny[kBlock], nz[kBlock];
+  const bool face = ctx.unknown && w[kFace] != 0.0;
+  for (std::size_t b0 = 0; b0 < m; b0 += kBlock) {
+    const std::size_t n = std::min(kBlock, m - b0);
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t i = b0 + j;
+      double acc = 0.0;
+      // eq. 3
+      const double dgx = px[i] - gx, dgy = py[i] - gy, dgz = pz[i] - gz;
+      acc += wg * std::sqrt(dgx * dgx + dgy * dgy + dgz * dgz);
+      // eq. 5, bounded (cost_head_lower_bound)
+      // u is summed in another order than cost_head's dot (|difference| < 1e-15 for unit
+      // quaternions); raising it by 2e-15 keeps 1 - u below cost_head's.
+      const double u = std::min(1.0, std::abs(qw[i] * hw + qx[i] * hx + qy[i] * hy + qz[i] * hz) + 2e-15);
+      acc += wh * (2.0 * std::sqrt(2.0 * (1.0 - u)));
+      // eq. 6: n_fwd = q a q^-1 (a + w t + v x t, t = 2 v x a), t_path = (p_look - p_S)/|.|
+      const double tx = 2.0 * (qy[i] * az - qz[i] * ay), ty = 2.0 * (qz[i] * ax - qx[i] * az), tz = 2.0 * (qx[i] * ay - qy[i] * ax);
+      const double fx = ax + qw[i] * tx + (qy[i] * tz - qz[i] * ty);
+      const double fy = ay + qw[i] * ty + (qz[i] * tx - qx[i] * tz);
+      const double fz = az + qw[i] * tz + (qx[i] * ty - qy[i] * tx);
+      nx[j] = fx, ny[j] = fy, nz[j] = fz;
+      const double dlx = lx - px[i], dly = ly - py[i], dlz = lz - pz[i];
+      const double dn = std::sqrt(dlx * dlx + dly * dly + dlz * dlz);
+      const double look = dn < 1e-9 ? 0.0 : 1.0 - (fx * dlx + fy * dly + fz * dlz) / (dn < 1e-9 ? 1.0 : dn);
+      acc += wl * (look * (1.0 - 1e-12) - 1e-12);
+      out[b0 + j] = acc;
+    }
+    if (ctx.unknown && w[kClear] != 0.0) ctx.unknown->add_clear_lower_bounds(px + b0, py + b0, pz + b0, n, w[kClear], out + b0);
+    if (face) ctx.unknown->add_face_lower_bounds(px + b0, py + b0, pz + b0, nx, ny, nz, n, w[kFace], out + b0);
+  }
+}
+
 }  // namespace omnidwa

@@ -24,24 +24,31 @@ Pose twist_increment(const Twist& xi, double t) {
   const Vec3 phi = xi.omega_B * t;  // rotation vector
   const Vec3 rho = xi.v_B * t;      // translation part of the Lie algebra element
   const double theta2 = phi.squaredNorm();
-  const double theta = std::sqrt(theta2);
-  // Left Jacobian V = I + A [phi]x + B [phi]x^2, with
-  // A = (1 - cos theta)/theta^2, B = (theta - sin theta)/theta^3.
-  double A, B;
-  if (theta < 1e-3) {
-    // Series: A = 1/2 - theta^2/24 + theta^4/720, B = 1/6 - theta^2/120 + theta^4/5040;
-    // the next terms are < 1e-3^6 / 40320 ~ 2.5e-23, below double precision.
+  // Left Jacobian V = I + A [phi]x + B [phi]x^2, with A = (1 - cos theta)/theta^2 and
+  // B = (theta - sin theta)/theta^3; rotation q = (cos(theta/2), sin(theta/2)/theta * phi).
+  // All four from one sine and cosine of theta/2 (s, c) and one division:
+  // 1 - cos theta = 2 s^2, so A = 2 k^2 with k = s/theta; sin theta = 2 s c.
+  double A, B, w, k;
+  if (theta2 < 1e-6) {
+    // theta < 1e-3: series; the next terms are below 2.5e-23 (A, B: theta^6/40320;
+    // w: theta^6/46080; k: theta^6/645120), below double precision.
     A = 0.5 - theta2 / 24.0 + theta2 * theta2 / 720.0;
     B = 1.0 / 6.0 - theta2 / 120.0 + theta2 * theta2 / 5040.0;
+    w = 1.0 - theta2 / 8.0 + theta2 * theta2 / 384.0;
+    k = 0.5 - theta2 / 48.0 + theta2 * theta2 / 3840.0;
   } else {
-    A = (1.0 - std::cos(theta)) / theta2;
-    B = (theta - std::sin(theta)) / (theta2 * theta);
+    const double theta = std::sqrt(theta2), inv = 1.0 / theta;
+    const double h = 0.5 * theta, s = std::sin(h), c = std::cos(h);
+    w = c;
+    k = s * inv;
+    A = 2.0 * k * k;
+    B = (theta - 2.0 * s * c) * (inv * inv * inv);
   }
   const Vec3 c1 = phi.cross(rho);
   const Vec3 c2 = phi.cross(c1);
   Pose T;
   T.p_W = rho + A * c1 + B * c2;
-  T.q_W_B = so3_exp(phi);
+  T.q_W_B = Quat(w, k * phi.x(), k * phi.y(), k * phi.z());
   return T;
 }
 

@@ -83,6 +83,7 @@ struct Planner::Impl {
   std::vector<std::uint8_t> pruned;          // per sample
   std::vector<SampleStage> stage_order;      // assign_stages(config), computed once
   std::vector<double> lower;                 // best-first pass 1: lower bound of J per sample
+  EndPoses ends;                             // best-first pass 1: end poses, contiguous
   std::vector<std::uint32_t> heap;           // best-first pass 2: samples not yet decided
   std::vector<std::uint32_t> batch;          // best-first pass 2: the batch in evaluation
   PathDistanceGrid path_grid;
@@ -105,6 +106,7 @@ struct Planner::Impl {
     pruned_count.resize((n + kChunk - 1) / kChunk);
     pruned.resize(n);
     lower.resize(n);
+    ends.resize(n);
     heap.reserve(n);
     batch.reserve(n);
   }
@@ -362,15 +364,22 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
     m.total[i] = J;
     return J;
   };
-  auto eval_one_pruned = [&](std::size_t i, double bound, bool& was_pruned) {
-    const Pose end = integrate_twist(T0, m.twists.get(i), H);
-    m.rollouts.set_pose(i, K - 1, end);
+  // cst[kGoal], cst[kHead], cst[kLook] (exact) of sample i, whose end pose is in slot K-1.
+  auto end_pose_terms = [&](std::size_t i, double* cst) {
     const Vec3 pS = m.rollouts.position(i, K - 1);
     const Quat qS = m.rollouts.orientation(i, K - 1);
-    double cst[kCostTermCount] = {0, 0, 0, 0, 0, 0};
+    for (int t = 0; t < kCostTermCount; ++t) cst[t] = 0.0;
     if (w[kGoal] != 0.0) cst[kGoal] = cost_goal(pS, ctx.p_goal_W);
     if (w[kHead] != 0.0) cst[kHead] = cost_head(qS, ctx.q_goal_W);
     if (w[kLook] != 0.0) cst[kLook] = cost_look(pS, qS, ctx.camera_axis_B, ctx.p_look_W);
+  };
+  // One-pass pruning: the end pose must already be in slot K-1 (compute_end_poses).
+  auto eval_one_pruned = [&](std::size_t i, double bound, bool& was_pruned) {
+    const Vec3 pS = m.rollouts.position(i, K - 1);
+    const Quat qS = m.rollouts.orientation(i, K - 1);
+    (void)pS, (void)qS;
+    double cst[kCostTermCount];
+    end_pose_terms(i, cst);
     return finish_pruned(i, cst, bound, was_pruned);
   };
   const bool prune = config_.prune_by_cost_bound && !config_.record_all_rollouts;
@@ -417,30 +426,16 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
     // in full first; their best J is the seed bound, and a sample whose partial L already
     // exceeds it stops there (it can never be taken in pass 2, whose bound is at most the
     // seed). The survivors are kept per chunk, in index order.
-    auto lower_bound_of = [&](std::size_t i, double bound) {
-      const Pose end = integrate_twist(T0, m.twists.get(i), H);
-      m.rollouts.set_pose(i, K - 1, end);
-      const Vec3 pS = m.rollouts.position(i, K - 1);
-      const Quat qS = m.rollouts.orientation(i, K - 1);
-      double g = 0.0, l = 0.0;
-      if (w[kGoal] != 0.0) g = cost_goal(pS, ctx.p_goal_W);
-      m.costs[kGoal][i] = g;
-      double L = w[kGoal] * g;
-      if (beyond(L, bound)) return L;
-      if (w[kHead] != 0.0) L += w[kHead] * cost_head_lower_bound(qS, ctx.q_goal_W);
-      if (beyond(L, bound)) return L;
-      if (w[kLook] != 0.0) l = cost_look(pS, qS, ctx.camera_axis_B, ctx.p_look_W);
-      m.costs[kLook][i] = l;
-      L += w[kLook] * l;
-      if (beyond(L, bound)) return L;
-      L += clear_lower_bound(pS);
-      if (beyond(L, bound)) return L;
-      L += face_lower_bound(pS, qS);
-      return L;
-    };
+    LowerBoundContext lbc;
+    for (int t = 0; t < kCostTermCount; ++t) lbc.w[t] = w[t];
+    lbc.p_goal_W = ctx.p_goal_W;
+    lbc.q_goal_W = ctx.q_goal_W;
+    lbc.p_look_W = ctx.p_look_W;
+    lbc.camera_axis_B = ctx.camera_axis_B;
+    lbc.unknown = clear_face_bounds ? &m.unknown_bounds : nullptr;
     auto finish_one = [&](std::uint32_t i, double bound) {
-      double cst[kCostTermCount] = {m.costs[kGoal][i], 0, 0, m.costs[kLook][i], 0, 0};
-      if (w[kHead] != 0.0) cst[kHead] = cost_head(m.rollouts.orientation(i, K - 1), ctx.q_goal_W);
+      double cst[kCostTermCount];
+      end_pose_terms(i, cst);
       bool was_pruned;
       finish_pruned(i, cst, bound, was_pruned);
       m.pruned[i] = was_pruned;
@@ -453,8 +448,8 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
       if (m.total[i] < best_J || (m.total[i] == best_J && m.total[i] < inf && i < best)) best_J = m.total[i], best = i;
       ++decided;
     };
+    compute_end_poses(T0, m.twists, H, 0, std::min<std::size_t>(2, n), &m.ends, &m.rollouts);
     for (std::uint32_t i = 0; i < std::min<std::size_t>(2, n); ++i) {
-      m.lower[i] = lower_bound_of(i, inf);
       finish_one(i, inf);
       tally(i);
     }
@@ -462,12 +457,11 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
     auto bound_chunk = [&](std::size_t c) {
       const std::size_t first = std::max<std::size_t>(c * kChunk, 2), last = std::min(n, c * kChunk + kChunk);
       if (streams) sample_twists_streams(config_.sampler, window, state.twist_B, previous_best_, stream_seed, m.stages, m.twists, first, last);
+      compute_end_poses(T0, m.twists, H, first, last, &m.ends, &m.rollouts);
+      cost_lower_bounds(lbc, m.ends, first, last, m.lower.data());
       std::uint32_t kept = 0;
-      for (std::size_t i = first; i < last; ++i) {
-        const double L = lower_bound_of(i, seed);
-        m.lower[i] = L;
-        if (!beyond(L, seed)) m.feasible_idx[c * kChunk + kept++] = static_cast<std::uint32_t>(i);
-      }
+      for (std::size_t i = first; i < last; ++i)
+        if (!beyond(m.lower[i], seed)) m.feasible_idx[c * kChunk + kept++] = static_cast<std::uint32_t>(i);
       m.feasible_count[c] = kept;
     };
     const std::size_t done_chunks = run_chunks(0, bound_chunk);
@@ -533,11 +527,13 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
     double seed_bound = inf;
     if (prune) {
       bool dummy;
+      compute_end_poses(T0, m.twists, H, 0, std::min<std::size_t>(2, n), nullptr, &m.rollouts);
       for (std::size_t i = 0; i < std::min<std::size_t>(2, n); ++i) seed_bound = std::min(seed_bound, eval_one_pruned(i, inf, dummy));
     }
     auto eval_chunk_pruned = [&](std::size_t c) {
       const std::size_t first = c * kChunk, last = std::min(n, first + kChunk);
       if (streams) sample_twists_streams(config_.sampler, window, state.twist_B, previous_best_, stream_seed, m.stages, m.twists, std::max<std::size_t>(first, 2), last);
+      if (last > 2) compute_end_poses(T0, m.twists, H, std::max<std::size_t>(first, 2), last, nullptr, &m.rollouts);
       std::uint32_t nf = 0, np = 0;
       double bound = seed_bound;
       for (std::size_t i = first; i < last; ++i) {

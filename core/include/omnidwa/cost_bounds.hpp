@@ -3,10 +3,12 @@
 // paper; used by the planner's best-first evaluation, PlannerConfig::best_first). Each bound
 // is <= the exact term of cost_terms.hpp for the same end pose, including rounding, so a
 // sample whose bounded J already exceeds a feasible J cannot be the minimum of eq. 2.
+#include <array>
 #include <cstddef>
 #include <vector>
 
 #include "omnidwa/geometry.hpp"
+#include "omnidwa/rollout.hpp"
 
 namespace omnidwa {
 
@@ -40,6 +42,13 @@ class UnknownCostBounds {
   //! <= cost_face(p_S, q_S, camera axis, O_u), with n_fwd = q_S * camera axis (unit).
   double face_lower_bound(const Vec3& p_S, const Vec3& n_fwd) const;
   std::size_t group_count() const { return count_; }
+  //! L[j] += weight * clear_lower_bound(p_j) (up to rounding, covered by the factor) for the
+  //! m positions (px, py, pz)[j]; a loop over groups outside, samples inside (vectorised).
+  void add_clear_lower_bounds(const double* px, const double* py, const double* pz, std::size_t m, double weight,
+                              double* L) const;
+  //! L[j] += weight * face_lower_bound(p_j, n_j), vectorised.
+  void add_face_lower_bounds(const double* px, const double* py, const double* pz, const double* nx, const double* ny,
+                             const double* nz, std::size_t m, double weight, double* L) const;
 
  private:
   struct Group {
@@ -53,5 +62,21 @@ class UnknownCostBounds {
   bool empty_ = true;
   std::vector<std::size_t> order_;
 };
+
+//! What the batched lower bound of J needs: eq. 2's weights and the terms' targets.
+struct LowerBoundContext {
+  std::array<double, 6> w{};  //!< weights in CostTermId order (goal, path, head, look, clear, face)
+  Vec3 p_goal_W = Vec3::Zero(), p_look_W = Vec3::Zero(), camera_axis_B = Vec3::UnitX();
+  Quat q_goal_W = Quat::Identity();
+  const UnknownCostBounds* unknown = nullptr;  //!< null: the C_clear and C_face bounds are 0
+};
+
+//! L[i] for i in [first, last): a lower bound of J_i - w_path C_path,i (so of J_i) from the end
+//! poses alone, summed w_goal, w_head, w_look, w_clear, w_face: C_goal and C_look as computed
+//! here (another order of operations than cost_terms.cpp, so scaled by 1 - 1e-12 and lowered
+//! by 1e-12, which covers the difference), cost_head_lower_bound, the O_u bounds. Loops over
+//! samples, vectorised; no allocation. L is indexed by sample, like `ends`.
+void cost_lower_bounds(const LowerBoundContext& ctx, const EndPoses& ends, std::size_t first, std::size_t last,
+                       double* L);
 
 }  // namespace omnidwa

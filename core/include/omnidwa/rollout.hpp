@@ -54,15 +54,34 @@ struct RolloutBatch {
   }
 };
 
+//! End poses T_W_B0 exp(H xi_i) of twists[first, last), struct of arrays, indexed by sample.
+struct EndPoses {
+  std::vector<double> px, py, pz, qw, qx, qy, qz;
+  void resize(std::size_t n) {
+    for (auto* a : {&px, &py, &pz, &qw, &qx, &qy, &qz}) a->resize(n);
+  }
+};
+
+//! The planner's end poses: the closed form of integrate_twist (geometry.hpp), evaluated in
+//! blocks of samples with loops the compiler vectorises, and with this file's own sine and
+//! cosine (Cody-Waite reduction by pi/2, Taylor polynomials on [-pi/4, pi/4], within 2 ulp of
+//! the correctly rounded values; arguments beyond 1e5 rad go to std::sin/std::cos). Agrees
+//! with integrate_twist to ~1e-15 (not bit for bit: a different sine and order of operations);
+//! every planner path (faithful and fast) uses this one function, so their end poses are the
+//! same doubles. Writes `out` at [first, last) (sized by the caller) and, if `rollouts` is not
+//! null, the same values into its slot K-1. No allocation.
+void compute_end_poses(const Pose& T_W_B0, const TwistBatch& twists, double horizon_s, std::size_t first,
+                       std::size_t last, EndPoses* out, RolloutBatch* rollouts);
+
 //! Fills rollouts[first, last) from twists[first, last): poses k < K-1 compose the exact
 //! exponential of each twist over dt = H/K from T_W_B0 (exp(k dt xi) = exp(dt xi)^k, so this
 //! is the closed form up to rounding); the end pose K-1 is the closed form itself,
-//! integrate_twist(T_W_B0, xi, H), the same double values the planner's cost terms see when it
-//! computes end poses first (compute_rollout). rollouts must be resized first. No allocation.
+//! compute_end_poses, the same double values the planner's cost terms see when it computes end
+//! poses first (compute_rollout). rollouts must be resized first. No allocation.
 void compute_rollouts(const Pose& T_W_B0, const TwistBatch& twists, double horizon_s,
                       RolloutBatch& rollouts, std::size_t first, std::size_t last);
 
-//! One rollout i of twist xi whose end pose end_W = integrate_twist(T_W_B0, xi, H) is already
+//! One rollout i of twist xi whose end pose end_W (compute_end_poses) is already
 //! known: the same poses as compute_rollouts. rollouts.horizon_s must already be H.
 void compute_rollout(const Pose& T_W_B0, const Twist& xi, const Pose& end_W, double horizon_s,
                      RolloutBatch& rollouts, std::size_t i);
