@@ -29,9 +29,10 @@ target_include_directories(omnidwa_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(omnidwa_core PUBLIC Eigen3::Eigen nanoflann::nanoflann TBB::tbb)
 target_compile_features(omnidwa_core PUBLIC cxx_std_20)
-# No errno from math functions (values unchanged): lets the compiler vectorise sqrt in the
-# planner's batch loops (rollout.cpp, cost_bounds.cpp).
-target_compile_options(omnidwa_core PRIVATE -fno-math-errno)
+# No errno from math functions, no FP traps, no symbol interposition (values unchanged): lets
+# GCC vectorise the sqrt calls, selects and loads of the planner's batch loops (rollout.cpp,
+# cost_bounds.cpp; -fopt-info-vec shows them).
+target_compile_options(omnidwa_core PRIVATE -fno-math-errno -fno-trapping-math -fno-semantic-interposition)
 install(TARGETS omnidwa_core EXPORT omnidwaTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

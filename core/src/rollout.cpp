@@ -61,7 +61,7 @@ inline void sin_cos(double x, double& s_out, double& c_out) {
   // Quadrant q = n mod 4, represented by r = n - 4 round(n/4) in {-2, -1, 0, 1, 2} (+-2 alike):
   // sin x = (sy, cy, -sy, -cy)[q], cos x = (cy, -sy, -cy, sy)[q].
   const double r = n - 4.0 * ((n * 0.25 + kRound) - kRound);
-  const bool odd = r == 1.0 || r == -1.0;
+  const bool odd = std::abs(r) == 1.0;
   const double a = odd ? cy : sy, b = odd ? sy : cy;
   s_out = (r < 0.0 || r > 1.5) ? -a : a;
   c_out = (r > 0.5 || r < -1.5) ? -b : b;
@@ -95,12 +95,10 @@ void compute_end_poses(const Pose& T_W_B0, const TwistBatch& twists, double hori
       inv[j] = 1.0 / (t2 < 1e-6 ? 1.0 : t);
       hh[j] = 0.5 * t;
     }
-    bool large = false;
-    for (std::size_t j = 0; j < m; ++j) {
-      sin_cos(hh[j], sn[j], cs[j]);
-      large |= hh[j] > kMaxPolyArg;
-    }
-    if (large)
+    double hmax = 0.0;
+    for (std::size_t j = 0; j < m; ++j) hmax = std::max(hmax, hh[j]);
+    for (std::size_t j = 0; j < m; ++j) sin_cos(hh[j], sn[j], cs[j]);
+    if (hmax > kMaxPolyArg)
       for (std::size_t j = 0; j < m; ++j)
         if (hh[j] > kMaxPolyArg) sn[j] = std::sin(hh[j]), cs[j] = std::cos(hh[j]);
     for (std::size_t j = 0; j < m; ++j) {
