@@ -119,6 +119,49 @@ TEST(Planner, SameInputsAndSeedGiveTheSameCommandBitForBit) {
   }
 }
 
+// Best-first pass 2 in parallel batches: a dense cloud around the vehicle makes many of the
+// samples with the smallest lower bound collide, so pass 2 runs batches of 32 and more, which
+// are split over the threads. Command, J and every count are the same for 1 and 2 threads.
+TEST(Planner, BestFirstParallelBatchesDoNotDependOnTheThreadCount) {
+  const GlobalPath path = s_curve();
+  std::vector<Vec3> pts;
+  std::mt19937_64 g(9);
+  while (pts.size() < 4000) {
+    const Vec3 p = test::random_vec(g, -3, 3) + Vec3(0, 0, 1.5);
+    if (p.norm() > 0.0 && (p - Vec3(0, 0, 1.5)).norm() > 0.75) pts.push_back(p);
+  }
+  KdTreeMap map(pts);
+  VehicleState s;
+  s.T_W_B.p_W = Vec3(0, 0, 1.5);
+  s.twist_B.v_B = Vec3(0.4, 0.0, 0);
+  PlannerConfig c1;
+  c1.sampler.samples = 5000;
+  PlannerConfig c2 = c1;
+  c2.threads = 2;
+  Planner a(test::omnicopter(), c1), b(test::omnicopter(), c2);
+  Rng r1(3), r2(3);
+  std::size_t full = 0;
+  for (int cycle = 0; cycle < 3; ++cycle) {
+    const auto ra = a.plan(s, path, {&map, nullptr}, r1);
+    const auto rb = b.plan(s, path, {&map, nullptr}, r2);
+    ASSERT_EQ(ra.status, rb.status);
+    const auto xa = ra.command.to_array(), xb = rb.command.to_array();
+    for (int d = 0; d < 6; ++d) EXPECT_EQ(xa[d], xb[d]);  // bit-identical
+    EXPECT_EQ(ra.best_total, rb.best_total);
+    EXPECT_EQ(ra.best_index, rb.best_index);
+    EXPECT_EQ(ra.counts.feasible, rb.counts.feasible);
+    EXPECT_EQ(ra.counts.pruned, rb.counts.pruned);
+    EXPECT_EQ(ra.counts.rejected_static, rb.counts.rejected_static);
+    EXPECT_EQ(ra.counts.evaluated, ra.counts.sampled);
+    // Samples evaluated in full in pass 2 (the 2 seeds aside): feasible ones not pruned there,
+    // plus the rejected ones.
+    full += ra.counts.rejected_static + ra.counts.feasible;
+  }
+  // Batches of 8 + 16 + 32 = 56 samples before the first parallel batch: more than that many
+  // full evaluations in some cycle means a parallel batch ran.
+  EXPECT_GT(full, 3u * 56u) << full;
+}
+
 // >= 10,000 seeded random worlds and states (OMNIDWA_PROPERTY_CASES overrides the count):
 // a command returned with status Ok never violates eq. 1 (brute-force oracle over static and
 // unknown points) and always lies inside the dynamic window.

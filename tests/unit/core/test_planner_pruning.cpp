@@ -31,7 +31,7 @@ int cases(int fallback) {
 }
 
 void expect_same_decision(const PlanResult& a, const PlanResult& b, int n) {
-  ASSERT_EQ(a.status, b.status) << "case " << n << " " << a.best_index << " " << a.counts.feasible << "/" << a.counts.rejected_static << "/" << a.counts.pruned << "/" << a.counts.evaluated << " vs " << b.counts.feasible << "/" << b.counts.rejected_static << " " << a.best_total;
+  ASSERT_EQ(a.status, b.status) << "case " << n;
   ASSERT_EQ(a.best_index, b.best_index) << "case " << n;
   const auto xa = a.command.to_array(), xb = b.command.to_array();
   for (int d = 0; d < 6; ++d) ASSERT_EQ(xa[d], xb[d]) << "case " << n << " axis " << d;  // bit for bit
@@ -55,6 +55,8 @@ TEST(PlannerPruning, FastPathsDecideExactlyAsTheFaithfulEvaluation) {
   fast.sampler.samples = 400;
   PlannerConfig plain = fast;
   plain.prune_by_cost_bound = false;
+  PlannerConfig chunked = fast;  // one-pass pruning instead of best-first
+  chunked.best_first = false;
   const PlannerConfig faithful = fast.paper_faithful();
   // paper_faithful(): per-sphere test only, the plain segment loop, no pruning.
   EXPECT_FALSE(faithful.prune_by_cost_bound || faithful.collision.bounding_sphere_early_out ||
@@ -73,14 +75,17 @@ TEST(PlannerPruning, FastPathsDecideExactlyAsTheFaithfulEvaluation) {
     KdTreeMap kd(stat);
     FieldBackedMap field(stat, s.T_W_B.p_W, DistanceFieldParams{0.05, 4.0});
     BruteForceMap unknown(unk);
-    Planner pf(v, fast), pp(v, plain), pa(v, faithful);
-    Rng r1(n), r2(n), r3(n);
+    Planner pf(v, fast), pp(v, plain), pa(v, faithful), pc(v, chunked);
+    Rng r1(n), r2(n), r3(n), r4(n);
     for (int cycle = 0; cycle < 3; ++cycle) {
       const auto a = pf.plan(s, path, {&field, &unknown}, r1);
       const auto b = pp.plan(s, path, {&kd, &unknown}, r2);
       const auto c = pa.plan(s, path, {&kd, &unknown}, r3);
+      const auto d = pc.plan(s, path, {&field, &unknown}, r4);
       expect_same_decision(a, b, n);
       expect_same_decision(a, c, n);
+      expect_same_decision(a, d, n);
+      EXPECT_EQ(d.counts.evaluated, d.counts.feasible + d.counts.rejected_static + d.counts.rejected_unknown + d.counts.pruned);
       if (HasFatalFailure()) return;
       // The counts add up, and the plain runs never prune.
       EXPECT_EQ(a.counts.evaluated, a.counts.feasible + a.counts.rejected_static + a.counts.rejected_unknown + a.counts.pruned);
