@@ -434,6 +434,11 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
     lbc.camera_axis_B = ctx.camera_axis_B;
     lbc.unknown = clear_face_bounds ? &m.unknown_bounds : nullptr;
     auto finish_one = [&](std::uint32_t i, double bound) {
+      // Pass 1 kept the end pose in m.ends only (contiguous); the rollout slot K-1 gets it now.
+      const std::size_t e = m.rollouts.index(i, K - 1);
+      m.rollouts.px[e] = m.ends.px[i], m.rollouts.py[e] = m.ends.py[i], m.rollouts.pz[e] = m.ends.pz[i];
+      m.rollouts.qw[e] = m.ends.qw[i], m.rollouts.qx[e] = m.ends.qx[i], m.rollouts.qy[e] = m.ends.qy[i];
+      m.rollouts.qz[e] = m.ends.qz[i];
       double cst[kCostTermCount];
       end_pose_terms(i, cst);
       bool was_pruned;
@@ -448,7 +453,7 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
       if (m.total[i] < best_J || (m.total[i] == best_J && m.total[i] < inf && i < best)) best_J = m.total[i], best = i;
       ++decided;
     };
-    compute_end_poses(T0, m.twists, H, 0, std::min<std::size_t>(2, n), &m.ends, &m.rollouts);
+    compute_end_poses(T0, m.twists, H, 0, std::min<std::size_t>(2, n), &m.ends, nullptr);
     for (std::uint32_t i = 0; i < std::min<std::size_t>(2, n); ++i) {
       finish_one(i, inf);
       tally(i);
@@ -457,7 +462,7 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
     auto bound_chunk = [&](std::size_t c) {
       const std::size_t first = std::max<std::size_t>(c * kChunk, 2), last = std::min(n, c * kChunk + kChunk);
       if (streams) sample_twists_streams(config_.sampler, window, state.twist_B, previous_best_, stream_seed, m.stages, m.twists, first, last);
-      compute_end_poses(T0, m.twists, H, first, last, &m.ends, &m.rollouts);
+      compute_end_poses(T0, m.twists, H, first, last, &m.ends, nullptr);
       cost_lower_bounds(lbc, m.ends, first, last, m.lower.data());
       std::uint32_t kept = 0;
       for (std::size_t i = first; i < last; ++i)
