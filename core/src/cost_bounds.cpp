@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "simd_clones.hpp"
+
 namespace omnidwa {
 
 double cost_head_lower_bound(const Quat& q_S, const Quat& q_goal) {
@@ -91,7 +93,7 @@ double UnknownCostBounds::face_lower_bound(const Vec3& p_S, const Vec3& n_fwd) c
   return std::max(0.0, 1.0 - (cos_a * cos_b + sin_a * sin_b) - 1e-9);
 }
 
-void UnknownCostBounds::add_clear_lower_bounds(const double* px, const double* py, const double* pz, std::size_t m,
+OMNIDWA_SIMD_CLONES void UnknownCostBounds::add_clear_lower_bounds(const double* px, const double* py, const double* pz, std::size_t m,
                                                double weight, double* L) const {
   constexpr std::size_t kBlock = 128;
   alignas(64) double sum[kBlock];
@@ -112,7 +114,7 @@ void UnknownCostBounds::add_clear_lower_bounds(const double* px, const double* p
   }
 }
 
-void UnknownCostBounds::add_face_lower_bounds(const double* px, const double* py, const double* pz, const double* nx,
+OMNIDWA_SIMD_CLONES void UnknownCostBounds::add_face_lower_bounds(const double* px, const double* py, const double* pz, const double* nx,
                                               const double* ny, const double* nz, std::size_t m, double weight,
                                               double* L) const {
   if (empty_) return;
@@ -131,7 +133,7 @@ void UnknownCostBounds::add_face_lower_bounds(const double* px, const double* py
   }
 }
 
-void cost_lower_bounds(const LowerBoundContext& ctx, const EndPoses& e, std::size_t first, std::size_t last,
+OMNIDWA_SIMD_CLONES void cost_lower_bounds(const LowerBoundContext& ctx, const EndPoses& e, std::size_t first, std::size_t last,
                        double* L) {
   constexpr int kGoal = 0, kHead = 2, kLook = 3, kClear = 4, kFace = 5;
   const auto& w = ctx.w;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "simd_clones.hpp"
+
 namespace omnidwa {
 
 void RolloutBatch::resize(std::size_t n, std::size_t k) {
@@ -72,8 +74,10 @@ constexpr double kMaxPolyArg = 1e5;
 
 }  // namespace
 
-void compute_end_poses(const Pose& T_W_B0, const TwistBatch& twists, double horizon_s, std::size_t first,
-                       std::size_t last, EndPoses* out, RolloutBatch* rollouts) {
+// AVX2 and baseline clones (simd_clones.hpp): the same doubles either way.
+OMNIDWA_SIMD_CLONES void compute_end_poses(const Pose& T_W_B0, const TwistBatch& twists, double horizon_s,
+                                           std::size_t first, std::size_t last, EndPoses* out,
+                                           RolloutBatch* rollouts) {
   const double H = horizon_s;
   const double p0x = T_W_B0.p_W.x(), p0y = T_W_B0.p_W.y(), p0z = T_W_B0.p_W.z();
   const double q0w = T_W_B0.q_W_B.w(), q0x = T_W_B0.q_W_B.x(), q0y = T_W_B0.q_W_B.y(), q0z = T_W_B0.q_W_B.z();
