@@ -63,6 +63,7 @@ void read_planner(const Value& v, PlannerConfig& c) {
   if (auto x = m.optional("path_window_behind_m")) c.path_window_behind_m = x->as_double();
   if (auto x = m.optional("path_window_ahead_m")) c.path_window_ahead_m = x->as_double();
   if (auto x = m.optional("prune_by_cost_bound")) c.prune_by_cost_bound = x->as_bool();
+  if (auto x = m.optional("best_first")) c.best_first = x->as_bool();
   if (auto x = m.optional("sampler")) {
     StrictMap s = x->as_map();
     if (auto k = s.optional("kind")) c.sampler.kind = k->as_one_of({"adaptive", "uniform"}) == "uniform" ? SamplerKind::Uniform : SamplerKind::Adaptive;

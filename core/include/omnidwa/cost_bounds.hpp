@@ -33,7 +33,7 @@ double cost_head_lower_bound(const Quat& q_S, const Quat& q_goal);
 //!   C_face = 1 - cos(angle(n_fwd, v)) >= 1 - cos(max(0, alpha - beta)), minus 1e-9.
 class UnknownCostBounds {
  public:
-  static constexpr std::size_t kMaxGroups = 16;
+  static constexpr std::size_t kMaxGroups = 8;
   //! Builds the groups and ball of `points` (may be empty: both bounds are then 0, as are the
   //! exact terms). Allocates only when the point count grows.
   void build(const std::vector<Vec3>& points, double field_radius_m, double clearance_min_distance_m);

@@ -40,6 +40,16 @@ TEST(ScenarioIo, MinimalScenarioLoadsWithDefaults) {
   EXPECT_EQ(s.body.parts.size(), 17u);  // default omnicopter body: box, 8 arms, 8 rotors
 }
 
+TEST(ScenarioIo, SpeedOptionsAreReadAndDefaultOn) {
+  const auto d = sim::parse_scenario_yaml(base_text(), "t.yaml", ".");
+  EXPECT_TRUE(d.planner.prune_by_cost_bound);
+  EXPECT_TRUE(d.planner.best_first);
+  const auto s = sim::parse_scenario_yaml(base_text() + "planner:\n  prune_by_cost_bound: true\n  best_first: false\n", "t.yaml", ".");
+  EXPECT_TRUE(s.planner.prune_by_cost_bound);
+  EXPECT_FALSE(s.planner.best_first);
+  EXPECT_THAT(error_of(base_text() + "planner:\n  best_first: maybe\n"), HasSubstr("maybe"));
+}
+
 TEST(ScenarioIo, UnknownKeyNamesKeyFileAndLine) {
   // 'planner' is on line 7; the typo 'horizon' on line 8.
   const std::string e = error_of(base_text() + "planner:\n  horizon: 1.0\n");
