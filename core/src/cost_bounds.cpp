@@ -86,8 +86,10 @@ double UnknownCostBounds::face_lower_bound(const Vec3& p_S, const Vec3& n_fwd) c
   const Vec3 d = ball_c_ - p_S;
   const double D = d.norm();
   if (D <= ball_r_ * (1.0 + 1e-9)) return 0.0;
-  const double sin_b = ball_r_ / D, cos_b = std::sqrt(std::max(0.0, 1.0 - sin_b * sin_b));
-  const double cos_a = std::clamp(n_fwd.dot(d) / D, -1.0, 1.0), sin_a = std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
+  // Well-conditioned forms: sqrt(1 - x^2) loses half the digits near |x| = 1 (~1e-8 here),
+  // more than the margin; cos b = sqrt((D - r)(D + r)) / D and sin a = |n x d| / D do not.
+  const double sin_b = ball_r_ / D, cos_b = std::sqrt(std::max(0.0, (D - ball_r_) * (D + ball_r_))) / D;
+  const double cos_a = std::clamp(n_fwd.dot(d) / D, -1.0, 1.0), sin_a = std::min(1.0, n_fwd.cross(d).norm() / D);
   if (cos_a >= cos_b) return 0.0;  // alpha <= beta: n_fwd may point at a point of the ball
   // cos(alpha - beta) = cos a cos b + sin a sin b
   return std::max(0.0, 1.0 - (cos_a * cos_b + sin_a * sin_b) - 1e-9);
@@ -125,9 +127,10 @@ OMNIDWA_SIMD_CLONES void UnknownCostBounds::add_face_lower_bounds(const double* 
     const double D = std::sqrt(dx * dx + dy * dy + dz * dz);
     const bool inside = D <= rin;
     const double Ds = inside ? 1.0 : D;
-    const double sin_b = r / Ds, cos_b = std::sqrt(std::max(0.0, 1.0 - sin_b * sin_b));
+    const double sin_b = r / Ds, cos_b = std::sqrt(std::max(0.0, (Ds - r) * (Ds + r))) / Ds;
     const double cos_a = std::clamp((nx[j] * dx + ny[j] * dy + nz[j] * dz) / Ds, -1.0, 1.0);
-    const double sin_a = std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
+    const double cx_ = ny[j] * dz - nz[j] * dy, cy_ = nz[j] * dx - nx[j] * dz, cz_ = nx[j] * dy - ny[j] * dx;
+    const double sin_a = std::min(1.0, std::sqrt(cx_ * cx_ + cy_ * cy_ + cz_ * cz_) / Ds);  // as face_lower_bound
     const double lb = std::max(0.0, 1.0 - (cos_a * cos_b + sin_a * sin_b) - 1e-9);
     L[j] += (inside || cos_a >= cos_b) ? 0.0 : weight * lb;
   }

@@ -39,7 +39,9 @@ class UnknownCostBounds {
   void build(const std::vector<Vec3>& points, double field_radius_m, double clearance_min_distance_m);
   //! <= cost_clear(p_S, O_u, r_field, d_min).
   double clear_lower_bound(const Vec3& p_S) const;
-  //! <= cost_face(p_S, q_S, camera axis, O_u), with n_fwd = q_S * camera axis (unit).
+  //! <= cost_face(p_S, q_S, camera axis, O_u) + 1e-15, with n_fwd = q_S * camera axis (unit):
+  //! the bound is >= 0, and cost_face rounds to -4.4e-16 when n_fwd points at o_min (the
+  //! planner's pruning margin has w_face * 1e-15 for that).
   double face_lower_bound(const Vec3& p_S, const Vec3& n_fwd) const;
   std::size_t group_count() const { return count_; }
   //! L[j] += weight * clear_lower_bound(p_j) (up to rounding, covered by the factor) for the
