@@ -224,9 +224,13 @@ void draw_sample(Draws& g, SampleStage stage, const DynamicWindow& w, const std:
       // A uniform point with a random non-empty subset of axes pinned to min or max.
       const int mask = g.mask();
       for (int d = 0; d < 6; ++d) {
+        // The same values as `pinned ? (r < 0.5 ? lo : hi) : min(hi, lo + r (hi - lo))`, chosen
+        // by table index instead of branches (the mask bits and r are random: branches on them
+        // mispredict half the time).
         const double r = g.uniform();
-        if (mask & (1 << d)) a[d] = (r < 0.5) ? w.lo[d] : w.hi[d];
-        else a[d] = std::min(w.hi[d], w.lo[d] + r * (w.hi[d] - w.lo[d]));
+        const double end[2] = {w.lo[d], w.hi[d]};
+        const double pick[2] = {std::min(w.hi[d], w.lo[d] + r * (w.hi[d] - w.lo[d])), end[r >= 0.5]};
+        a[d] = pick[(mask >> d) & 1];
       }
       break;
     }
