@@ -65,6 +65,7 @@ namespace {
 // Rollouts are evaluated in fixed chunks so the work split never depends on the thread
 // count (each rollout's result depends only on its own inputs anyway).
 constexpr std::size_t kChunk = 256;
+constexpr std::size_t kFirstBatch = 8;  // best-first: the size of pass 2's first batch
 }  // namespace
 
 struct Planner::Impl {
@@ -86,6 +87,9 @@ struct Planner::Impl {
   EndPoses ends;                             // best-first pass 1: end poses, contiguous
   std::vector<std::uint32_t> heap;           // best-first pass 2: samples not yet decided
   std::vector<std::uint32_t> batch;          // best-first pass 2: the batch in evaluation
+  std::vector<std::uint32_t> top;            // best-first: per chunk, its kFirstBatch smallest (L, index)
+  std::vector<std::uint32_t> top_count;      // per chunk
+  std::vector<std::uint8_t> taken;           // best-first: in the first batch (cleared after)
   PathDistanceGrid path_grid;
   UnknownCostBounds unknown_bounds;
   bool recorded = false;
@@ -107,6 +111,9 @@ struct Planner::Impl {
     pruned.resize(n);
     lower.resize(n);
     ends.resize(n);
+    top.resize(((n + kChunk - 1) / kChunk) * kFirstBatch);
+    top_count.resize((n + kChunk - 1) / kChunk);
+    taken.resize(n, 0);
     heap.reserve(n);
     batch.reserve(n);
   }
@@ -249,12 +256,13 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   const double H = config_.horizon_s;
   const Pose& T0 = state.T_W_B;
 
-  // Exact clearance of the start position to each set, once per cycle, for the whole-rollout
-  // bound (CollisionOptions::rollout_bound_early_out).
+  // A lower bound of the start position's clearance to each set (exact, or the distance
+  // field's bound), once per cycle, for the whole-rollout bound
+  // (CollisionOptions::rollout_bound_early_out): any lower bound keeps it conservative.
   double d0_static = 0.0, d0_unknown = 0.0;
   if (config_.collision.rollout_bound_early_out) {
-    if (stat && stat->size() > 0) d0_static = std::sqrt(stat->nearest_squared(T0.p_W));
-    if (unk && unk->size() > 0) d0_unknown = std::sqrt(unk->nearest_squared(T0.p_W));
+    if (stat && stat->size() > 0) d0_static = stat->distance_lower_bound(T0.p_W);
+    if (unk && unk->size() > 0) d0_unknown = unk->distance_lower_bound(T0.p_W);
   }
   auto speed = [&](std::size_t i) {
     const double vx = m.twists.v[0][i], vy = m.twists.v[1][i], vz = m.twists.v[2][i];
@@ -459,6 +467,8 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
       tally(i);
     }
     const double seed = best_J;
+    const double* L = m.lower.data();
+    auto smaller = [L](std::uint32_t a, std::uint32_t b) { return L[a] < L[b] || (L[a] == L[b] && a < b); };
     auto bound_chunk = [&](std::size_t c) {
       const std::size_t first = std::max<std::size_t>(c * kChunk, 2), last = std::min(n, c * kChunk + kChunk);
       if (streams) sample_twists_streams(config_.sampler, window, state.twist_B, previous_best_, stream_seed, m.stages, m.twists, first, last);
@@ -468,40 +478,27 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
       for (std::size_t i = first; i < last; ++i)
         if (!beyond(m.lower[i], seed)) m.feasible_idx[c * kChunk + kept++] = static_cast<std::uint32_t>(i);
       m.feasible_count[c] = kept;
+      // The chunk's kFirstBatch survivors with the smallest (L, index), for pass 2's first batch.
+      std::uint32_t* top = m.top.data() + c * kFirstBatch;
+      std::uint32_t nt = 0;
+      for (std::uint32_t j = 0; j < kept; ++j) {
+        const std::uint32_t i = m.feasible_idx[c * kChunk + j];
+        if (nt == kFirstBatch && !smaller(i, top[nt - 1])) continue;
+        std::uint32_t k = nt < kFirstBatch ? nt++ : nt - 1;
+        for (; k > 0 && smaller(i, top[k - 1]); --k) top[k] = top[k - 1];
+        top[k] = i;
+      }
+      m.top_count[c] = nt;
     };
     const std::size_t done_chunks = run_chunks(0, bound_chunk);
     const std::size_t n_bound = std::min(n, done_chunks * kChunk);
     out.deadline_hit = n_bound < n;
-    // Pass 2: a min-heap on (L, index) of the survivors; batches of 8, 16, ... 512 samples with
-    // the smallest L, each evaluated in full against the best J of the earlier batches.
-    auto& heap = m.heap;
-    heap.clear();
-    for (std::size_t c = 0; c < done_chunks; ++c) {
-      heap.insert(heap.end(), m.feasible_idx.begin() + static_cast<std::ptrdiff_t>(c * kChunk),
-                  m.feasible_idx.begin() + static_cast<std::ptrdiff_t>(c * kChunk + m.feasible_count[c]));
-    }
-    const std::size_t pass1_pruned = (n_bound > 2 ? n_bound - 2 : 0) - heap.size();
-    out.counts.pruned += pass1_pruned;
-    decided += pass1_pruned;
-    const double* L = m.lower.data();
-    auto after = [L](std::uint32_t a, std::uint32_t b) { return L[a] > L[b] || (L[a] == L[b] && a > b); };
-    std::make_heap(heap.begin(), heap.end(), after);
-    std::size_t batch_size = 8, full = 0;  // full: samples of pass 2 so far
-    bool stopped = false;
-    for (std::size_t batches = 0; !heap.empty(); ++batches) {
-      if (batches > 0 && past_deadline()) {  // at least one batch, as pass 1 does one chunk
-        stopped = true;
-        out.deadline_hit = true;
-        break;
-      }
-      auto& batch = m.batch;
-      batch.clear();
-      while (!heap.empty() && batch.size() < batch_size && !beyond(L[heap.front()], best_J)) {
-        std::pop_heap(heap.begin(), heap.end(), after);
-        batch.push_back(heap.back());
-        heap.pop_back();
-      }
-      if (batch.empty()) break;  // the smallest remaining L exceeds the best J: all pruned
+    // Pass 2: batches of 8, 16, ... 512 survivors with the smallest (L, index), each sample
+    // evaluated in full against the best J of the earlier batches. The first batch comes from
+    // the chunks' own smallest 8 (the 8 smallest overall are among them); the rest from a
+    // min-heap of the survivors still within the bound after it.
+    std::size_t full = 0;  // samples of pass 2 so far
+    auto run_batch = [&](const std::vector<std::uint32_t>& batch) {
       full += batch.size();
       if (full > kPathGridAfter) build_path_grid();
       const double bound = best_J;
@@ -515,6 +512,53 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
         for (const std::uint32_t i : batch) finish_one(i, bound);
       }
       for (const std::uint32_t i : batch) tally(i);
+    };
+    std::size_t survivors = 0;
+    auto& batch = m.batch;
+    batch.clear();
+    for (std::size_t c = 0; c < done_chunks; ++c) {
+      survivors += m.feasible_count[c];
+      batch.insert(batch.end(), m.top.begin() + static_cast<std::ptrdiff_t>(c * kFirstBatch),
+                   m.top.begin() + static_cast<std::ptrdiff_t>(c * kFirstBatch + m.top_count[c]));
+    }
+    const std::size_t pass1_pruned = (n_bound > 2 ? n_bound - 2 : 0) - survivors;
+    out.counts.pruned += pass1_pruned;
+    decided += pass1_pruned;
+    const std::size_t first_batch = std::min(kFirstBatch, batch.size());
+    std::partial_sort(batch.begin(), batch.begin() + static_cast<std::ptrdiff_t>(first_batch), batch.end(), smaller);
+    batch.resize(first_batch);
+    run_batch(batch);
+    for (const std::uint32_t i : batch) m.taken[i] = 1;
+    auto& heap = m.heap;
+    heap.clear();
+    std::size_t late_pruned = 0;
+    for (std::size_t c = 0; c < done_chunks; ++c)
+      for (std::uint32_t j = 0; j < m.feasible_count[c]; ++j) {
+        const std::uint32_t i = m.feasible_idx[c * kChunk + j];
+        if (m.taken[i]) m.taken[i] = 0;
+        else if (beyond(L[i], best_J)) ++late_pruned;
+        else heap.push_back(i);
+      }
+    out.counts.pruned += late_pruned;
+    decided += late_pruned;
+    auto after = [&](std::uint32_t a, std::uint32_t b) { return smaller(b, a); };
+    std::make_heap(heap.begin(), heap.end(), after);
+    std::size_t batch_size = 2 * kFirstBatch;
+    bool stopped = false;
+    while (!heap.empty()) {
+      if (past_deadline()) {  // the first batch always runs, as pass 1 does one chunk
+        stopped = true;
+        out.deadline_hit = true;
+        break;
+      }
+      batch.clear();
+      while (!heap.empty() && batch.size() < batch_size && !beyond(L[heap.front()], best_J)) {
+        std::pop_heap(heap.begin(), heap.end(), after);
+        batch.push_back(heap.back());
+        heap.pop_back();
+      }
+      if (batch.empty()) break;  // the smallest remaining L exceeds the best J: all pruned
+      run_batch(batch);
       batch_size = std::min<std::size_t>(2 * batch_size, 512);
     }
     // Samples left in the heap: pruned (their L exceeds best J), or undecided at a deadline.

@@ -47,7 +47,7 @@ class CollisionChecker {
   //! holds every inflated sphere.
   double reach_radius() const { return reach_; }
   //! The whole-rollout bound (CollisionOptions::rollout_bound_early_out): true if a rollout of
-  //! speed |v_B| over horizon H from a start position with exact clearance d0 is certainly
+  //! speed |v_B| over horizon H from a start position with clearance >= d0 (exact or a lower bound) is certainly
   //! valid. Always false when the option is off.
   bool rollout_clear_by_bound(double start_clearance_m, double speed_mps, double horizon_s) const {
     return options_.rollout_bound_early_out && speed_mps * horizon_s + reach_ + 1e-9 <= start_clearance_m;

@@ -90,6 +90,12 @@ class FieldBackedMap final : public DistanceQuery {
   }
   std::size_t size() const override { return exact_.size(); }
   const std::vector<Vec3>& points() const override { return exact_.points(); }
+  //! The field's lower bound (one lookup) inside the box, clamped at 0; the exact distance outside.
+  double distance_lower_bound(const Vec3& p_W) const override {
+    double lo, hi;
+    if (exact_.size() > 0 && field_.bounds(p_W, &lo, &hi)) return std::max(0.0, lo);
+    return std::sqrt(exact_.nearest_squared(p_W));
+  }
   //! 0 = decided by the field as clear, 1 = decided as colliding, 2 = needs the exact query.
   int classify(const Vec3& p_W, double r_m) const;
   const DistanceField& field() const { return field_; }

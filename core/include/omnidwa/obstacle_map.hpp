@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <cmath>
 #include <vector>
 
 #include "omnidwa/geometry.hpp"
@@ -29,6 +30,10 @@ class DistanceQuery {
   virtual bool any_closer_than(const Vec3& p_W, double r_m) const = 0;
   //! Squared distance to the nearest point (+inf when empty); its index in *index.
   virtual double nearest_squared(const Vec3& p_W, std::size_t* index = nullptr) const = 0;
+  //! A lower bound of the distance to the nearest point (+inf when empty): the exact distance
+  //! here; a backend may answer faster with a bound (FieldBackedMap). Used where any lower
+  //! bound is enough (the planner's whole-rollout collision bound).
+  virtual double distance_lower_bound(const Vec3& p_W) const { return std::sqrt(nearest_squared(p_W)); }
   //! Calls visit(point) for every point with squared distance < r*r. No allocation.
   template <class F>
   void for_each_within(const Vec3& p_W, double r_m, F&& visit) const;

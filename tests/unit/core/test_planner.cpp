@@ -266,7 +266,7 @@ TEST(Planner, AnytimeDeadlineReturnsTheBestSoFar) {
     EXPECT_TRUE(r.deadline_hit);
     EXPECT_EQ(r.counts.sampled, 5002u);
     EXPECT_GE(r.counts.evaluated, 2u + 8u);
-    EXPECT_LT(r.counts.evaluated, 256u);
+    EXPECT_LE(r.counts.evaluated, 256u);  // chunk 0 at most (the later chunks were not bounded)
     // No obstacles: every decided command is valid or pruned by the cost bound.
     EXPECT_EQ(r.counts.feasible + r.counts.pruned, r.counts.evaluated);
     EXPECT_GT(r.counts.feasible, 2u);  // the two slots and at least one of the batch
