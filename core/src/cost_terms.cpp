@@ -149,6 +149,7 @@ double cost_face(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, co
 double cost_path(const CostContext& c, const RolloutBatch& r, std::size_t i) {
   if (!c.path) return 0.0;
   if (c.path_grid && c.path->segment_count() > 0) return cost_path(r, i, *c.path_grid);
+  if (c.path_blocks && !c.path_blocks->empty()) return c.path_blocks->cost(r, i);
   return cost_path(r, i, *c.path, c.path_segment_first, c.path_segment_last);
 }
 

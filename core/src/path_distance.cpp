@@ -123,4 +123,48 @@ double PathDistanceGrid::lower_bound(const Vec3& p) const {
   return lb;
 }
 
+void PathSegmentBlocks::build(const GlobalPath& path, std::size_t first, std::size_t last) {
+  segs_.clear();
+  blocks_.clear();
+  last = std::max(first, std::min(last, path.segment_count()));
+  // Growing by 2x absorbs the window's length changing from cycle to cycle (no allocation then).
+  const std::size_t n = last - first;
+  if (segs_.capacity() < n) segs_.reserve(2 * n), blocks_.reserve(2 * n / kBlock + 2);
+  for (std::size_t s = first; s < last; ++s) {
+    // The same expressions as segment_squared_distance(path, s, p).
+    const Vec3& a = path.waypoints()[s].p_W;
+    const Vec3 ab = path.waypoints()[s + 1].p_W - a;
+    segs_.push_back({a, ab, ab.squaredNorm()});
+  }
+  for (std::size_t b = 0; b < segs_.size(); b += kBlock) {
+    const std::size_t e = std::min(segs_.size(), b + kBlock);
+    Vec3 lo = segs_[b].a, hi = lo;
+    for (std::size_t s = b; s < e; ++s) {
+      const Vec3 q = segs_[s].a + segs_[s].ab;
+      lo = lo.cwiseMin(segs_[s].a).cwiseMin(q);
+      hi = hi.cwiseMax(segs_[s].a).cwiseMax(q);
+    }
+    const Vec3 c = 0.5 * (lo + hi);
+    double r = 0.0;
+    for (std::size_t s = b; s < e; ++s) r = std::max({r, (segs_[s].a - c).norm(), (segs_[s].a + segs_[s].ab - c).norm()});
+    blocks_.push_back({c, r * (1.0 + 1e-12) + 1e-12, static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(e)});
+  }
+}
+
+double PathSegmentBlocks::cost(const RolloutBatch& r, std::size_t i) const {
+  double best2 = std::numeric_limits<double>::infinity(), best = best2;
+  for (std::size_t k = 0; k < r.poses_per_rollout; ++k) {
+    const Vec3 p = r.position(i, k);
+    for (const Block& b : blocks_) {
+      const double reach = (b.r + best) * (1.0 + 1e-12) + 1e-12;  // skip test with a rounding margin
+      if ((p - b.c).squaredNorm() >= reach * reach) continue;
+      for (std::uint32_t s = b.begin; s < b.end; ++s) {
+        const double d2 = segment_squared_distance(segs_[s].a, segs_[s].ab, segs_[s].l2, p);
+        if (d2 < best2) best2 = d2, best = std::sqrt(d2);
+      }
+    }
+  }
+  return std::sqrt(best2);
+}
+
 }  // namespace omnidwa

@@ -91,6 +91,7 @@ struct Planner::Impl {
   std::vector<std::uint32_t> top_count;      // per chunk
   std::vector<std::uint8_t> taken;           // best-first: in the first batch (cleared after)
   PathDistanceGrid path_grid;
+  PathSegmentBlocks path_blocks;
   UnknownCostBounds unknown_bounds;
   bool recorded = false;
 
@@ -232,6 +233,11 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   const bool want_path_grid =
       path.segment_count() > 0 && config_.path_grid_cell_m > 0.0 &&
       ((out.mode == PlannerMode::Agile ? config_.agile.path : config_.standard.path) != 0.0 || config_.record_all_rollouts);
+  if (want_path_grid) {
+    // Until (unless) the grid is built: the segment blocks, built here in O(window).
+    m.path_blocks.build(path, ctx.path_segment_first, ctx.path_segment_last);
+    ctx.path_blocks = &m.path_blocks;
+  }
   auto build_path_grid = [&] {
     if (!want_path_grid || ctx.path_grid) return;
     // Rollout positions stay within |v| H of the vehicle (the body origin moves at |v_B|), and

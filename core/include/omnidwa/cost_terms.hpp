@@ -43,6 +43,8 @@ struct CostContext {
   std::size_t path_segment_last = 0;
   //! Optional accelerator for C_path over the same window (same values bit for bit).
   const PathDistanceGrid* path_grid = nullptr;
+  //! Optional accelerator for a few rollouts (same values bit for bit), used when no grid is set.
+  const PathSegmentBlocks* path_blocks = nullptr;
   Vec3 camera_axis_B = Vec3::UnitX();  //!< optical axis in the body frame
   const DistanceQuery* unknown = nullptr;  //!< O_u (may be null or empty)
   double field_radius_m = 2.0;            //!< r_field of eq. 7
@@ -72,7 +74,8 @@ double cost_head(const Quat& q_S, const Quat& q_goal);                          
 double cost_look(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, const Vec3& p_look); // eq. 6
 double cost_clear(const Vec3& p_S, const DistanceQuery* unknown, double r_field, double d_min);     // eq. 7
 double cost_face(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, const DistanceQuery* unknown); // eq. 8
-//! eq. 4 as the Path term computes it from the context (grid if any, else the window loop).
+//! eq. 4 as the Path term computes it from the context (grid if any, else the segment blocks
+//! if any, else the window loop).
 double cost_path(const CostContext& ctx, const RolloutBatch& r, std::size_t i);
 //! eqs. 7 and 8 in one pass over a small O_u: *clear and *face are bit for bit cost_clear and
 //! cost_face of the same arguments.

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "omnidwa/global_path.hpp"
+#include "omnidwa/rollout.hpp"
 
 namespace omnidwa {
 
@@ -67,6 +68,35 @@ class PathDistanceGrid {
   std::vector<std::uint32_t> cand_;  // local segment indices
   std::vector<std::uint32_t> coarse_begin_, coarse_cand_;  // the build's coarse level
   std::vector<double> scratch_;
+};
+
+//! Exact C_path for a few rollouts, without the grid's build cost: the window's segments in
+//! blocks of kBlock consecutive ones, each block with a ball (centre c, radius r) holding all of
+//! its endpoints, hence all of its segments. For each position p and the running minimum
+//! distance m over the rollout, a block with |p - c| >= r + m is skipped (its segments are all
+//! at least m away); the others' segments are measured with segment_squared_distance. The
+//! minimum is over the same doubles as the plain window loop minus values that cannot be below
+//! it, so the result is the same double. Build: O(segments), no allocation once large enough.
+class PathSegmentBlocks {
+ public:
+  static constexpr std::size_t kBlock = 4;
+  void build(const GlobalPath& path, std::size_t first, std::size_t last);
+  //! = cost_path(r, i, path, first, last) bit for bit (cost_terms.hpp); needs a non-empty window.
+  double cost(const RolloutBatch& r, std::size_t i) const;
+  bool empty() const { return segs_.empty(); }
+
+ private:
+  struct Segment {
+    Vec3 a, ab;
+    double l2;
+  };
+  struct Block {
+    Vec3 c;
+    double r;
+    std::uint32_t begin, end;
+  };
+  std::vector<Segment> segs_;
+  std::vector<Block> blocks_;
 };
 
 }  // namespace omnidwa

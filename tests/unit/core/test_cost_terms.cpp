@@ -121,3 +121,37 @@ TEST(CostTerms, PathGridGivesTheSameCostBitForBit) {
     for (std::size_t k = 0; k < 10; ++k) r.set_pose(i, k, {Vec3(2 + u(g), u(g) * 0.5, 1 + u(g) * 0.3), Quat::Identity()});
   for (std::size_t i = 0; i < 2000; ++i) ASSERT_EQ(cost_path(r, i, grid), cost_path(r, i, path, 5, 40)) << i;
 }
+
+TEST(CostTerms, PathSegmentBlocksGiveTheSameCostBitForBit) {
+  // The same curved dense path; rollouts near it (where the running minimum skips most blocks)
+  // and far from it (where every block is measured); windows whose length is not a multiple of
+  // the block size, and a one-segment window.
+  std::vector<Waypoint> w;
+  for (int i = 0; i <= 60; ++i) w.push_back({Vec3(0.1 * i, 0.5 * std::sin(0.2 * i), 1.0 + 0.1 * std::cos(0.3 * i)), Quat::Identity()});
+  GlobalPath path(w);
+  std::mt19937_64 g(4);
+  std::uniform_real_distribution<double> u(-1, 1);
+  RolloutBatch r;
+  r.resize(3000, 10);
+  for (std::size_t i = 0; i < 3000; ++i) {
+    const double spread = i % 3 == 0 ? 0.05 : (i % 3 == 1 ? 0.5 : 4.0);
+    const Vec3 c(3 + 2.5 * u(g), 0.4 * u(g), 1.0);
+    for (std::size_t k = 0; k < 10; ++k) r.set_pose(i, k, {c + spread * Vec3(u(g), u(g), u(g)) + Vec3(0.05 * k, 0, 0), Quat::Identity()});
+  }
+  for (auto [first, last] : {std::pair<std::size_t, std::size_t>{5, 40}, {0, 60}, {17, 18}, {3, 10}}) {
+    PathSegmentBlocks blocks;
+    blocks.build(path, first, last);
+    ASSERT_FALSE(blocks.empty());
+    for (std::size_t i = 0; i < 3000; ++i)
+      ASSERT_EQ(blocks.cost(r, i), cost_path(r, i, path, first, last)) << first << "-" << last << " rollout " << i;
+  }
+  // The context picks the grid first, then the blocks, then the loop: all the same value.
+  PathSegmentBlocks blocks;
+  blocks.build(path, 5, 40);
+  CostContext ctx;
+  ctx.path = &path;
+  ctx.path_segment_first = 5;
+  ctx.path_segment_last = 40;
+  ctx.path_blocks = &blocks;
+  for (std::size_t i = 0; i < 3000; i += 7) EXPECT_EQ(cost_path(ctx, r, i), cost_path(r, i, path, 5, 40));
+}
