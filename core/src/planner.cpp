@@ -66,6 +66,7 @@ namespace {
 // count (each rollout's result depends only on its own inputs anyway).
 constexpr std::size_t kChunk = 256;
 constexpr std::size_t kFirstBatch = 8;  // best-first: the size of pass 2's first batch
+constexpr std::uint32_t kSortKept = 64;  // best-first: survivor lists up to this long are sorted
 }  // namespace
 
 struct Planner::Impl {
@@ -89,6 +90,7 @@ struct Planner::Impl {
   std::vector<std::uint32_t> batch;          // best-first pass 2: the batch in evaluation
   std::vector<std::uint32_t> top;            // best-first: per chunk, its kFirstBatch smallest (L, index)
   std::vector<std::uint32_t> top_count;      // per chunk
+  std::vector<std::uint8_t> sorted;          // per chunk: its survivor list is sorted by (L, index)
   std::vector<std::uint8_t> taken;           // best-first: in the first batch (cleared after)
   PathDistanceGrid path_grid;
   PathSegmentBlocks path_blocks;
@@ -114,6 +116,7 @@ struct Planner::Impl {
     ends.resize(n);
     top.resize(((n + kChunk - 1) / kChunk) * kFirstBatch);
     top_count.resize((n + kChunk - 1) / kChunk);
+    sorted.resize((n + kChunk - 1) / kChunk);
     taken.resize(n, 0);
     heap.reserve(n);
     batch.reserve(n);
@@ -484,15 +487,25 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
       for (std::size_t i = first; i < last; ++i)
         if (!beyond(m.lower[i], seed)) m.feasible_idx[c * kChunk + kept++] = static_cast<std::uint32_t>(i);
       m.feasible_count[c] = kept;
-      // The chunk's kFirstBatch survivors with the smallest (L, index), for pass 2's first batch.
+      // The chunk's kFirstBatch survivors with the smallest (L, index), for pass 2's first batch;
+      // a short survivor list is sorted whole, so the filter after the first batch can stop at
+      // its first sample beyond the bound.
       std::uint32_t* top = m.top.data() + c * kFirstBatch;
       std::uint32_t nt = 0;
-      for (std::uint32_t j = 0; j < kept; ++j) {
-        const std::uint32_t i = m.feasible_idx[c * kChunk + j];
-        if (nt == kFirstBatch && !smaller(i, top[nt - 1])) continue;
-        std::uint32_t k = nt < kFirstBatch ? nt++ : nt - 1;
-        for (; k > 0 && smaller(i, top[k - 1]); --k) top[k] = top[k - 1];
-        top[k] = i;
+      std::uint32_t* kept_begin = m.feasible_idx.data() + c * kChunk;
+      m.sorted[c] = kept <= kSortKept;
+      if (m.sorted[c]) {
+        std::sort(kept_begin, kept_begin + kept, smaller);
+        nt = std::min<std::uint32_t>(kept, kFirstBatch);
+        std::copy(kept_begin, kept_begin + nt, top);
+      } else {
+        for (std::uint32_t j = 0; j < kept; ++j) {
+          const std::uint32_t i = kept_begin[j];
+          if (nt == kFirstBatch && !smaller(i, top[nt - 1])) continue;
+          std::uint32_t k = nt < kFirstBatch ? nt++ : nt - 1;
+          for (; k > 0 && smaller(i, top[k - 1]); --k) top[k] = top[k - 1];
+          top[k] = i;
+        }
       }
       m.top_count[c] = nt;
     };
@@ -542,8 +555,13 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
       for (std::uint32_t j = 0; j < m.feasible_count[c]; ++j) {
         const std::uint32_t i = m.feasible_idx[c * kChunk + j];
         if (m.taken[i]) m.taken[i] = 0;
-        else if (beyond(L[i], best_J)) ++late_pruned;
-        else heap.push_back(i);
+        else if (!beyond(L[i], best_J)) heap.push_back(i);
+        else if (m.sorted[c]) {
+          // Sorted: every later sample of the chunk is beyond too (none of them is taken: the
+          // taken ones are the chunk's first, at most kFirstBatch, and precede any beyond one).
+          late_pruned += m.feasible_count[c] - j;
+          break;
+        } else ++late_pruned;
       }
     out.counts.pruned += late_pruned;
     decided += late_pruned;
