@@ -438,11 +438,11 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   out.counts.sampled = n;
 
   if (best_first) {
-    // Pass 1 (PlannerConfig::best_first): every sample's end pose and lower bound L of J,
-    // summed in eq. 2's order. Slots 0 and 1 (current and previous-best commands) are evaluated
-    // in full first; their best J is the seed bound, and a sample whose partial L already
-    // exceeds it stops there (it can never be taken in pass 2, whose bound is at most the
-    // seed). The survivors are kept per chunk, in index order.
+    // Pass 1 (PlannerConfig::best_first): every sample's end pose and lower bound L of J
+    // (compute_end_poses, cost_lower_bounds: vectorised over the chunk). Slots 0 and 1 (current
+    // and previous-best commands) are evaluated in full first; their best J is the seed bound,
+    // and a sample whose L exceeds it is pruned at once (pass 2's bound is at most the seed).
+    // The survivors are kept per chunk (sorted by (L, index) when short).
     LowerBoundContext lbc;
     for (int t = 0; t < kCostTermCount; ++t) lbc.w[t] = w[t];
     lbc.p_goal_W = ctx.p_goal_W;
