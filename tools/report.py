@@ -878,8 +878,9 @@ def table_rows(res):
             continue
         grows_no = all(a > 0 for _, a, _ in fits_s)
         grows_s = all(b2 > b1 for (_, _, b1), (_, _, b2) in zip(fits_s, fits_s[1:]))
+        slopes = [a for _, a, _ in fits_s]
         trend.append(f"{backend} ({threads} thr): slope a {'> 0' if grows_no else 'not > 0'} at every S "
-                     f"({1000 * fits_s[0][1]:.2g} .. {1000 * fits_s[-1][1]:.2g} us/point), intercept b "
+                     f"(min {1000 * min(slopes):.2g}, max {1000 * max(slopes):.2g} us/point over S), intercept b "
                      f"{'rises' if grows_s else 'does not rise monotonically'} with S ({fits_s[0][2]:.1f} .. {fits_s[-1][2]:.1f} ms, "
                      f"S = {fits_s[0][0]:,} .. {fits_s[-1][0]:,})")
     row("E1 computational performance", "t_loop against S and N_o (Fig. 1, our linear fits of the medians)",
