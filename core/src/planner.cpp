@@ -521,7 +521,7 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
       full += batch.size();
       if (full > kPathGridAfter) build_path_grid();
       const double bound = best_J;
-      if (config_.threads > 1 && batch.size() >= kFirstBatch) {
+      if (config_.threads > 1 && batch.size() >= 4 * kFirstBatch) {
         m.arena.execute([&] {
           tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
             for (std::size_t j = r.begin(); j != r.end(); ++j) finish_one(batch[j], bound);
