@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers for the tests: seeded random draws and a unique temp directory.
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -19,6 +20,17 @@ inline Quat random_quat(std::mt19937_64& rng) {
   Quat q(n(rng), n(rng), n(rng), n(rng));
   q.normalize();
   return q;
+}
+
+//! A draw from U(lo, hi).
+inline double uni(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+//! 10^U(lo_exp, hi_exp): log-uniform, for magnitudes spanning decades.
+inline double log_uni(std::mt19937_64& rng, double lo_exp, double hi_exp) { return std::pow(10.0, uni(rng, lo_exp, hi_exp)); }
+//! A uniformly random unit vector (a normalised 3D Gaussian).
+inline Vec3 random_unit(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Vec3 v(n(rng), n(rng), n(rng));
+  return v.normalized();
 }
 
 //! A fresh, empty directory under the system temp dir, unique per call.

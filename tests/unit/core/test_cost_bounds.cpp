@@ -24,16 +24,9 @@ using namespace omnidwa;
 
 namespace {
 
-double uni(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
-
-//! 10^U(lo, hi)
-double log_uni(std::mt19937_64& rng, double lo_exp, double hi_exp) { return std::pow(10.0, uni(rng, lo_exp, hi_exp)); }
-
-Vec3 random_unit(std::mt19937_64& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Vec3 v(n(rng), n(rng), n(rng));
-  return v.normalized();
-}
+using test::log_uni;
+using test::random_unit;
+using test::uni;
 
 //! "%.3e" of v, for RecordProperty.
 std::string sci(double v) {
