@@ -392,9 +392,6 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   };
   // One-pass pruning: the end pose must already be in slot K-1 (compute_end_poses).
   auto eval_one_pruned = [&](std::size_t i, double bound, bool& was_pruned) {
-    const Vec3 pS = m.rollouts.position(i, K - 1);
-    const Quat qS = m.rollouts.orientation(i, K - 1);
-    (void)pS, (void)qS;
     double cst[kCostTermCount];
     end_pose_terms(i, cst);
     return finish_pruned(i, cst, bound, was_pruned);
