@@ -1,6 +1,9 @@
 #pragma once
 // Shared helpers for the tests: seeded random draws and a unique temp directory.
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -32,6 +35,15 @@ inline Vec3 random_unit(std::mt19937_64& rng) {
   Vec3 v(n(rng), n(rng), n(rng));
   return v.normalized();
 }
+
+//! "%.3e" of v (for RecordProperty).
+inline std::string sci(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3e", v);
+  return b;
+}
+//! True if a and b are the same double bit for bit.
+inline bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
 //! A fresh, empty directory under the system temp dir, unique per call.
 inline std::filesystem::path temp_dir(const std::string& tag) {

@@ -27,15 +27,8 @@ namespace {
 using test::log_uni;
 using test::random_unit;
 using test::uni;
-
-//! "%.3e" of v, for RecordProperty.
-std::string sci(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3e", v);
-  return b;
-}
-
-bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+using test::same_bits;
+using test::sci;
 
 //! A unit quaternion q with q * axis == dir (up to rounding), rolled by a random angle about dir.
 Quat facing(std::mt19937_64& rng, const Vec3& axis, const Vec3& dir) {

@@ -25,15 +25,8 @@ namespace {
 using test::log_uni;
 using test::random_unit;
 using test::uni;
-
-//! "%.3e" of v, for RecordProperty.
-std::string sci(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3e", v);
-  return b;
-}
-
-bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+using test::same_bits;
+using test::sci;
 
 constexpr double kSeriesTheta = 1e-3;  // twist_increment's series threshold on theta = |omega| H
 
