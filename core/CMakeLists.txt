@@ -1,5 +1,6 @@
 add_library(omnidwa_core
   src/geometry.cpp
+  src/validation.cpp
   src/vehicle.cpp
   src/mesh.cpp
   src/mesh_sampling.cpp
@@ -12,7 +13,9 @@ add_library(omnidwa_core
   src/sampler.cpp
   src/global_path.cpp
   src/cost_bounds.cpp
+  src/cost_weights.cpp
   src/cost_terms.cpp
+  src/planner_config.cpp
   src/planner.cpp
   src/path_generation.cpp
   src/distance_field.cpp

@@ -15,7 +15,7 @@ packages=(
   # sim
   libembree-dev libfcl-dev libccd-dev libtbb-dev
   # apps
-  libcli11-dev libspdlog-dev libfmt-dev
+  libcli11-dev libfmt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots (run with Debian's /usr/bin/python3)

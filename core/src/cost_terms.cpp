@@ -8,35 +8,11 @@
 
 namespace omnidwa {
 
-const char* to_string(CostTermId id) {
-  switch (id) {
-    case CostTermId::Goal: return "goal";
-    case CostTermId::Path: return "path";
-    case CostTermId::Head: return "head";
-    case CostTermId::Look: return "look";
-    case CostTermId::Clear: return "clear";
-    case CostTermId::Face: return "face";
-  }
-  return "?";
-}
-
 namespace {
 // O_u sets up to this size are scanned linearly by eqs. 7 and 8 (the result depends only on
 // the set, so it is deterministic either way).
 constexpr std::size_t kSmallUnknownSet = 256;
 }  // namespace
-
-double CostWeights::operator[](CostTermId id) const { return as_array()[static_cast<int>(id)]; }
-
-std::vector<std::string> CostWeights::validate(const std::string& prefix) const {
-  std::vector<std::string> p;
-  const auto a = as_array();
-  for (int i = 0; i < kCostTermCount; ++i)
-    if (!std::isfinite(a[i]) || a[i] < 0.0)
-      p.push_back(prefix + "." + to_string(static_cast<CostTermId>(i)) + " must be finite and >= 0, got " +
-                  std::to_string(a[i]));
-  return p;
-}
 
 // eq. 3 (eq:cost_goal): C_goal = ||p_S - p_goal||
 double cost_goal(const Vec3& p_S, const Vec3& p_goal) { return (p_S - p_goal).norm(); }

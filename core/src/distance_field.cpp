@@ -1,4 +1,5 @@
 #include "omnidwa/distance_field.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <cmath>
 #include <limits>

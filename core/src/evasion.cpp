@@ -1,4 +1,5 @@
 #include "omnidwa/evasion.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -8,7 +9,6 @@
 namespace omnidwa {
 namespace {
 
-std::string num(double v) { return format_number(v); }
 
 std::string vec(const Vec3& v) { return format_vec(v); }
 
@@ -28,9 +28,9 @@ std::vector<std::string> ThreatMessage::validate() const {
   std::vector<std::string> p;
   if (!all_finite(p_W)) p.push_back("threat.p_W must be finite, got " + vec(p_W));
   if (!all_finite(v_W)) p.push_back("threat.v_W must be finite, got " + vec(v_W));
-  if (!std::isfinite(stamp_s)) p.push_back("threat.stamp_s must be finite, got " + num(stamp_s));
+  if (!std::isfinite(stamp_s)) p.push_back("threat.stamp_s must be finite, got " + format_number(stamp_s));
   if (!std::isfinite(radius_m) || radius_m < 0.0)
-    p.push_back("threat.radius_m must be finite and >= 0, got " + num(radius_m));
+    p.push_back("threat.radius_m must be finite and >= 0, got " + format_number(radius_m));
   if (!covariance.allFinite()) p.push_back("threat.covariance must be finite");
   return p;
 }
@@ -45,20 +45,20 @@ std::vector<std::string> EvasionParams::validate() const {
   auto check = [&](const char* n, double v, bool allow_zero) {
     if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0))
       p.push_back(std::string("evasion.") + n + " must be finite and " + (allow_zero ? ">= 0" : "> 0") + ", got " +
-                  num(v));
+                  format_number(v));
   };
   check("t_cpa_threshold_s", t_cpa_threshold_s, true);
   check("safety_margin_m", safety_margin_m, true);
   check("candidate_step_rad", candidate_step_rad, false);
-  if (std::isfinite(candidate_step_rad) && candidate_step_rad > 2.0 * M_PI + 1e-12)
-    p.push_back("evasion.candidate_step_rad must be <= 2 pi, got " + num(candidate_step_rad));
+  if (std::isfinite(candidate_step_rad) && candidate_step_rad > 2.0 * kPi + 1e-12)
+    p.push_back("evasion.candidate_step_rad must be <= 2 pi, got " + format_number(candidate_step_rad));
   check("evasion_speed_mps", evasion_speed_mps, false);
   check("evasion_duration_s", evasion_duration_s, false);
   check("sample_dt_s", sample_dt_s, false);
   if (std::isfinite(evasion_duration_s) && std::isfinite(sample_dt_s) && sample_dt_s > 0.0 &&
       evasion_duration_s / sample_dt_s > 100000.0)
     p.push_back("evasion.evasion_duration_s / sample_dt_s must be <= 100000, got " +
-                num(evasion_duration_s / sample_dt_s));
+                format_number(evasion_duration_s / sample_dt_s));
   check("min_relative_speed_mps", min_relative_speed_mps, false);
   check("min_speed_mps", min_speed_mps, false);
   check("parallel_sin_tolerance", parallel_sin_tolerance, false);
@@ -113,7 +113,7 @@ Vec3 evasion_direction(const Vec3& v_msg_W, const Vec3& r_W, const EvasionParams
 
 int candidate_count(double step_rad) {
   if (!(step_rad > 0.0) || !std::isfinite(step_rad)) return 1;
-  const double n = std::floor(2.0 * M_PI / step_rad + 1e-9);
+  const double n = std::floor(2.0 * kPi / step_rad + 1e-9);
   return static_cast<int>(std::clamp(n, 1.0, 1e6));
 }
 
@@ -225,8 +225,8 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
     out.message = "vehicle state or time is not finite";
     return;
   }
-  if (std::abs(T_W_B_in.q_W_B.norm() - 1.0) > 1e-3) {
-    out.message = "vehicle quaternion norm " + num(T_W_B_in.q_W_B.norm()) + " is not 1";
+  if (std::abs(T_W_B_in.q_W_B.norm() - 1.0) > kQuatNormTolerance) {
+    out.message = "vehicle quaternion norm " + format_number(T_W_B_in.q_W_B.norm()) + " is not 1";
     return;
   }
   if (!threat.is_valid()) {

@@ -1,4 +1,5 @@
 #include "omnidwa/local_map.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <algorithm>
 #include <chrono>

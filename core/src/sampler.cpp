@@ -123,7 +123,7 @@ struct Ziggurat {
  private:
   static double fx(double t) { return std::exp(-0.5 * t * t); }
   static double area(double r0) {  // v(r0)
-    return r0 * fx(r0) + std::sqrt(std::acos(-1.0) / 2.0) * std::erfc(r0 / std::sqrt(2.0));
+    return r0 * fx(r0) + std::sqrt(kPi / 2.0) * std::erfc(r0 / std::sqrt(2.0));
   }
   // Builds x[1 .. kLayers - 1] for the base r0 and returns f(x[kLayers - 1]) + v / x[kLayers - 1] - 1,
   // the top layer's overshoot (decreasing in r0); +1 if the layers reach the top too early.

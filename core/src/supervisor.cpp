@@ -1,4 +1,5 @@
 #include "omnidwa/supervisor.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -25,7 +26,7 @@ std::string risk_text(const ThreatMessage& th, const CpaResult& c, const Evasion
 std::string candidate_text(const EvasionPlan& p, int total) {
   const auto& c = p.candidates[static_cast<std::size_t>(p.chosen)];
   return "candidate " + std::to_string(p.chosen) + " of " + std::to_string(total) + " (" +
-         fmt("%+.0f", c.angle_rad * 180.0 / M_PI) + " deg)";
+         fmt("%+.0f", c.angle_rad * 180.0 / kPi) + " deg)";
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "omnidwa/tracking.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <algorithm>
 #include <cmath>

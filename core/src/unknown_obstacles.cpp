@@ -1,4 +1,5 @@
 #include "omnidwa/unknown_obstacles.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <algorithm>
 #include <cmath>

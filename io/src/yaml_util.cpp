@@ -1,4 +1,5 @@
 #include "omnidwa/io/yaml_util.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -37,12 +38,6 @@ std::string read_text_file(const std::filesystem::path& file) {
 namespace detail {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
 
 int line_of(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
@@ -78,7 +73,7 @@ bool looks_like_typo(std::string_view written, std::string_view meant) {
 }
 
 Mat3 rpy_deg_to_matrix(double roll_deg, double pitch_deg, double yaw_deg) {
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  constexpr double kDeg = kPi / 180.0;
   const Eigen::AngleAxisd rz(yaw_deg * kDeg, Vec3::UnitZ());
   const Eigen::AngleAxisd ry(pitch_deg * kDeg, Vec3::UnitY());
   const Eigen::AngleAxisd rx(roll_deg * kDeg, Vec3::UnitX());
@@ -221,9 +216,9 @@ Quat Value::as_quat() const {
   Quat q(v[0], v[1], v[2], v[3]);
   const double n = q.norm();
   if (!(std::abs(n - 1.0) <= kQuatNormTolerance))
-    fail("expected a unit quaternion [w, x, y, z] (norm within " + num(kQuatNormTolerance) +
-         " of 1), got [" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + ", " + num(v[3]) +
-         "] with norm " + num(n));
+    fail("expected a unit quaternion [w, x, y, z] (norm within " + format_number(kQuatNormTolerance) +
+         " of 1), got [" + format_number(v[0]) + ", " + format_number(v[1]) + ", " + format_number(v[2]) + ", " + format_number(v[3]) +
+         "] with norm " + format_number(n));
   q.normalize();
   return q;
 }

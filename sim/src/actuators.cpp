@@ -1,4 +1,5 @@
 #include "omnidwa/sim/actuators.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <Eigen/QR>
 #include <Eigen/SVD>
@@ -12,7 +13,6 @@
 namespace omnidwa::sim {
 namespace {
 
-std::string num(double v) { return format_number(v); }
 
 std::string vec(const Vec3& v) { return format_vec(v); }
 
@@ -43,13 +43,13 @@ std::vector<std::string> RotorSpec::validate() const {
   if (!all_finite(position_B)) p.push_back("position_B must be finite, got " + vec(position_B));
   if (!all_finite(thrust_dir_B) || std::abs(thrust_dir_B.norm() - 1.0) > 1e-9)
     p.push_back("thrust_dir_B must be a unit vector, got " + vec(thrust_dir_B) + " (norm " +
-                num(thrust_dir_B.norm()) + ")");
+                format_number(thrust_dir_B.norm()) + ")");
   if (!std::isfinite(max_thrust_N) || max_thrust_N <= 0.0)
-    p.push_back("max_thrust_N must be finite and > 0, got " + num(max_thrust_N));
+    p.push_back("max_thrust_N must be finite and > 0, got " + format_number(max_thrust_N));
   if (!std::isfinite(time_constant_s) || time_constant_s < 0.0)
-    p.push_back("time_constant_s must be finite and >= 0, got " + num(time_constant_s));
+    p.push_back("time_constant_s must be finite and >= 0, got " + format_number(time_constant_s));
   if (!std::isfinite(torque_coeff_m))
-    p.push_back("torque_coeff_m must be finite, got " + num(torque_coeff_m));
+    p.push_back("torque_coeff_m must be finite, got " + format_number(torque_coeff_m));
   return p;
 }
 
@@ -63,10 +63,9 @@ std::vector<RotorSpec> omnicopter_rotors() {
   // Drag-torque sign alternates with the spin: k even -0.016 m, k odd +0.016 m.
   constexpr int kUp[8] = {1, 1, -1, -1, 1, 1, -1, -1};
   constexpr int kTan[8] = {1, -1, -1, 1, 1, -1, -1, 1};
-  const double pi = 3.14159265358979323846;
   std::vector<RotorSpec> rotors(8);
   for (int k = 0; k < 8; ++k) {
-    const double a = (22.5 + 45.0 * k) * pi / 180.0;
+    const double a = (22.5 + 45.0 * k) * kPi / 180.0;
     RotorSpec& r = rotors[static_cast<std::size_t>(k)];
     r.position_B = Vec3(r_xy * std::cos(a), r_xy * std::sin(a), k % 2 == 0 ? 0.10 : -0.10);
     const Vec3 t(-std::sin(a), std::cos(a), 0.0);
@@ -142,10 +141,10 @@ std::vector<std::string> AllocatorParams::validate() const {
   if (!std::isfinite(thrust_regularization) || thrust_regularization <= 0.0 ||
       thrust_regularization > 1e-3)
     p.push_back("allocator.thrust_regularization must be in (0, 1e-3], got " +
-                num(thrust_regularization));
+                format_number(thrust_regularization));
   if (!std::isfinite(saturation_tolerance) || saturation_tolerance <= 0.0)
     p.push_back("allocator.saturation_tolerance must be finite and > 0, got " +
-                num(saturation_tolerance));
+                format_number(saturation_tolerance));
   if (max_iterations < 1)
     p.push_back("allocator.max_iterations must be >= 1, got " + std::to_string(max_iterations));
   return p;
@@ -332,7 +331,7 @@ std::vector<std::string> BoxWrenchParams::validate() const {
   if (!all_finite(max_torque_Nm) || max_torque_Nm.minCoeff() <= 0.0)
     p.push_back("box.max_torque_Nm must be finite and > 0 per axis, got " + vec(max_torque_Nm));
   if (!std::isfinite(time_constant_s) || time_constant_s < 0.0)
-    p.push_back("box.time_constant_s must be finite and >= 0, got " + num(time_constant_s));
+    p.push_back("box.time_constant_s must be finite and >= 0, got " + format_number(time_constant_s));
   return p;
 }
 

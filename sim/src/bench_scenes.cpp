@@ -30,7 +30,7 @@ VehicleModel bench_vehicle() {
   VehicleModel v;
   v.name = "omnicopter";
   for (int k = 0; k < 8; ++k) {
-    const double a = (22.5 + 45.0 * k) * M_PI / 180.0;
+    const double a = (22.5 + 45.0 * k) * kPi / 180.0;
     v.spheres.push_back({Vec3(0.43875 * std::cos(a), 0.43875 * std::sin(a), k % 2 ? -0.1 : 0.1), 0.12});
   }
   v.spheres.push_back({Vec3(0, 0.1175, 0), 0.291});

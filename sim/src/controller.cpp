@@ -1,4 +1,5 @@
 #include "omnidwa/sim/controller.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -9,7 +10,6 @@
 namespace omnidwa::sim {
 namespace {
 
-std::string num(double v) { return format_number(v); }
 
 std::string vec(const Vec3& v) { return format_vec(v); }
 
@@ -21,7 +21,7 @@ void check_gain(std::vector<std::string>& p, const char* name, const Vec3& g, bo
 
 void check_positive(std::vector<std::string>& p, const char* name, double v) {
   if (!std::isfinite(v) || v <= 0.0)
-    p.push_back(std::string("controller.") + name + " must be finite and > 0, got " + num(v));
+    p.push_back(std::string("controller.") + name + " must be finite and > 0, got " + format_number(v));
 }
 
 // Integrate e over dt into i, each axis clamped so that |ki_j i_j| <= limit.
@@ -46,7 +46,7 @@ Vec3 clip_norm(const Vec3& a, double max_norm, bool& clipped) {
 std::vector<std::string> ControllerParams::validate() const {
   std::vector<std::string> p;
   if (!std::isfinite(rate_hz) || rate_hz < 100.0)
-    p.push_back("controller.rate_hz must be finite and >= 100, got " + num(rate_hz));
+    p.push_back("controller.rate_hz must be finite and >= 100, got " + format_number(rate_hz));
   check_gain(p, "kp_linear_per_s", kp_linear_per_s, true);
   check_gain(p, "ki_linear_per_s2", ki_linear_per_s2, false);
   check_gain(p, "kp_angular_per_s", kp_angular_per_s, true);
@@ -55,10 +55,10 @@ std::vector<std::string> ControllerParams::validate() const {
   check_positive(p, "max_angular_accel_radps2", max_angular_accel_radps2);
   if (!std::isfinite(max_integral_linear_accel_mps2) || max_integral_linear_accel_mps2 < 0.0)
     p.push_back("controller.max_integral_linear_accel_mps2 must be finite and >= 0, got " +
-                num(max_integral_linear_accel_mps2));
+                format_number(max_integral_linear_accel_mps2));
   if (!std::isfinite(max_integral_angular_accel_radps2) || max_integral_angular_accel_radps2 < 0.0)
     p.push_back("controller.max_integral_angular_accel_radps2 must be finite and >= 0, got " +
-                num(max_integral_angular_accel_radps2));
+                format_number(max_integral_angular_accel_radps2));
   return p;
 }
 

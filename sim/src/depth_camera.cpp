@@ -1,4 +1,5 @@
 #include "omnidwa/sim/depth_camera.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <embree3/rtcore.h>
 
@@ -22,14 +23,8 @@
 namespace omnidwa::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // Double-precision re-intersection with the plane of triangle (a, b, c); keeps the Embree value
 // when the plane is parallel or the refined value disagrees (should not happen).
@@ -89,18 +84,18 @@ std::vector<std::string> DepthCameraParams::validate() const {
   if (height_px < 1 || height_px > 16384)
     p.push_back("height_px must be in [1, 16384], got " + std::to_string(height_px));
   if (!std::isfinite(horizontal_fov_deg) || horizontal_fov_deg <= 0.0 || horizontal_fov_deg >= 180.0)
-    p.push_back("horizontal_fov_deg must be in (0, 180), got " + num(horizontal_fov_deg));
+    p.push_back("horizontal_fov_deg must be in (0, 180), got " + format_number(horizontal_fov_deg));
   if (!std::isfinite(min_range_m) || min_range_m <= 0.0)
-    p.push_back("min_range_m must be finite and > 0, got " + num(min_range_m));
+    p.push_back("min_range_m must be finite and > 0, got " + format_number(min_range_m));
   if (!std::isfinite(max_range_m) || !(max_range_m > min_range_m))
-    p.push_back("max_range_m must be finite and > min_range_m (" + num(min_range_m) + "), got " +
-                num(max_range_m));
+    p.push_back("max_range_m must be finite and > min_range_m (" + format_number(min_range_m) + "), got " +
+                format_number(max_range_m));
   if (!std::isfinite(rate_hz) || rate_hz <= 0.0)
-    p.push_back("rate_hz must be finite and > 0, got " + num(rate_hz));
+    p.push_back("rate_hz must be finite and > 0, got " + format_number(rate_hz));
   if (!std::isfinite(noise_stddev_m) || noise_stddev_m < 0.0)
-    p.push_back("noise_stddev_m must be finite and >= 0, got " + num(noise_stddev_m));
+    p.push_back("noise_stddev_m must be finite and >= 0, got " + format_number(noise_stddev_m));
   if (!std::isfinite(noise_per_m2) || noise_per_m2 < 0.0)
-    p.push_back("noise_per_m2 must be finite and >= 0, got " + num(noise_per_m2));
+    p.push_back("noise_per_m2 must be finite and >= 0, got " + format_number(noise_per_m2));
   if (pixel_stride < 1) p.push_back("pixel_stride must be >= 1, got " + std::to_string(pixel_stride));
   return p;
 }

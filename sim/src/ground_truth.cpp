@@ -1,4 +1,5 @@
 #include "omnidwa/sim/ground_truth.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <fcl/fcl.h>
 
@@ -13,15 +14,9 @@
 namespace omnidwa::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 using Solver = fcl::detail::GJKSolver_libccd<double>;
 using GeomPtr = std::shared_ptr<fcl::CollisionGeometryd>;
 
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 fcl::Transform3d to_fcl(const Vec3& p, const Quat& q) {
   fcl::Transform3d tf = fcl::Transform3d::Identity();
@@ -51,23 +46,23 @@ std::vector<std::string> BodyPrimitive::validate() const {
   std::vector<std::string> p;
   const std::string f = name.empty() ? std::string("part") : name;
   if (!all_finite(T_B_P.p_W) || !all_finite(T_B_P.q_W_B) ||
-      std::abs(T_B_P.q_W_B.norm() - 1.0) > 1e-6)
-    p.push_back(f + ".T_B_P must be finite with a unit quaternion, got p (" + num(T_B_P.p_W.x()) +
-                ", " + num(T_B_P.p_W.y()) + ", " + num(T_B_P.p_W.z()) + "), |q| " +
-                num(T_B_P.q_W_B.norm()));
+      std::abs(T_B_P.q_W_B.norm() - 1.0) > kQuatNormTolerance)
+    p.push_back(f + ".T_B_P must be finite with a unit quaternion, got p (" + format_number(T_B_P.p_W.x()) +
+                ", " + format_number(T_B_P.p_W.y()) + ", " + format_number(T_B_P.p_W.z()) + "), |q| " +
+                format_number(T_B_P.q_W_B.norm()));
   switch (kind) {
     case Box:
       if (!all_finite(size_m) || (size_m.array() <= 0.0).any())
-        p.push_back(f + ".size_m must be finite and > 0 on every axis, got (" + num(size_m.x()) +
-                    ", " + num(size_m.y()) + ", " + num(size_m.z()) + ")");
+        p.push_back(f + ".size_m must be finite and > 0 on every axis, got (" + format_number(size_m.x()) +
+                    ", " + format_number(size_m.y()) + ", " + format_number(size_m.z()) + ")");
       break;
     case Cylinder:
       if (!std::isfinite(length_m) || length_m <= 0.0)
-        p.push_back(f + ".length_m must be finite and > 0, got " + num(length_m));
+        p.push_back(f + ".length_m must be finite and > 0, got " + format_number(length_m));
       [[fallthrough]];
     case Sphere:
       if (!std::isfinite(radius_m) || radius_m <= 0.0)
-        p.push_back(f + ".radius_m must be finite and > 0, got " + num(radius_m));
+        p.push_back(f + ".radius_m must be finite and > 0, got " + format_number(radius_m));
       break;
     default: p.push_back(f + ".kind is not Box, Cylinder or Sphere");
   }
@@ -90,8 +85,8 @@ BodyGeometry BodyGeometry::omnicopter_default(const std::vector<Vec3>& rotor_axe
   for (std::size_t k = 0; k < rotor_axes_B.size(); ++k)
     if (!all_finite(rotor_axes_B[k]) || rotor_axes_B[k].norm() < 1e-9)
       problems.push_back("rotor_axes_B[" + std::to_string(k) + "] must be finite and non-zero, got (" +
-                         num(rotor_axes_B[k].x()) + ", " + num(rotor_axes_B[k].y()) + ", " +
-                         num(rotor_axes_B[k].z()) + ")");
+                         format_number(rotor_axes_B[k].x()) + ", " + format_number(rotor_axes_B[k].y()) + ", " +
+                         format_number(rotor_axes_B[k].z()) + ")");
   throw_if_invalid(problems, "BodyGeometry::omnicopter_default");
 
   BodyGeometry g;
@@ -173,7 +168,7 @@ struct GroundTruthChecker::Impl {
   Impl(BodyGeometry b, const World& w, double cap) : body(std::move(b)), world(&w), cap_m(cap) {
     auto problems = body.validate();
     if (!std::isfinite(cap) || cap <= 0.0)
-      problems.push_back("distance_cap_m must be finite and > 0, got " + num(cap));
+      problems.push_back("distance_cap_m must be finite and > 0, got " + format_number(cap));
     throw_if_invalid(problems, "GroundTruthChecker");
     body_radius_m = body.bounding_radius_m();
     for (const auto& p : body.parts) {
@@ -346,12 +341,12 @@ std::vector<std::string> GroundTruthSkipParams::validate(const std::string& pref
   auto check = [&](const char* n, double v, bool allow_zero) {
     if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0))
       p.push_back(prefix + n + (allow_zero ? " must be finite and >= 0, got " : " must be finite and > 0, got ") +
-                  num(v));
+                  format_number(v));
   };
   check("tolerance_m", tolerance_m, true);
   check("tolerance_fraction", tolerance_fraction, true);
   if (std::isfinite(tolerance_fraction) && tolerance_fraction >= 1.0)
-    p.push_back(prefix + "tolerance_fraction must be < 1, got " + num(tolerance_fraction));
+    p.push_back(prefix + "tolerance_fraction must be < 1, got " + format_number(tolerance_fraction));
   check("contact_band_m", contact_band_m, false);
   check("max_interval_s", max_interval_s, false);
   return p;

@@ -52,7 +52,7 @@ void MetricsAccumulator::add_clearance(double c) { min_clearance_ = std::min(min
 
 TrialMetrics MetricsAccumulator::finish(double flight_time_s) const {
   TrialMetrics m;
-  constexpr double kDeg = 180.0 / M_PI;
+  constexpr double kDeg = 180.0 / kPi;
   if (n_ > 0) {
     m.cross_track_mean_m = sum_ct_ / n_;
     m.cross_track_max_m = max_ct_;

@@ -1,4 +1,5 @@
 #include "omnidwa/sim/rigid_body.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <Eigen/Cholesky>
 #include <charconv>
@@ -9,11 +10,6 @@
 namespace omnidwa::sim {
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // Flat RK4 state: position, quaternion coefficients (x, y, z, w), v_B, omega_B.
 struct Flat {
@@ -41,27 +37,27 @@ Flat advanced(const Flat& f, const RigidBodyDerivative& d, double h) {
 std::vector<std::string> RigidBodyParams::validate() const {
   std::vector<std::string> p;
   if (!std::isfinite(mass_kg) || mass_kg <= 0.0)
-    p.push_back("body.mass_kg must be finite and > 0, got " + num(mass_kg));
+    p.push_back("body.mass_kg must be finite and > 0, got " + format_number(mass_kg));
   if (!inertia_kgm2.allFinite()) {
     p.push_back("body.inertia_kgm2 must be finite");
   } else {
     const double asym = (inertia_kgm2 - inertia_kgm2.transpose()).cwiseAbs().maxCoeff();
     if (asym > 1e-12 * (1.0 + inertia_kgm2.cwiseAbs().maxCoeff()))
-      p.push_back("body.inertia_kgm2 must be symmetric, got max |J - J^T| = " + num(asym));
+      p.push_back("body.inertia_kgm2 must be symmetric, got max |J - J^T| = " + format_number(asym));
     const Eigen::LLT<Mat3> llt(inertia_kgm2);
     if (llt.info() != Eigen::Success || inertia_kgm2.diagonal().minCoeff() <= 0.0)
       p.push_back("body.inertia_kgm2 must be positive definite, got diagonal (" +
-                  num(inertia_kgm2(0, 0)) + ", " + num(inertia_kgm2(1, 1)) + ", " +
-                  num(inertia_kgm2(2, 2)) + ")");
+                  format_number(inertia_kgm2(0, 0)) + ", " + format_number(inertia_kgm2(1, 1)) + ", " +
+                  format_number(inertia_kgm2(2, 2)) + ")");
   }
   if (!std::isfinite(gravity_mps2) || gravity_mps2 < 0.0)
-    p.push_back("body.gravity_mps2 must be finite and >= 0, got " + num(gravity_mps2));
+    p.push_back("body.gravity_mps2 must be finite and >= 0, got " + format_number(gravity_mps2));
   if (!std::isfinite(linear_drag_N_per_mps) || linear_drag_N_per_mps < 0.0)
     p.push_back("body.linear_drag_N_per_mps must be finite and >= 0, got " +
-                num(linear_drag_N_per_mps));
+                format_number(linear_drag_N_per_mps));
   if (!std::isfinite(angular_drag_Nm_per_radps) || angular_drag_Nm_per_radps < 0.0)
     p.push_back("body.angular_drag_Nm_per_radps must be finite and >= 0, got " +
-                num(angular_drag_Nm_per_radps));
+                format_number(angular_drag_Nm_per_radps));
   return p;
 }
 

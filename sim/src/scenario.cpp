@@ -55,7 +55,7 @@ std::vector<std::string> ScenarioSpec::validate() const {
   if (threats.source == ThreatSpec::Tracker && !perception.camera)
     p.push_back("threats.source: tracker needs perception.camera: true");
   if (path.empty()) p.push_back("path: no waypoints");
-  if (start && (!all_finite(*start) || std::abs(start->q_W_B.norm() - 1.0) > 1e-3))
+  if (start && (!all_finite(*start) || std::abs(start->q_W_B.norm() - 1.0) > kQuatNormTolerance))
     p.push_back("start: pose must be finite with a unit quaternion");
   if (p.empty()) {
     // The planner must be able to sample at the physics rate's multiples.

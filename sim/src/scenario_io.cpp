@@ -16,7 +16,7 @@ using io::ConfigError;
 using io::detail::StrictMap;
 using io::detail::Value;
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = kPi / 180.0;
 
 std::filesystem::path resolve(const std::filesystem::path& base, const Value& v) {
   std::filesystem::path p = v.as_string();
@@ -279,7 +279,7 @@ GlobalPath load_path_file(const std::filesystem::path& file) {
       std::string extra;
       if (ls >> extra) throw ConfigError(src, n, "more than 7 values on the line");
       const Quat q(a[3], a[4], a[5], a[6]);
-      if (std::abs(q.norm() - 1.0) > 1e-3) throw ConfigError(src, n, "quaternion norm is not 1");
+      if (std::abs(q.norm() - 1.0) > kQuatNormTolerance) throw ConfigError(src, n, "quaternion norm is not 1");
       w.push_back({Vec3(a[0], a[1], a[2]), q.normalized()});
     }
     if (w.empty()) throw ConfigError(src, 0, "no waypoints");

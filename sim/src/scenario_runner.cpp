@@ -1,4 +1,5 @@
 #include "omnidwa/sim/scenario_runner.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -1,4 +1,5 @@
 #include "omnidwa/sim/statistics.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,11 +12,6 @@ namespace omnidwa::sim {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 }  // namespace
 
 Interval wilson_interval(int successes, int n, double z) {
@@ -41,7 +37,7 @@ double mean(std::span<const double> x) {
 }
 
 double percentile(std::span<const double> x, double q) {
-  if (!(q >= 0.0 && q <= 100.0)) throw std::invalid_argument("percentile: q must be in [0, 100], got " + num(q));
+  if (!(q >= 0.0 && q <= 100.0)) throw std::invalid_argument("percentile: q must be in [0, 100], got " + format_number(q));
   if (x.empty()) return kNaN;
   std::vector<double> s(x.begin(), x.end());
   std::sort(s.begin(), s.end());
@@ -74,7 +70,7 @@ LineFit fit_line(std::span<const double> x, std::span<const double> y) {
     sxy += dx * dy;
     syy += dy * dy;
   }
-  if (sxx == 0.0) throw std::invalid_argument("fit_line: every x is " + num(mx) + " (vertical line)");
+  if (sxx == 0.0) throw std::invalid_argument("fit_line: every x is " + format_number(mx) + " (vertical line)");
   LineFit f;
   f.n = static_cast<int>(x.size());
   f.a = sxy / sxx;
@@ -97,10 +93,10 @@ GradingWeights GradingWeights::by_name(const std::string& name) {
 std::vector<std::string> GradingWeights::validate() const {
   std::vector<std::string> p;
   auto weight = [&](const char* n, double v) {
-    if (!std::isfinite(v) || v < 0.0) p.push_back(std::string("grading.") + n + " must be finite and >= 0, got " + num(v));
+    if (!std::isfinite(v) || v < 0.0) p.push_back(std::string("grading.") + n + " must be finite and >= 0, got " + format_number(v));
   };
   auto scale = [&](const char* n, double v) {
-    if (!std::isfinite(v) || v <= 0.0) p.push_back(std::string("grading.") + n + " must be finite and > 0, got " + num(v));
+    if (!std::isfinite(v) || v <= 0.0) p.push_back(std::string("grading.") + n + " must be finite and > 0, got " + format_number(v));
   };
   weight("cross_track", cross_track);
   weight("heading", heading);

@@ -1,4 +1,5 @@
 #include "omnidwa/sim/sweep.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <algorithm>
 #include <cerrno>

@@ -1,4 +1,5 @@
 #include "omnidwa/sim/trials.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -15,7 +16,7 @@
 namespace omnidwa::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = kPi / 180.0;
 
 //! Uniform in [-h, h] from one raw 64-bit draw (53 random mantissa bits).
 double jitter(std::mt19937_64& rng, double h) {

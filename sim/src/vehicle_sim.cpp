@@ -1,4 +1,5 @@
 #include "omnidwa/sim/vehicle_sim.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -9,11 +10,6 @@
 namespace omnidwa::sim {
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 std::unique_ptr<Actuator> make_actuator(const VehicleSimParams& p) {
   if (p.kind == ActuatorKind::BoxWrench) return std::make_unique<BoxWrenchActuator>(p.box);
@@ -43,10 +39,10 @@ std::vector<std::string> VehicleSimParams::validate() const {
   if (controller_model)
     for (auto& e : controller_model->validate()) p.push_back("controller_model: " + e);
   if (!std::isfinite(physics_rate_hz) || physics_rate_hz < 500.0)
-    p.push_back("physics_rate_hz must be finite and >= 500, got " + num(physics_rate_hz));
+    p.push_back("physics_rate_hz must be finite and >= 500, got " + format_number(physics_rate_hz));
   else if (std::isfinite(controller.rate_hz) && controller.rate_hz > physics_rate_hz)
-    p.push_back("controller.rate_hz must be <= physics_rate_hz (" + num(physics_rate_hz) +
-                "), got " + num(controller.rate_hz));
+    p.push_back("controller.rate_hz must be <= physics_rate_hz (" + format_number(physics_rate_hz) +
+                "), got " + format_number(controller.rate_hz));
   return p;
 }
 

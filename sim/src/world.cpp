@@ -1,4 +1,5 @@
 #include "omnidwa/sim/world.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -10,15 +11,10 @@
 namespace omnidwa::sim {
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 std::string vec(const Vec3& v) {
   std::string s("(");
-  s.append(num(v.x())).append(", ").append(num(v.y())).append(", ").append(num(v.z())).append(")");
+  s.append(format_number(v.x())).append(", ").append(format_number(v.y())).append(", ").append(format_number(v.z())).append(")");
   return s;
 }
 
@@ -33,12 +29,12 @@ void check_size(std::vector<std::string>& p, const std::string& field, const Vec
 
 void check_quat(std::vector<std::string>& p, const std::string& field, const Quat& q) {
   if (!all_finite(q) || q.norm() < 1e-9)
-    p.push_back(field + " must be a finite non-zero quaternion, got (w " + num(q.w()) + ", x " +
-                num(q.x()) + ", y " + num(q.y()) + ", z " + num(q.z()) + ")");
+    p.push_back(field + " must be a finite non-zero quaternion, got (w " + format_number(q.w()) + ", x " +
+                format_number(q.x()) + ", y " + format_number(q.y()) + ", z " + format_number(q.z()) + ")");
 }
 
 void check_time(std::vector<std::string>& p, const std::string& field, double t) {
-  if (!std::isfinite(t)) p.push_back(field + " must be finite, got " + num(t));
+  if (!std::isfinite(t)) p.push_back(field + " must be finite, got " + format_number(t));
 }
 
 }  // namespace
@@ -111,7 +107,7 @@ int World::add_moving_sphere(const Vec3& p0_W, const Vec3& v_W, double radius_m,
   check_vec(p, "p0_W", p0_W);
   check_vec(p, "v_W", v_W);
   if (!std::isfinite(radius_m) || radius_m <= 0.0)
-    p.push_back("radius_m must be finite and > 0, got " + num(radius_m));
+    p.push_back("radius_m must be finite and > 0, got " + format_number(radius_m));
   check_time(p, "t_start_s", t_start_s);
   throw_if_invalid(p, "World::add_moving_sphere");
   MovingSphere o;
@@ -144,7 +140,7 @@ int World::add_moving_box(const Vec3& p0_W, const Vec3& v_W, const Vec3& size_m,
 
 void World::advance_to(double t_s) {
   if (!std::isfinite(t_s))
-    throw std::invalid_argument("World::advance_to: t_s must be finite, got " + num(t_s));
+    throw std::invalid_argument("World::advance_to: t_s must be finite, got " + format_number(t_s));
   time_s_ = t_s;
   for (auto& s : moving_spheres_) s.p_W = s.motion.position_at(t_s);
   for (auto& b : moving_boxes_) b.p_W = b.motion.position_at(t_s);

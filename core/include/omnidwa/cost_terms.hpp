@@ -11,27 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "omnidwa/cost_weights.hpp"
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/obstacle_map.hpp"
 #include "omnidwa/path_distance.hpp"
 #include "omnidwa/rollout.hpp"
 
 namespace omnidwa {
-
-enum class CostTermId : int { Goal = 0, Path, Head, Look, Clear, Face };
-inline constexpr int kCostTermCount = 6;
-const char* to_string(CostTermId id);
-
-struct CostWeights {
-  double goal = 40.0, path = 20.0, head = 30.0, look = 10.0, clear = 0.0, face = 0.0;
-  double operator[](CostTermId id) const;
-  std::array<double, kCostTermCount> as_array() const { return {goal, path, head, look, clear, face}; }
-  //! Paper baseline Standard weights (section III-C): 40, 20, 30, 10, 0, 0.
-  static CostWeights standard_baseline() { return {}; }
-  //! Agile default: w_path = 0 (section III-E) and clearance and facing on.
-  static CostWeights agile_default() { return {40.0, 0.0, 0.0, 10.0, 1.0, 10.0}; }
-  std::vector<std::string> validate(const std::string& prefix) const;
-};
 
 //! Everything the terms need besides the rollouts, fixed for one planning cycle.
 struct CostContext {

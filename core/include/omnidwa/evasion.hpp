@@ -68,7 +68,7 @@ struct ThreatMessage {
 struct EvasionParams {
   double t_cpa_threshold_s = 2.0;        //!< risk only if 0 <= t_cpa <= this
   double safety_margin_m = 0.0;          //!< added to r_bounding + r_obstacle
-  double candidate_step_rad = std::numbers::pi / 4;  //!< rotation step of the candidates, (0, 2 pi]
+  double candidate_step_rad = kPi / 4;  //!< rotation step of the candidates, (0, 2 pi]
   double evasion_speed_mps = 1.0;        //!< speed cap of the manoeuvre
   double evasion_duration_s = 1.0;
   double sample_dt_s = 0.05;             //!< collision-check sampling of the manoeuvre

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <numbers>
 #include <string>
 
 namespace omnidwa {
@@ -16,6 +17,12 @@ namespace omnidwa {
 using Vec3 = Eigen::Vector3d;
 using Quat = Eigen::Quaterniond;
 using Mat3 = Eigen::Matrix3d;
+
+//! The one pi of the code base.
+inline constexpr double kPi = std::numbers::pi;
+//! How far a quaternion's norm may be from 1 where it enters (files, messages, states); it is
+//! normalised there. The one such tolerance (PlannerConfig::max_quaternion_norm_error defaults to it).
+inline constexpr double kQuatNormTolerance = 1e-3;
 
 //! A rigid transform T_W_B: position p_W of the body origin and orientation q_W_B
 //! (Hamilton, unit norm). Maps body-frame points x_B to world-frame points p_W + R x_B.

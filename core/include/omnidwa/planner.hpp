@@ -12,66 +12,13 @@
 
 #include "omnidwa/collision.hpp"
 #include "omnidwa/cost_terms.hpp"
+#include "omnidwa/planner_config.hpp"
 #include "omnidwa/dynamic_window.hpp"
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/sampler.hpp"
 #include "omnidwa/vehicle.hpp"
 
 namespace omnidwa {
-
-struct PlannerConfig {
-  double period_s = 0.2;       //!< planning period = dynamic-window dt (5 Hz, paper)
-  double horizon_s = 1.0;      //!< rollout horizon H
-  int poses_per_rollout = 10;  //!< K evenly spaced poses per rollout
-  SamplerConfig sampler;
-  CostWeights standard = CostWeights::standard_baseline();
-  CostWeights agile = CostWeights::agile_default();
-  bool agile_mode_enabled = true;         //!< eq. 9; off = always Standard weights
-  //! Beyond the paper: Agile only while an O_u point lies within this distance of the vehicle
-  //! (0 = the paper's rule, any |O_u| > 0). Lets the vehicle return to Standard weights (and
-  //! so to its path orientation) once the obstacle is behind it, however long O_u remembers it.
-  double agile_trigger_radius_m = 0.0;
-  bool unknown_as_hard_constraint = true; //!< O_u points also invalidate rollouts (eq. 1)
-  double field_radius_m = 2.0;            //!< r_field of eq. 7
-  double clearance_min_distance_m = 0.05; //!< eq. 7 guard
-  double path_window_behind_m = 0.5;      //!< C_path segment window around the progress point
-  double path_window_ahead_m = 3.0;
-  //! Cell of the C_path accelerator grid (path_distance.hpp; same costs bit for bit);
-  //! 0 = the plain per-segment loop.
-  double path_grid_cell_m = 0.1;
-  PathTrackingParams path;
-  //! Both early-outs on (same answers as the paper's per-sphere test, far fewer queries).
-  CollisionOptions collision{.bounding_sphere_early_out = true, .rollout_bound_early_out = true};
-  //! Branch and bound over the cost (beyond the paper; same command bit for bit): a sample
-  //! whose partial J (the terms computed so far, summed in eq. 2's order) already exceeds the
-  //! best J found so far in its chunk (seeded with the current and previous-best commands and chunk 0's best) cannot
-  //! win, because every skipped term is >= 0 (C_face >= -1e-15, covered by a margin); it is
-  //! dropped before its remaining terms, its full rollout and its collision test. Pruned samples
-  //! are counted in PlanCounts::pruned and get no costs. Off when record_all_rollouts is on.
-  bool prune_by_cost_bound = true;
-  //! With prune_by_cost_bound (beyond the paper; same command bit for bit): two passes instead
-  //! of one. Pass 1 computes for every sample its end pose and a lower bound L of J (C_goal,
-  //! C_look exact; C_head and C_clear bounded below without acos or O_u scans). Pass 2 takes
-  //! the samples in ascending L, in batches of a fixed size schedule, and evaluates each in full
-  //! (rollout, C_path, eq. 1, eqs. 7-8) unless L already exceeds the best J found in earlier
-  //! batches; once the smallest remaining L exceeds it, every remaining sample is pruned. The
-  //! batches do not depend on the thread count, so neither do the command or the counts.
-  //! false = the one-pass chunked pruning (each chunk prunes against its own running best).
-  bool best_first = true;
-  int threads = 1;                 //!< evaluation threads (results identical for any count)
-  //! Anytime budget [s] for evaluating rollouts (0 = none): when it runs out the planner stops
-  //! and returns the best rollout found so far (PlanResult::deadline_hit, counts.evaluated).
-  //! The sampler interleaves its stages, so every prefix is a fair sample. Results then depend
-  //! on the machine's speed (not deterministic).
-  double deadline_s = 0.0;
-  bool record_all_rollouts = false;  //!< keep every rollout's costs for visualisation
-  double max_quaternion_norm_error = 1e-3;  //!< state quaternion must have |norm - 1| <= this
-  std::vector<std::string> validate() const;
-  //! This configuration with every speed-up that the paper does not have turned off (per-sphere
-  //! eq. 1 queries, the plain C_path loop, no cost-bound pruning): the faithful reference the
-  //! benchmarks and exactness tests compare against. Same decisions as the original.
-  PlannerConfig paper_faithful() const;
-};
 
 struct VehicleState {
   Pose T_W_B;

@@ -87,7 +87,7 @@ class Value {
   //! R = Rz(yaw) Ry(pitch) Rx(roll) (angles in degrees). A [w, x, y, z] whose norm is within
   //! kQuatNormTolerance of 1 is normalised (rounded literals); anything further off is an error.
   Quat as_quat() const;
-  static constexpr double kQuatNormTolerance = 1e-3;
+  static constexpr double kQuatNormTolerance = omnidwa::kQuatNormTolerance;
 
   //! A sequence of finite doubles of any length / of exactly n.
   std::vector<double> as_doubles() const;

@@ -77,7 +77,7 @@ struct GapsWorldParams {
   double path_z_m = 1.5;
   double slot_length_m = 1.3;   //!< the "1.3 m wide slot gap"
   double slot_height_m = 0.75;  //!< short side
-  std::array<double, 2> slot_angle_rad = {std::numbers::pi / 4, std::numbers::pi / 2};
+  std::array<double, 2> slot_angle_rad = {kPi / 4, kPi / 2};
   FloorParams floor;
   std::vector<std::string> validate() const;
 };
