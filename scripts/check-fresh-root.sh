@@ -2,10 +2,12 @@
 # Checks the README's promise on a minimal Debian 12 root: scripts/test.sh, then
 # scripts/demo.sh, run as root inside `chroot ROOT` on a clean copy of the repository.
 #
-#   scripts/check-fresh-root.sh [options] [ROOT]      (as root; ROOT default /work/chroot-bookworm)
+#   scripts/check-fresh-root.sh [options] [ROOT]      (as root)
 #
-# Prepare ROOT once with:
-#   debootstrap --variant=minbase bookworm /work/chroot-bookworm http://deb.debian.org/debian
+# Without ROOT, a new minimal root is made in a temporary folder (debootstrap --variant=minbase
+# bookworm, installed with apt if missing; a few minutes) and removed afterwards. To re-use
+# one across checks, prepare ROOT once with:
+#   debootstrap --variant=minbase bookworm ROOT http://deb.debian.org/debian
 #
 # Options:
 #   --worktree   copy the working tree (tracked + untracked, not ignored files) instead of a
@@ -22,7 +24,7 @@ stage() { printf '\n==== %s ====\n' "$*"; }
 die() { echo "check-fresh-root: $*" >&2; exit 2; }
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-mode=clone in_place=0 keep=0 logs="" root=/work/chroot-bookworm
+mode=clone in_place=0 keep=0 logs="" root=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --worktree) mode=worktree ;;
@@ -37,6 +39,22 @@ while [[ $# -gt 0 ]]; do
 done
 
 [[ "$(id -u)" == 0 ]] || die "must run as root (chroot, mount)"
+made_root=""
+if [[ -z "${root}" ]]; then
+  command -v debootstrap >/dev/null 2>&1 || {
+    stage "apt-get install debootstrap"
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends debootstrap ||
+      { apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends debootstrap; } ||
+      die "cannot install debootstrap"; }
+  mirror=$(sed -n 's/^URIs: *\(http[^ ]*debian\)$/\1/p' /etc/apt/sources.list.d/debian.sources 2>/dev/null | head -n 1)
+  mirror=${mirror:-http://deb.debian.org/debian}
+  made_root=$(mktemp -d /tmp/omnidwa-bookworm.XXXXXX)
+  root=${made_root}
+  stage "debootstrap --variant=minbase bookworm ${root} ${mirror}"
+  debootstrap --variant=minbase bookworm "${root}" "${mirror}" >"${root}.debootstrap.log" 2>&1 ||
+    { tail -n 20 "${root}.debootstrap.log"; rm -rf --one-file-system "${root}"; die "debootstrap failed"; }
+  in_place=1  # the new root is itself throw-away
+fi
 root=$(realpath -m "${root}")
 [[ -x "${root}/bin/bash" && -f "${root}/etc/debian_version" ]] ||
   die "${root} is not a Debian root; create it with:
@@ -59,7 +77,8 @@ cleanup() {
   for ((i = ${#mounted[@]} - 1; i >= 0; i--)); do
     umount "${mounted[i]}" 2>/dev/null || umount -l "${mounted[i]}" || true
   done
-  if [[ -n "${work_root:-}" && ${in_place} == 0 && ${keep} == 0 && -d "${work_root}" ]]; then
+  if [[ -n "${work_root:-}" && ${keep} == 0 && -d "${work_root}" ]] &&
+     [[ ${in_place} == 0 || "${work_root}" == "${made_root}" ]]; then
     rm -rf --one-file-system "${work_root}"
   fi
 }
@@ -144,5 +163,5 @@ for step in test demo; do
     "${seconds[${step}]}" "${logs}/${step}.log"
   [[ ${result[${step}]} == PASS ]] || status=1
 done
-[[ ${keep} == 1 && ${in_place} == 0 ]] && echo "  root kept at ${work_root}"
+[[ ${keep} == 1 && ( ${in_place} == 0 || -n "${made_root}" ) ]] && echo "  root kept at ${work_root}"
 exit ${status}
