@@ -13,8 +13,12 @@ import math
 import sys
 from pathlib import Path
 
+# Wall-clock fields, and local_map_points: the local map is rebuilt in a background thread, so
+# which cycle first serves the new (larger or smaller) local set depends on the machine's load;
+# every set served answers every query of the planner exactly (local_map.hpp), so no decision
+# depends on it.
 WALL_CLOCK = {"planning_time_ms", "wall_time_s", "realtime_factor", "planning_time_ms.mean",
-              "planning_time_ms.p99", "planning_time_ms.max"}
+              "planning_time_ms.p99", "planning_time_ms.max", "local_map_points"}
 
 
 def same(a, b):
