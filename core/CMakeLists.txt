@@ -20,6 +20,7 @@ add_library(omnidwa_core
   src/path_generation.cpp
   src/distance_field.cpp
   src/path_distance.cpp
+  src/depth_frame.cpp
   src/unknown_obstacles.cpp
   src/evasion.cpp
   src/supervisor.cpp

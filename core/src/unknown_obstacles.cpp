@@ -12,6 +12,21 @@ namespace {
 
 constexpr double kMaxOriginNorm_m = 1e9;  // keeps voxel keys far from int64 overflow
 
+// Checks of the memory-policy fields (issue 13); validate() appends them.
+void append_memory_problems(const UnknownObstacleParams& q, std::vector<std::string>& p) {
+  if (q.memory != ObstacleMemory::Ttl && q.memory != ObstacleMemory::Raycast)
+    p.push_back("unknown_obstacles.memory must be ttl or raycast, got " +
+                std::to_string(static_cast<int>(q.memory)));
+  auto finite_ge = [&](const char* n, double v, double lo, bool strict) {
+    if (!std::isfinite(v) || (strict ? !(v > lo) : !(v >= lo)))
+      p.push_back(std::string("unknown_obstacles.") + n + " must be finite and " + (strict ? "> " : ">= ") +
+                  format_number(lo) + ", got " + format_number(v));
+  };
+  finite_ge("local_box_half_extent_m", q.local_box_half_extent_m, 0.0, true);
+  finite_ge("clear_margin_m", q.clear_margin_m, 0.0, false);
+  finite_ge("clear_margin_per_m2", q.clear_margin_per_m2, 0.0, false);
+}
+
 }  // namespace
 
 std::vector<std::string> UnknownObstacleParams::validate() const {
@@ -30,6 +45,7 @@ std::vector<std::string> UnknownObstacleParams::validate() const {
   finite_ge("static_detection_threshold_m", static_detection_threshold_m, 0.0, false);
   finite_ge("ttl_s", ttl_s, 0.0, true);
   if (max_voxels < 1) p.push_back("unknown_obstacles.max_voxels must be >= 1, got 0");
+  append_memory_problems(*this, p);
   return p;
 }
 
@@ -54,7 +70,7 @@ void UnknownObstacleMap::rebuild_query() {
 }
 
 std::size_t UnknownObstacleMap::expire(double now_s) {
-  if (!std::isfinite(now_s) || !problems_.empty()) return 0;
+  if (!std::isfinite(now_s) || !problems_.empty() || params_.memory != ObstacleMemory::Ttl) return 0;
   const double ttl = params_.ttl_s;
   const auto end = std::remove_if(voxels_.begin(), voxels_.end(),
                                   [&](const Voxel& v) { return now_s - v.stamp_s >= ttl; });
@@ -82,9 +98,94 @@ std::size_t UnknownObstacleMap::evict_over_capacity() {
   return excess;
 }
 
+std::size_t UnknownObstacleMap::forget_outside(const Vec3& centre_W) {
+  if (params_.memory != ObstacleMemory::Raycast || !problems_.empty() || !all_finite(centre_W)) return 0;
+  const double h = params_.local_box_half_extent_m;
+  const auto end = std::remove_if(voxels_.begin(), voxels_.end(), [&](const Voxel& v) {
+    return !((v.centroid_W - centre_W).cwiseAbs().maxCoeff() <= h);
+  });
+  const std::size_t removed = static_cast<std::size_t>(voxels_.end() - end);
+  voxels_.erase(end, voxels_.end());
+  if (removed > 0) rebuild_query();
+  return removed;
+}
+
+std::size_t UnknownObstacleMap::clear_seen_through(const DepthFrame& frame, double stamp_s) {
+  if (params_.memory != ObstacleMemory::Raycast || !problems_.empty() || !std::isfinite(stamp_s) ||
+      !frame.valid())
+    return 0;
+  const std::size_t removed = remove_seen_through(frame, stamp_s);
+  if (removed > 0) rebuild_query();
+  return removed;
+}
+
+std::size_t UnknownObstacleMap::remove_seen_through(const DepthFrame& frame, double stamp_s) {
+  if (voxels_.empty()) return 0;
+  const PinholeCamera& cam = frame.camera;
+  pyramid_.build(frame);
+  const Mat3 R_C_W = frame.T_W_C.q_W_B.normalized().toRotationMatrix().transpose();
+  const Vec3 o_W = frame.T_W_C.p_W;
+  const double s = params_.voxel_size_m;
+  // Cube edges in C: the images of s times the world axes.
+  const Vec3 ex = s * R_C_W.col(0), ey = s * R_C_W.col(1), ez = s * R_C_W.col(2);
+  const double z_near_min = std::max(cam.min_range_m, 0.0);
+  auto seen_through = [&](const Voxel& v) {
+    if (stamp_s < v.stamp_s) return false;  // an older frame never clears a newer observation
+    const Vec3 base_W(static_cast<double>(v.key.i) * s, static_cast<double>(v.key.j) * s,
+                      static_cast<double>(v.key.k) * s);
+    const Vec3 c0 = R_C_W * (base_W - o_W);
+    double z_lo = INFINITY, z_hi = -INFINITY, u_lo = INFINITY, u_hi = -INFINITY, v_lo = INFINITY,
+           v_hi = -INFINITY;
+    Vec3 corner[8];
+    for (int n = 0; n < 8; ++n) {
+      corner[n] = c0 + ((n & 1) ? ex : Vec3::Zero()) + ((n & 2) ? ey : Vec3::Zero()) + ((n & 4) ? ez : Vec3::Zero());
+      z_lo = std::min(z_lo, corner[n].z());
+      z_hi = std::max(z_hi, corner[n].z());
+    }
+    if (!(z_lo >= z_near_min && z_lo > 0.0)) return false;  // too near (or behind): unobservable
+    const double threshold = z_hi + params_.clear_margin_m + params_.clear_margin_per_m2 * z_hi * z_hi;
+    if (!(threshold < cam.max_range_m)) return false;  // "nothing within max range" cannot prove it
+    for (const Vec3& c : corner) {
+      const double u = cam.u_of(c), w = cam.v_of(c);
+      u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u);
+      v_lo = std::min(v_lo, w), v_hi = std::max(v_hi, w);
+    }
+    if (!(u_hi - u_lo >= 1.0 && v_hi - v_lo >= 1.0)) return false;  // smaller than a pixel
+    // Pixels covering the box by area; the whole box must lie inside the image.
+    const double pu0 = std::floor(u_lo + 0.5), pu1 = std::floor(u_hi + 0.5);
+    const double pv0 = std::floor(v_lo + 0.5), pv1 = std::floor(v_hi + 0.5);
+    if (!(pu0 >= 0.0 && pv0 >= 0.0 && pu1 <= cam.width_px - 1 && pv1 <= cam.height_px - 1)) return false;
+    return pyramid_.all_deeper_than(static_cast<int>(pu0), static_cast<int>(pv0), static_cast<int>(pu1),
+                                    static_cast<int>(pv1), threshold);
+  };
+  const auto end = std::remove_if(voxels_.begin(), voxels_.end(), seen_through);
+  const std::size_t removed = static_cast<std::size_t>(voxels_.end() - end);
+  voxels_.erase(end, voxels_.end());
+  return removed;
+}
+
+const UnknownIntegrateStats& UnknownObstacleMap::integrate(const DepthFrame& frame, double stamp_s,
+                                                            const DistanceQuery* static_map) {
+  if (params_.memory == ObstacleMemory::Ttl) return integrate(frame.points_W, frame.T_W_C.p_W, stamp_s, static_map);
+  if (!frame.valid()) {
+    stats_ = {};
+    stats_.input_points = frame.points_W.size();
+    stats_.status = IntegrateStatus::InvalidInput;
+    return stats_;
+  }
+  return integrate_impl(frame.points_W, frame.T_W_C.p_W, stamp_s, static_map, &frame);
+}
+
 const UnknownIntegrateStats& UnknownObstacleMap::integrate(const std::vector<Vec3>& cloud_W,
                                                             const Vec3& sensor_origin_W, double stamp_s,
                                                             const DistanceQuery* static_map) {
+  return integrate_impl(cloud_W, sensor_origin_W, stamp_s, static_map, nullptr);
+}
+
+const UnknownIntegrateStats& UnknownObstacleMap::integrate_impl(const std::vector<Vec3>& cloud_W,
+                                                                 const Vec3& sensor_origin_W, double stamp_s,
+                                                                 const DistanceQuery* static_map,
+                                                                 const DepthFrame* frame) {
   stats_ = {};
   stats_.input_points = cloud_W.size();
   if (!problems_.empty() || !all_finite(sensor_origin_W) || !std::isfinite(stamp_s) ||
@@ -93,8 +194,12 @@ const UnknownIntegrateStats& UnknownObstacleMap::integrate(const std::vector<Vec
     return stats_;
   }
   bool changed = false;
-  // TTL first, so a voxel re-observed in this frame but older than the TTL is re-inserted.
-  {
+  if (params_.memory == ObstacleMemory::Raycast) {
+    // Clearing first, so a voxel seen through and re-observed in this frame is kept.
+    if (frame) stats_.cleared = remove_seen_through(*frame, stamp_s);
+    changed = stats_.cleared > 0;
+  } else {
+    // TTL first, so a voxel re-observed in this frame but older than the TTL is re-inserted.
     const double ttl = params_.ttl_s;
     const auto end = std::remove_if(voxels_.begin(), voxels_.end(),
                                     [&](const Voxel& v) { return stamp_s - v.stamp_s >= ttl; });

@@ -428,6 +428,9 @@ void DepthCamera::capture_depth_image(const Pose& T_W_C, Rng& rng, DepthImage& i
   image.stride = p.pixel_stride;
   image.depth_m.resize(impl_->dirs_C.size());
   impl_->measure(T_W_C, rng, [&](std::size_t s, double z, const Mat3&) { image.depth_m[s] = z; });
+  // measure() leaves the true depths in impl_->depth: +inf where the ray hit nothing within range.
+  image.no_hit.resize(impl_->depth.size());
+  for (std::size_t s = 0; s < impl_->depth.size(); ++s) image.no_hit[s] = impl_->depth[s] == kInf ? 1 : 0;
 }
 
 }  // namespace omnidwa::sim

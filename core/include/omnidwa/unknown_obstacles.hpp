@@ -23,16 +23,51 @@
 // Static map reach: pass a map that holds every static point within range_max_m +
 // static_detection_threshold_m of the sensor (e.g. LocalMap::global(), not a local subset
 // smaller than the camera range), or static surfaces beyond it are taken as unknown.
+//
+// Memory policies (UnknownObstacleParams::memory; issue 13):
+//   Ttl      the paper's policy above, exactly (the default for now). The depth-frame
+//            overload of integrate() is then integrate(frame.points_W, frame.T_W_C.p_W, ...);
+//            clear_seen_through() and forget_outside() do nothing.
+//   Raycast  an occupancy memory that forgets only what it has seen to be free: no TTL
+//            (expire() does nothing). A stored voxel is removed when
+//            (a) a depth frame sees through it (clear_seen_through(), which the depth-frame
+//                integrate() runs before it merges the frame's points): its cube
+//                [key * voxel_size_m, (key + 1) * voxel_size_m) is projected into the image
+//                (the bounding box of its 8 projected corners, by pixel area), and it is
+//                cleared iff the frame is not older than the voxel's stamp, every corner is
+//                at depth >= the camera's min range (and > 0), the box lies wholly inside the
+//                image and is at least one pixel across both ways (the camera resolves it),
+//                z_far + margin < the camera's max range, and every covered pixel holds a
+//                valid depth > z_far + margin, where z_far is the depth of the cube's farthest
+//                corner and margin = clear_margin_m + clear_margin_per_m2 * z_far^2 (depth
+//                noise). kNoReturn (+inf, "nothing within max range") passes, kNoInfo (0)
+//                never does. A voxel occluded by something nearer, partly or wholly out of
+//                view, too near, too far or too small in the image is kept. Cost:
+//                O(pixels) for a min-pyramid of the image plus O(1) (<= 64 reads) per voxel,
+//                not a ray march per pixel; the pyramid may read a few pixels around a large
+//                box, which errs only towards keeping;
+//            (b) it leaves the local box: forget_outside(centre_W) removes every voxel whose
+//                centroid is farther than local_box_half_extent_m from centre_W on some world
+//                axis (call it with the vehicle position, e.g. once per cycle);
+//            (c) max_voxels eviction, as above (oldest observation first).
+//            A voxel vacated by a moving obstacle is therefore cleared as soon as the camera
+//            sees the background (or nothing within range) through it; out of view it stays
+//            until it is seen through or leaves the local box. The point-cloud overload of
+//            integrate() inserts only (it has no camera model to clear with).
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "omnidwa/depth_frame.hpp"
 #include "omnidwa/obstacle_map.hpp"
 #include "omnidwa/voxel_grid.hpp"
 
 namespace omnidwa {
+
+//! How O_u forgets (see the file comment).
+enum class ObstacleMemory { Ttl, Raycast };
 
 struct UnknownObstacleParams {
   double range_min_m = 0.2;                   //!< range of interest from the sensor origin
@@ -41,6 +76,12 @@ struct UnknownObstacleParams {
   double static_detection_threshold_m = 0.25; //!< closer than this to O_obs = known, dropped
   double ttl_s = 2.0;                         //!< a voxel not re-observed this long is removed
   std::size_t max_voxels = 20000;
+  ObstacleMemory memory = ObstacleMemory::Ttl;  //!< Ttl: the paper (ttl_s); Raycast: the fields below
+  //! Raycast: forget_outside(c) keeps voxels within c +- this on every world axis. Keep it
+  //! >= range_max_m, or points just seen can fall outside the box at once.
+  double local_box_half_extent_m = 5.0;
+  double clear_margin_m = 0.1;       //!< Raycast: a pixel must see this far past a voxel's far corner
+  double clear_margin_per_m2 = 0.0;  //!< Raycast: + this * depth^2 (depth noise grows as z^2) [1/m]
   std::vector<std::string> validate() const;
 };
 
@@ -58,6 +99,7 @@ struct UnknownIntegrateStats {
   std::size_t inserted = 0;            //!< new voxels
   std::size_t refreshed = 0;           //!< voxels re-observed
   std::size_t expired = 0;             //!< removed by the TTL at stamp_s
+  std::size_t cleared = 0;             //!< Raycast: removed because this frame saw through them
   std::size_t evicted = 0;             //!< removed by max_voxels
 };
 
@@ -79,10 +121,22 @@ class UnknownObstacleMap {
   //! invalid or sensor_origin_W / stamp_s are not finite (or |origin| > 1e9 m); non-finite
   //! points are only dropped. static_map may be null (no static rejection). Never throws;
   //! reuses its buffers (allocates when the cloud or the set grows, and on a query rebuild).
+  //! Raycast: inserts only (no TTL, no clearing).
   const UnknownIntegrateStats& integrate(const std::vector<Vec3>& cloud_W, const Vec3& sensor_origin_W,
                                          double stamp_s, const DistanceQuery* static_map);
-  //! Removes voxels with now_s - stamp_s >= ttl_s; returns how many. Non-finite now: none.
+  //! One depth frame: sensor origin frame.T_W_C.p_W, points frame.points_W. Ttl: exactly the
+  //! overload above. Raycast: first clear_seen_through(frame, stamp_s) (counted in cleared),
+  //! then steps 1-5 without a TTL; InvalidInput (nothing changes) also when !frame.valid().
+  const UnknownIntegrateStats& integrate(const DepthFrame& frame, double stamp_s, const DistanceQuery* static_map);
+  //! Ttl: removes voxels with now_s - stamp_s >= ttl_s; returns how many. Non-finite now:
+  //! none. Raycast: does nothing (returns 0).
   std::size_t expire(double now_s);
+  //! Raycast: removes the voxels `frame` sees through (file comment, (a)); returns how many.
+  //! Ttl, invalid params or frame, or a non-finite stamp: does nothing (returns 0).
+  std::size_t clear_seen_through(const DepthFrame& frame, double stamp_s);
+  //! Raycast: removes the voxels whose centroid is outside centre_W +- local_box_half_extent_m
+  //! (on some world axis); returns how many. Ttl, invalid params, non-finite centre: 0.
+  std::size_t forget_outside(const Vec3& centre_W);
   void clear();
 
   //! KD-tree over the current centroids, in voxel-key order; rebuilt only when a centroid
@@ -102,6 +156,10 @@ class UnknownObstacleMap {
  private:
   void rebuild_query();
   std::size_t evict_over_capacity();
+  const UnknownIntegrateStats& integrate_impl(const std::vector<Vec3>& cloud_W, const Vec3& sensor_origin_W,
+                                              double stamp_s, const DistanceQuery* static_map,
+                                              const DepthFrame* frame);
+  std::size_t remove_seen_through(const DepthFrame& frame, double stamp_s);  // no query rebuild
 
   UnknownObstacleParams params_;
   std::vector<std::string> problems_;
@@ -110,6 +168,7 @@ class UnknownObstacleMap {
   std::vector<std::pair<VoxelKey, std::size_t>> keyed_;  // scratch: frame points by voxel
   std::vector<Voxel> frame_;   // scratch: this frame's surviving centroids
   std::vector<std::size_t> order_;  // scratch: eviction order
+  DepthMinPyramid pyramid_;         // scratch: Raycast clearing
   std::unique_ptr<KdTreeMap> query_;
   std::uint64_t revision_ = 0;
   UnknownIntegrateStats stats_;

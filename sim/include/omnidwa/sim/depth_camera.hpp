@@ -14,10 +14,12 @@
 // Moving objects are Embree instances of their own small scenes; when the world time has
 // changed, capture() moves them with rtcSetGeometryTransform and recommits only the top-level
 // scene (the static BVH is built once). Hits are refined in double precision.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "omnidwa/depth_frame.hpp"
 #include "omnidwa/geometry.hpp"
 #include "omnidwa/sampler.hpp"  // Rng
 #include "omnidwa/sim/world.hpp"
@@ -54,6 +56,10 @@ struct DepthImage {
   int rows = 0;
   int stride = 1;
   std::vector<double> depth_m;
+  //! Per sample (same layout; filled by capture_depth_image): 1 where the ray hit nothing
+  //! within max_range_m (depth_m is 0 there), 0 where depth_m is a return or the hit gave no
+  //! measurement (nearer than min_range_m, or the noisy depth left [min_range_m, max_range_m]).
+  std::vector<std::uint8_t> no_hit;
   double at(int col, int row) const { return depth_m[static_cast<std::size_t>(row) * cols + col]; }
 };
 
@@ -81,7 +87,7 @@ class DepthCamera {
   //! world time changed allocates internally. Not thread-safe (one camera per thread); runs
   //! on the calling thread (16-ray packets over 4 x 4 pixel tiles).
   void capture(const Pose& T_W_C, Rng& rng, std::vector<Vec3>& points_W);
-  //! The same measurement as capture() (same rng use) as a depth image.
+  //! The same measurement as capture() (same rng use) as a depth image (and its no_hit).
   void capture_depth_image(const Pose& T_W_C, Rng& rng, DepthImage& image);
 
   //! Brings the scene up to date with the world: moving-object instance transforms when the
@@ -92,5 +98,17 @@ class DepthCamera {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+//! The core's view of a captured frame (sim/src/depth_frame_bridge.cpp): the camera model of
+//! the sampled grid (width = cols, height = rows, fx = fy = focal_px / stride,
+//! cx = cx_px / stride, cy = cy_px / stride, so pixel (c, r) has the ray of pixel
+//! (c * stride, r * stride) of the full image; min/max range from params), T_W_C, the depth
+//! image with depth 0 mapped to DepthFrame::kNoReturn where image.no_hit says the ray hit
+//! nothing within max_range_m and to kNoInfo everywhere else (an image without no_hit: all
+//! kNoInfo), and points_W = the returns, computed as capture() computes them (same values,
+//! same scan order). Reuses frame's buffers. Throws std::invalid_argument when the image's
+//! size or stride does not match params (or no_hit is neither empty nor of the image's size).
+void to_depth_frame(const DepthCameraParams& params, const DepthImage& image, const Pose& T_W_C,
+                    DepthFrame& frame);
 
 }  // namespace omnidwa::sim
