@@ -310,7 +310,7 @@ TEST(UnknownObstacleMemory, TtlModeIsUnchanged) {
     for (std::size_t i = 0; i < by_frame.size(); ++i) {
       ASSERT_EQ(by_frame.voxels()[i].key, by_cloud.voxels()[i].key);
       for (int a = 0; a < 3; ++a)
-        ASSERT_TRUE(same_bits(by_frame.voxels()[i].centroid_W[a], by_cloud.voxels()[i].centroid_W[a]));
+        ASSERT_TRUE(test::same_bits(by_frame.voxels()[i].centroid_W[a], by_cloud.voxels()[i].centroid_W[a]));
       ASSERT_EQ(by_frame.voxels()[i].stamp_s, by_cloud.voxels()[i].stamp_s);
     }
     EXPECT_EQ(by_frame.revision(), by_cloud.revision());
