@@ -87,7 +87,8 @@ class DepthCamera {
   //! world time changed allocates internally. Not thread-safe (one camera per thread); runs
   //! on the calling thread (16-ray packets over 4 x 4 pixel tiles).
   void capture(const Pose& T_W_C, Rng& rng, std::vector<Vec3>& points_W);
-  //! The same measurement as capture() (same rng use) as a depth image (and its no_hit).
+  //! The same measurement as capture() (same rng use) as a depth image.
+  //! Also fills image.no_hit (which pixels hit nothing within max_range_m).
   void capture_depth_image(const Pose& T_W_C, Rng& rng, DepthImage& image);
 
   //! Brings the scene up to date with the world: moving-object instance transforms when the
