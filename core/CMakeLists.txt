@@ -23,6 +23,7 @@ add_library(omnidwa_core
   src/unknown_obstacles.cpp
   src/evasion.cpp
   src/supervisor.cpp
+  src/autonomy_stack.cpp
   src/tracking.cpp
 )
 add_library(omnidwa::core ALIAS omnidwa_core)

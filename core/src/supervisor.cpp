@@ -29,7 +29,30 @@ std::string candidate_text(const EvasionPlan& p, int total) {
          fmt("%+.0f", c.angle_rad * 180.0 / kPi) + " deg)";
 }
 
+// The flown candidate's numbers, as fields of the transition.
+void set_candidate(Transition& tr, const EvasionPlan& p, int total) {
+  tr.threat_id = p.threat_id;
+  tr.candidate = p.chosen;
+  tr.candidates = total;
+  tr.candidate_angle_deg = p.candidates[static_cast<std::size_t>(p.chosen)].angle_rad * 180.0 / kPi;
+}
+
 }  // namespace
+
+const char* to_string(TransitionReason r) {
+  switch (r) {
+    case TransitionReason::ThreatAtRisk: return "threat_at_risk";
+    case TransitionReason::NewThreat: return "new_threat";
+    case TransitionReason::EvasionComplete: return "evasion_complete";
+    case TransitionReason::EvasionCompleteNoThreat: return "evasion_complete_no_threat";
+    case TransitionReason::EvasionAborted: return "evasion_aborted";
+    case TransitionReason::GoalReached: return "goal_reached";
+    case TransitionReason::LeftGoal: return "left_goal";
+    case TransitionReason::Stalled: return "stalled";
+    case TransitionReason::NewPath: return "new_path";
+  }
+  return "?";
+}
 
 const char* to_string(SupervisorState s) {
   switch (s) {
@@ -72,10 +95,17 @@ void Supervisor::reset() {
   last_mode_ = PlannerMode::Standard;
 }
 
-void Supervisor::transition(SupervisorOutput& out, SupervisorState to, std::string reason, double now_s) {
-  out.transitions_this_step.push_back({state_, to, std::move(reason), now_s});
+Transition& Supervisor::transition(SupervisorOutput& out, SupervisorState to, TransitionReason reason,
+                                   std::string detail, double now_s) {
+  Transition& tr = out.transitions_this_step.emplace_back();
+  tr.from = state_;
+  tr.to = to;
+  tr.reason = reason;
+  tr.detail = std::move(detail);
+  tr.time_s = now_s;
   if (to == SupervisorState::FollowPath && state_ != SupervisorState::FollowPath) stall_ref_valid_ = false;
   state_ = to;
+  return tr;
 }
 
 Twist Supervisor::brake(const VehicleState& s) const {
@@ -151,6 +181,10 @@ void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath&
            std::to_string(threats[static_cast<std::size_t>(i)].id) + ", t_cpa " + fmt("%.2f", c.t_cpa_s) +
            " s, d_miss " + fmt("%.2f", c.d_miss_m) + " m)";
   };
+  auto set_aborted = [&](Transition& tr, int i) {
+    tr.threat_id = threats[static_cast<std::size_t>(i)].id;
+    tr.candidates = static_cast<int>(out.evasion.candidates.size());
+  };
   auto evade_command = [&] {
     out.command = evasion_command(active_, state.T_W_B, now_s - evade_start_s_ + params_.evasion_lookahead_s);
   };
@@ -163,17 +197,21 @@ void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath&
       if (out.evasion.status == EvasionPlan::Status::Evade) {
         active_ = out.evasion;
         evade_start_s_ = now_s;
-        transition(out, SupervisorState::Evade,
-                   "new " + risk_text(threats[static_cast<std::size_t>(urgent_other)], out.evasion.cpa,
-                                      evasion_.params()) +
-                       "; re-planned along " + candidate_text(out.evasion, candidate_count(evasion_.params().candidate_step_rad)),
-                   now_s);
+        const int total = candidate_count(evasion_.params().candidate_step_rad);
+        Transition& tr = transition(out, SupervisorState::Evade, TransitionReason::NewThreat,
+                                    "new " + risk_text(threats[static_cast<std::size_t>(urgent_other)], out.evasion.cpa,
+                                                       evasion_.params()) +
+                                        "; re-planned along " + candidate_text(out.evasion, total),
+                                    now_s);
+        set_candidate(tr, out.evasion, total);
         evade_command();
         return finish();
       }
       if (out.evasion.status == EvasionPlan::Status::Aborted) {
         active_ = EvasionPlan{};
-        transition(out, SupervisorState::FollowPath, aborted_text(urgent_other), now_s);
+        set_aborted(transition(out, SupervisorState::FollowPath, TransitionReason::EvasionAborted,
+                               aborted_text(urgent_other), now_s),
+                    urgent_other);
         planner_.reset();
         out.command = brake(state);
         return finish();
@@ -187,6 +225,7 @@ void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath&
       return finish();
     }
     transition(out, SupervisorState::FollowPath,
+               early ? TransitionReason::EvasionCompleteNoThreat : TransitionReason::EvasionComplete,
                early ? "evasion complete: no threat at risk after " + fmt("%.2f", elapsed) + " s"
                      : "evasion complete after " + fmt("%.2f", elapsed) + " s",
                now_s);
@@ -201,15 +240,17 @@ void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath&
     if (out.evasion.status == EvasionPlan::Status::Evade) {
       active_ = out.evasion;
       evade_start_s_ = now_s;
-      transition(out, SupervisorState::Evade,
-                 risk_text(threats[static_cast<std::size_t>(urgent)], out.evasion.cpa, evasion_.params()) +
-                     "; evading along " + candidate_text(out.evasion, candidate_count(evasion_.params().candidate_step_rad)),
-                 now_s);
+      const int total = candidate_count(evasion_.params().candidate_step_rad);
+      Transition& tr = transition(out, SupervisorState::Evade, TransitionReason::ThreatAtRisk,
+                                  risk_text(threats[static_cast<std::size_t>(urgent)], out.evasion.cpa, evasion_.params()) +
+                                      "; evading along " + candidate_text(out.evasion, total),
+                                  now_s);
+      set_candidate(tr, out.evasion, total);
       evade_command();
       return finish();
     }
     if (out.evasion.status == EvasionPlan::Status::Aborted) {
-      transition(out, state_, aborted_text(urgent), now_s);
+      set_aborted(transition(out, state_, TransitionReason::EvasionAborted, aborted_text(urgent), now_s), urgent);
       out.command = brake(state);
       return finish();
     }
@@ -221,7 +262,7 @@ void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath&
       out.command = brake(state);
       return finish();
     }
-    transition(out, SupervisorState::FollowPath, "new path", now_s);
+    transition(out, SupervisorState::FollowPath, TransitionReason::NewPath, "new path", now_s);
   }
 
   // 6. The DWA.
@@ -239,12 +280,12 @@ void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath&
   last_mode_ = out.plan.mode;
   if (state_ == SupervisorState::GoalReached) {
     if (out.plan.status != PlanStatus::GoalReached)
-      transition(out, SupervisorState::FollowPath,
+      transition(out, SupervisorState::FollowPath, TransitionReason::LeftGoal,
                  std::string("left the goal tolerance (planner status ") + to_string(out.plan.status) + ")", now_s);
     return finish();
   }
   if (out.plan.status == PlanStatus::GoalReached) {
-    transition(out, SupervisorState::GoalReached,
+    transition(out, SupervisorState::GoalReached, TransitionReason::GoalReached,
                "goal reached: progress " + fmt("%.2f", out.plan.progress_m) + " m of " + fmt("%.2f", path.length()) +
                    " m",
                now_s);
@@ -257,7 +298,7 @@ void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath&
     stall_ref_progress_m_ = p;
     stall_ref_time_s_ = now_s;
   } else if (now_s - stall_ref_time_s_ >= params_.stall_time_s) {
-    transition(out, SupervisorState::Stalled,
+    transition(out, SupervisorState::Stalled, TransitionReason::Stalled,
                "stalled: progress grew " + fmt("%.3f", p - stall_ref_progress_m_) + " m in " +
                    fmt("%.1f", now_s - stall_ref_time_s_) + " s (needs " + fmt("%.3f", params_.stall_progress_m) +
                    " m)",

@@ -8,33 +8,16 @@
 #include <memory>
 #include <stdexcept>
 
+#include "omnidwa/autonomy_stack.hpp"
+#include "omnidwa/io/log_schema.hpp"
 #include "omnidwa/io/mesh_io.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/sim/depth_camera.hpp"
-#include "omnidwa/supervisor.hpp"
-#include "omnidwa/tracking.hpp"
-#include "omnidwa/unknown_obstacles.hpp"
 #include "omnidwa/sim/ground_truth.hpp"
 #include "omnidwa/sim/vehicle_sim.hpp"
 #include "omnidwa/sim/world.hpp"
 
 namespace omnidwa::sim {
-namespace {
-
-io::Json pose_json(const Pose& T) {
-  io::Json j;
-  j.set("p", std::vector<double>{T.p_W.x(), T.p_W.y(), T.p_W.z()});
-  j.set("q", std::vector<double>{T.q_W_B.w(), T.q_W_B.x(), T.q_W_B.y(), T.q_W_B.z()});
-  return j;
-}
-
-std::vector<double> twist_vec(const Twist& t) {
-  const auto a = t.to_array();
-  return {a.begin(), a.end()};
-}
-
-}  // namespace
-
 io::Json summary_json(const TrialResult& r) {
   io::Json j;
   const TrialMetrics& m = r.metrics;
@@ -86,11 +69,25 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   res.static_points = static_points.size();
   LocalMap local_map(std::move(static_points), spec.local_map);
 
-  SupervisorParams sup_params = spec.supervisor;
-  sup_params.stall_time_s = spec.sim.stall_time_s;
-  sup_params.stall_progress_m = spec.sim.stall_progress_m;
-  Supervisor supervisor(spec.vehicle, spec.planner, spec.evasion, sup_params);
-  throw_if_invalid(supervisor.problems(), "scenario '" + spec.name + "' planner");
+  // The robot's pipeline (O_u, clusters, tracker, supervisor with planner and evasion).
+  AutonomyStackConfig stack_cfg;
+  stack_cfg.vehicle = spec.vehicle;
+  stack_cfg.planner = spec.planner;
+  stack_cfg.evasion = spec.evasion;
+  stack_cfg.supervisor = spec.supervisor;
+  stack_cfg.supervisor.stall_time_s = spec.sim.stall_time_s;
+  stack_cfg.supervisor.stall_progress_m = spec.sim.stall_progress_m;
+  stack_cfg.unknown_obstacles = spec.perception.camera;
+  stack_cfg.unknown = spec.perception.unknown;
+  stack_cfg.threat_source = spec.threats.source == ThreatSpec::Artificial ? ThreatSource::Artificial
+                            : spec.threats.source == ThreatSpec::Tracker  ? ThreatSource::Tracker
+                                                                          : ThreatSource::None;
+  stack_cfg.cluster_tolerance_m = spec.threats.cluster_tolerance_m;
+  stack_cfg.cluster_min_points = spec.threats.cluster_min_points;
+  stack_cfg.tracker = spec.threats.tracker;
+  AutonomyStack stack(std::move(stack_cfg), local_map, seed);
+  throw_if_invalid(stack.supervisor().problems(), "scenario '" + spec.name + "' planner");
+  stack.set_path(spec.path);
   // Ground truth at every physics step; the exact FCL check runs only when the conservative
   // bound cannot rule out a contact or a new per-cycle minimum (simulation.ground_truth_skip).
   GroundTruthMonitor truth(spec.body, world, spec.sim.ground_truth_cap_m, spec.sim.ground_truth);
@@ -101,11 +98,9 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   s0.T_W_B = spec.start ? *spec.start : Pose{w0.p_W, w0.q_W_B};
   vehicle.reset(s0);
 
-  // Perception: depth camera -> O_u (and clusters for the tracker).
+  // Perception: the depth camera's frames go to the stack (O_u, and clusters for the tracker).
   std::unique_ptr<DepthCamera> camera;
-  UnknownObstacleMap unknown(spec.perception.unknown);
-  ThreatTracker tracker(spec.threats.tracker);
-  std::vector<Vec3> cloud, frame_unknown;
+  std::vector<Vec3> cloud;
   if (spec.perception.camera) camera = std::make_unique<DepthCamera>(spec.perception.camera_params, world);
 
   std::unique_ptr<io::JsonLinesWriter> log;
@@ -121,11 +116,9 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   const auto plan_every = static_cast<std::int64_t>(std::llround(spec.planner.period_s / dt));
   const auto frame_every = std::max<std::int64_t>(1, std::llround(1.0 / (spec.perception.camera_params.rate_hz * dt)));
   const auto max_steps = static_cast<std::int64_t>(std::ceil(spec.sim.timeout_s / dt));
-  Rng rng(seed);
   Rng sensor_rng(seed ^ 0x9E3779B97F4A7C15ull);
   MetricsAccumulator metrics;
   std::deque<std::pair<std::int64_t, Twist>> pending;
-  SupervisorOutput out;
   std::vector<ThreatMessage> threats;
   double clearance_since_cycle = 1e300;
   const Vec3 camera_axis_B = spec.vehicle.camera.optical_axis_B();
@@ -136,29 +129,13 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
     const RigidBodyState& st = vehicle.state();
     if (camera && step % frame_every == 0) {
       camera->capture(st.T_W_B.compose(spec.vehicle.camera.T_B_C), sensor_rng, cloud);
-      const Vec3 origin = st.T_W_B.transform(spec.vehicle.camera.T_B_C.p_W);
-      unknown.integrate(cloud, origin, t, &local_map.global());
-      if (spec.threats.source == ThreatSpec::Tracker) {
-        frame_unknown.clear();
-        const double thr = spec.perception.unknown.static_detection_threshold_m;
-        for (const Vec3& q : cloud)
-          if ((q - origin).norm() <= spec.perception.unknown.range_max_m && !local_map.global().any_closer_than(q, thr))
-            frame_unknown.push_back(q);
-        const auto clusters = euclidean_clusters(frame_unknown, spec.threats.cluster_tolerance_m,
-                                                 static_cast<std::size_t>(spec.threats.cluster_min_points));
-        std::vector<Vec3> centroids;
-        std::vector<double> radii;
-        for (const auto& c : clusters) centroids.push_back(c.centroid_W), radii.push_back(c.radius_m);
-        tracker.update(centroids, radii, t);
-      }
+      stack.on_depth_frame(t, cloud, st.T_W_B.transform(spec.vehicle.camera.T_B_C.p_W));
     }
     if (step % plan_every == 0) {
-      if (camera) unknown.expire(t);
-      local_map.update(st.T_W_B.p_W);
       const VehicleState vs{st.T_W_B, Twist{st.v_B, st.omega_B}};
-      threats.clear();
       if (spec.threats.source == ThreatSpec::Artificial) {
         // The paper's artificial messages: ground truth `latency_s` ago, plus noise.
+        threats.clear();
         std::normal_distribution<double> n01(0.0, 1.0);
         const double stamp = std::max(0.0, t - spec.threats.latency_s);
         auto noisy = [&](const Vec3& x, double sd) { return Vec3(x + sd * Vec3(n01(sensor_rng), n01(sensor_rng), n01(sensor_rng))); };
@@ -170,78 +147,29 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
           threats.push_back({noisy(m.motion.position_at(stamp), spec.threats.position_noise_m),
                              noisy(m.motion.velocity_at(stamp), spec.threats.velocity_noise_mps), stamp, 0.5 * m.size_m.norm(),
                              Mat6::Zero(), m.id});
-      } else if (spec.threats.source == ThreatSpec::Tracker) {
-        threats = tracker.threats(t);
+        stack.on_threats(threats);
       }
-      const Obstacles obstacles{&local_map.local(), camera ? &unknown.query() : nullptr};
-      const auto c0 = std::chrono::steady_clock::now();
-      supervisor.step(t, vs, spec.path, obstacles, threats, rng, out);
-      const double compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+      CycleRecord& cycle = stack.plan(t, vs);
+      const SupervisorOutput& out = cycle.out;
+      const double compute_s = cycle.planning_time_s;
       const PlanResult& plan = out.plan;
       metrics.add_planning_time(compute_s);
       const double latency = spec.sim.latency.mode == LatencySpec::Fixed ? spec.sim.latency.fixed_s : compute_s;
       pending.emplace_back(step + static_cast<std::int64_t>(std::ceil(latency / dt - 1e-9)), out.command);
-      const Vec3 p_look = supervisor.planner().tracker().path() ? supervisor.planner().tracker().lookahead_point() : st.T_W_B.p_W;
+      const Planner& planner = stack.supervisor().planner();
+      const Vec3 p_look = planner.tracker().path() ? planner.tracker().lookahead_point() : st.T_W_B.p_W;
       metrics.add_sample(spec.path, st.T_W_B, st.T_W_B.q_W_B * camera_axis_B, p_look);
       if (opt.keep_trajectory) {
         res.trajectory.push_back(st.T_W_B);
         res.trajectory_time_s.push_back(t);
         res.trajectory_mode.push_back(out.mode);
       }
-      for (const auto& tr : out.transitions_this_step) {
-        res.events.push_back({tr.time_s, std::string(to_string(tr.from)) + " -> " + to_string(tr.to) + ": " + tr.reason});
-        if (log)
-          log->write(io::Json()
-                         .set("t", tr.time_s)
-                         .set("transition.from", to_string(tr.from))
-                         .set("transition.to", to_string(tr.to))
-                         .set("transition.reason", tr.reason));
-      }
+      for (const auto& tr : out.transitions_this_step) res.events.push_back({tr.time_s, io::transition_text(tr)});
       if (log) {
-        io::Json r;
-        r.set("t", t);
-        r.set("pose", pose_json(st.T_W_B));
-        r.set("twist", twist_vec(vs.twist_B));
-        r.set("command", twist_vec(out.command));
-        r.set("state", to_string(out.state));
-        r.set("mode", to_string(out.mode));
-        r.set("status", out.planned ? to_string(plan.status) : "not_planned");
-        if (out.planned) {
-          for (int k = 0; k < kCostTermCount; ++k) {
-            const std::string name = to_string(static_cast<CostTermId>(k));
-            r.set("costs." + name, plan.best_costs[k]);
-            r.set("weighted." + name, plan.best_weighted[k]);
-          }
-          r.set("total_cost", plan.best_total);
-          r.set("counts.sampled", plan.counts.sampled);
-          r.set("counts.rejected_static", plan.counts.rejected_static);
-          r.set("counts.rejected_unknown", plan.counts.rejected_unknown);
-          r.set("counts.feasible", plan.counts.feasible);
-          r.set("progress_m", plan.progress_m);
-          r.set("local_goal", std::vector<double>{plan.local_goal.p_W.x(), plan.local_goal.p_W.y(), plan.local_goal.p_W.z()});
-          r.set("window_vx", std::vector<double>{plan.window.lo[0], plan.window.hi[0]});
-          if (!plan.message.empty()) r.set("message", plan.message);
-        }
-        if (out.evasion_evaluated) {
-          r.set("evasion.status", static_cast<int>(out.evasion.status));
-          r.set("evasion.chosen", out.evasion.chosen);
-          r.set("evasion.t_cpa_s", out.evasion.cpa.t_cpa_s);
-          r.set("evasion.d_miss_m", out.evasion.cpa.d_miss_m);
-          io::Json cands = io::Json::array();
-          for (const auto& c : out.evasion.candidates)
-            cands.push(io::Json()
-                           .set("direction", std::vector<double>{c.direction_W.x(), c.direction_W.y(), c.direction_W.z()})
-                           .set("collision_free", c.collision_free)
-                           .set("first_colliding_sample", c.first_colliding_sample));
-          r.set("evasion.candidates", cands);
-        }
-        r.set("threats", threats.size());
-        r.set("unknown_points", unknown.size());
-        r.set("planning_time_ms", compute_s * 1e3);
-        r.set("cross_track_m", distance_to_path(spec.path, st.T_W_B.p_W));
-        r.set("clearance_m", clearance_since_cycle > 1e299 ? spec.sim.ground_truth_cap_m : clearance_since_cycle);
-        r.set("local_map_points", local_map.local().size());
-        log->write(r);
+        // What only the simulator knows goes into the record too.
+        cycle.cross_track_m = distance_to_path(spec.path, st.T_W_B.p_W);
+        cycle.clearance_m = clearance_since_cycle > 1e299 ? spec.sim.ground_truth_cap_m : clearance_since_cycle;
+        io::write_cycle(*log, cycle);
       }
       clearance_since_cycle = 1e300;
       truth.start_window();  // the tolerance on clearance_m holds per cycle (and so overall)

@@ -19,17 +19,22 @@
 //     |  +---------- left goal ----- GoalReached -------------+
 //     +------------- goal reached ------>
 //
-// Transitions and their reason texts (numbers filled in):
-//   FollowPath|GoalReached|Stalled -> Evade  "threat id=I: t_cpa T s <= T_max s, d_miss D m <
-//                                             R m; evading along candidate K of N (A deg)"
-//   Evade -> Evade        "new threat id=I: t_cpa ...; re-planned along candidate K of N (A deg)"
-//   Evade -> FollowPath   "evasion complete after E s" | "evasion complete: no threat at risk
-//                          after E s" | "evasion aborted: all N candidates blocked (threat id=I, ...)"
-//   X -> X (no change)    "evasion aborted: all N candidates blocked (threat id=I, t_cpa T s)"
-//   FollowPath -> GoalReached  "goal reached: progress P m of L m"
-//   GoalReached -> FollowPath  "left the goal tolerance (planner status S)"
-//   FollowPath -> Stalled      "stalled: progress grew D m in T s (needs M m)"
-//   Stalled -> FollowPath      "new path"
+// Transitions, their reason (TransitionReason) and detail texts (numbers filled in):
+//   FollowPath|GoalReached|Stalled -> Evade  ThreatAtRisk  "threat id=I: t_cpa T s <= T_max s,
+//                                   d_miss D m < R m; evading along candidate K of N (A deg)"
+//   Evade -> Evade        NewThreat  "new threat id=I: t_cpa ...; re-planned along candidate K
+//                                     of N (A deg)"
+//   Evade -> FollowPath   EvasionComplete "evasion complete after E s" | EvasionCompleteNoThreat
+//                         "evasion complete: no threat at risk after E s" | EvasionAborted
+//                         "evasion aborted: all N candidates blocked (threat id=I, ...)"
+//   X -> X (no change)    EvasionAborted "evasion aborted: all N candidates blocked (threat id=I,
+//                                         t_cpa T s)"
+//   FollowPath -> GoalReached  GoalReached "goal reached: progress P m of L m"
+//   GoalReached -> FollowPath  LeftGoal "left the goal tolerance (planner status S)"
+//   FollowPath -> Stalled      Stalled "stalled: progress grew D m in T s (needs M m)"
+//   Stalled -> FollowPath      NewPath "new path"
+// The numbers a reader needs are also fields of Transition (threat_id, candidate, candidates,
+// candidate_angle_deg), so nothing has to parse the detail text.
 //
 // One step() = one control cycle. Per step, in order:
 //   1. Input check (finite time and state): on failure a zero twist, no transition, message.
@@ -45,7 +50,7 @@
 //      closest to zero) this step, a self-transition with the reason, state unchanged.
 //   5. Stalled: brake, until a new path arrives.
 //   6. The DWA: its command; GoalReached when it says so; Stalled on no progress.
-// Every transition carries a reason text and the time. Equal threat ids are the same threat.
+// Every transition carries a reason, a detail text and the time. Equal threat ids are the same threat.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -70,11 +75,31 @@ struct SupervisorParams {
   std::vector<std::string> validate() const;
 };
 
+//! Why a transition happened (the log writes the name, see to_string).
+enum class TransitionReason {
+  ThreatAtRisk,             //!< a threat at risk: an evasion was planned and entered
+  NewThreat,                //!< in Evade, a risky threat with another id: re-planned
+  EvasionComplete,          //!< the manoeuvre ran its duration
+  EvasionCompleteNoThreat,  //!< ended early: no threat at risk after the minimum duration
+  EvasionAborted,           //!< every evasion candidate blocked: brake
+  GoalReached,              //!< the planner reached the goal
+  LeftGoal,                 //!< the planner left the goal tolerance again
+  Stalled,                  //!< no path progress within the stall time
+  NewPath,                  //!< a new path ended Stalled
+};
+const char* to_string(TransitionReason r);
+
 struct Transition {
   SupervisorState from = SupervisorState::FollowPath;
   SupervisorState to = SupervisorState::FollowPath;
-  std::string reason;
+  TransitionReason reason = TransitionReason::NewPath;
+  std::string detail;         //!< human-readable text with the numbers (see the table above)
   double time_s = 0.0;
+  int threat_id = -1;         //!< the threat's id (ThreatAtRisk, NewThreat, EvasionAborted), else -1
+  int candidate = -1;         //!< 0-based index of the candidate flown (ThreatAtRisk, NewThreat), else -1
+  int candidates = -1;        //!< candidate count (ThreatAtRisk, NewThreat: of the rotation set;
+                              //!< EvasionAborted: evaluated), else -1
+  double candidate_angle_deg = 0.0;  //!< rotation of the flown candidate [deg] (when candidate >= 0)
 };
 
 struct SupervisorOutput {
@@ -117,7 +142,8 @@ class Supervisor {
   const std::vector<std::string>& problems() const { return problems_; }
 
  private:
-  void transition(SupervisorOutput& out, SupervisorState to, std::string reason, double now_s);
+  Transition& transition(SupervisorOutput& out, SupervisorState to, TransitionReason reason, std::string detail,
+                         double now_s);
   Twist brake(const VehicleState& s) const;
 
   Planner planner_;

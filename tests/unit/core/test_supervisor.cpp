@@ -70,10 +70,10 @@ TEST(Supervisor, ThreatOnACollisionCourseEvadesThenResumesThePath) {
   const Transition& enter = out.transitions_this_step[0];
   EXPECT_EQ(enter.from, SupervisorState::FollowPath);
   EXPECT_EQ(enter.to, SupervisorState::Evade);
-  EXPECT_NE(enter.reason.find("threat id=7"), std::string::npos) << enter.reason;
-  EXPECT_NE(enter.reason.find("t_cpa 0.50 s"), std::string::npos) << enter.reason;
-  EXPECT_NE(enter.reason.find("d_miss 0.30 m"), std::string::npos) << enter.reason;
-  EXPECT_NE(enter.reason.find("candidate 0 of 8"), std::string::npos) << enter.reason;
+  EXPECT_NE(enter.detail.find("threat id=7"), std::string::npos) << enter.detail;
+  EXPECT_NE(enter.detail.find("t_cpa 0.50 s"), std::string::npos) << enter.detail;
+  EXPECT_NE(enter.detail.find("d_miss 0.30 m"), std::string::npos) << enter.detail;
+  EXPECT_NE(enter.detail.find("candidate 0 of 8"), std::string::npos) << enter.detail;
   EXPECT_EQ(out.state, SupervisorState::Evade);
   EXPECT_FALSE(out.planned);
   ASSERT_TRUE(out.evasion_evaluated);
@@ -105,7 +105,7 @@ TEST(Supervisor, ThreatOnACollisionCourseEvadesThenResumesThePath) {
   ASSERT_EQ(out.transitions_this_step.size(), 1u);
   EXPECT_EQ(out.transitions_this_step[0].from, SupervisorState::Evade);
   EXPECT_EQ(out.transitions_this_step[0].to, SupervisorState::FollowPath);
-  EXPECT_EQ(out.transitions_this_step[0].reason, "evasion complete after 1.00 s");
+  EXPECT_EQ(out.transitions_this_step[0].detail, "evasion complete after 1.00 s");
   EXPECT_DOUBLE_EQ(out.transitions_this_step[0].time_s, 1.0);
   EXPECT_EQ(out.state, SupervisorState::FollowPath);
   EXPECT_EQ(out.threats_at_risk, 0u);
@@ -142,8 +142,8 @@ TEST(Supervisor, AbortedEvasionBrakesAndStaysInFollowPath) {
   const auto& tr = out.transitions_this_step[0];
   EXPECT_EQ(tr.from, SupervisorState::FollowPath);
   EXPECT_EQ(tr.to, SupervisorState::FollowPath);
-  EXPECT_EQ(tr.reason.rfind("evasion aborted: all 8 candidates blocked", 0), 0u) << tr.reason;
-  EXPECT_NE(tr.reason.find("threat id=4"), std::string::npos) << tr.reason;
+  EXPECT_EQ(tr.detail.rfind("evasion aborted: all 8 candidates blocked", 0), 0u) << tr.detail;
+  EXPECT_NE(tr.detail.find("threat id=4"), std::string::npos) << tr.detail;
   EXPECT_EQ(out.state, SupervisorState::FollowPath);
   EXPECT_FALSE(out.planned);
   // The dynamic-window braking command: vx in [0.5 - 1 * 0.2, 0.5 + 0.2] closest to 0 = 0.3.
@@ -170,8 +170,8 @@ TEST(Supervisor, AnotherThreatDuringEvasionReplans) {
   ASSERT_EQ(out.transitions_this_step.size(), 1u);
   EXPECT_EQ(out.transitions_this_step[0].from, SupervisorState::Evade);
   EXPECT_EQ(out.transitions_this_step[0].to, SupervisorState::Evade);
-  EXPECT_NE(out.transitions_this_step[0].reason.find("new threat id=2"), std::string::npos)
-      << out.transitions_this_step[0].reason;
+  EXPECT_NE(out.transitions_this_step[0].detail.find("new threat id=2"), std::string::npos)
+      << out.transitions_this_step[0].detail;
   EXPECT_EQ(out.threat_index, 1);
   EXPECT_EQ(sup.active_evasion().threat_id, 2);
   EXPECT_DOUBLE_EQ(sup.active_evasion().start_time_s, 0.2);
@@ -186,8 +186,8 @@ TEST(Supervisor, GoalReachedAndLeavingIt) {
   auto out = sup.step(0.0, s, path, {}, {}, rng);
   ASSERT_EQ(out.transitions_this_step.size(), 1u);
   EXPECT_EQ(out.transitions_this_step[0].to, SupervisorState::GoalReached);
-  EXPECT_EQ(out.transitions_this_step[0].reason.rfind("goal reached: progress 1.00 m of 1.00 m", 0), 0u)
-      << out.transitions_this_step[0].reason;
+  EXPECT_EQ(out.transitions_this_step[0].detail.rfind("goal reached: progress 1.00 m of 1.00 m", 0), 0u)
+      << out.transitions_this_step[0].detail;
   EXPECT_EQ(out.state, SupervisorState::GoalReached);
   out = sup.step(0.2, s, path, {}, {}, rng);
   EXPECT_TRUE(out.transitions_this_step.empty());
@@ -198,7 +198,7 @@ TEST(Supervisor, GoalReachedAndLeavingIt) {
   ASSERT_EQ(out.transitions_this_step.size(), 1u);
   EXPECT_EQ(out.transitions_this_step[0].from, SupervisorState::GoalReached);
   EXPECT_EQ(out.transitions_this_step[0].to, SupervisorState::FollowPath);
-  EXPECT_NE(out.transitions_this_step[0].reason.find("left the goal tolerance"), std::string::npos);
+  EXPECT_NE(out.transitions_this_step[0].detail.find("left the goal tolerance"), std::string::npos);
 }
 
 TEST(Supervisor, StallsWithoutProgressUntilANewPath) {
@@ -219,7 +219,7 @@ TEST(Supervisor, StallsWithoutProgressUntilANewPath) {
   sup.step(1.0, s, path, {}, {}, rng, out);
   ASSERT_EQ(out.transitions_this_step.size(), 1u);
   EXPECT_EQ(out.transitions_this_step[0].to, SupervisorState::Stalled);
-  EXPECT_EQ(out.transitions_this_step[0].reason, "stalled: progress grew 0.000 m in 1.0 s (needs 0.100 m)");
+  EXPECT_EQ(out.transitions_this_step[0].detail, "stalled: progress grew 0.000 m in 1.0 s (needs 0.100 m)");
   EXPECT_EQ(out.command.v_B, compute_dynamic_window(s.twist_B, v.limits, 0.2).closest_to_zero().v_B);
   sup.step(1.2, s, path, {}, {}, rng, out);
   EXPECT_EQ(out.state, SupervisorState::Stalled);
@@ -227,7 +227,7 @@ TEST(Supervisor, StallsWithoutProgressUntilANewPath) {
   const GlobalPath other = straight(0, 5);
   sup.step(1.4, s, other, {}, {}, rng, out);
   ASSERT_EQ(out.transitions_this_step.size(), 1u);
-  EXPECT_EQ(out.transitions_this_step[0].reason, "new path");
+  EXPECT_EQ(out.transitions_this_step[0].detail, "new path");
   EXPECT_EQ(out.state, SupervisorState::FollowPath);
   EXPECT_TRUE(out.planned);
 }

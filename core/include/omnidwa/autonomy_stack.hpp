@@ -1,0 +1,126 @@
+#pragma once
+// The robot's whole onboard pipeline behind one class, so the simulator's closed loop and a
+// robot node (ROS) drive the same code:
+//
+//   depth frame (points in W, camera origin, stamp) --on_depth_frame-->  O_u (voxels, TTL)
+//                                                   \-- non-static points -> clusters -> tracker
+//   threat messages (external, "artificial") --on_threats-->  latest set
+//   path --set_path-->  GlobalPath
+//   odometry (t, T_W_B, twist_B) --plan-->  O_u expiry, local-map refresh, threats (tracker or
+//                                           the latest set), Supervisor::step (evasion | 6D-DWA)
+//                                           -> command (body twist) + CycleRecord
+//
+// Order of operations (kept exactly: the simulator's flights are bit-exact with it):
+//   on_depth_frame(t, points_W, origin_W):
+//     1. O_u.integrate(points_W, origin_W, t, static map) (points near O_obs are de-duplicated
+//        against the whole static map);
+//     2. threat source Tracker only: the frame's points within range_max_m of the origin and
+//        not within static_detection_threshold_m of O_obs -> euclidean_clusters(cluster
+//        tolerance, min points) -> ThreatTracker::update(centroids, radii, t).
+//   plan(t, odometry):
+//     1. with unknown obstacles on: O_u.expire(t);
+//     2. LocalMap::update(position);
+//     3. threats: Tracker -> ThreatTracker::threats(t); Artificial -> the set of the last
+//        on_threats call (kept until replaced; send an empty set to clear); None -> none;
+//     4. Supervisor::step(t, odometry, path, {local map, O_u if on}, threats, rng) (timed).
+// The stack's random generator (the planner's sampling) is seeded at construction; a frame
+// or a threat message draws nothing from it.
+//
+// Invalid input never throws from these calls: a frame with a non-finite origin or stamp is
+// ignored by O_u (non-finite points are dropped), non-finite odometry gives the supervisor's
+// zero twist with a message (CycleRecord::out.message), a planner InvalidInput is reported in
+// out.plan.status. Setup problems (invalid configs) are in problems(); the supervisor then
+// commands a zero twist.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "omnidwa/cycle_record.hpp"
+#include "omnidwa/evasion.hpp"
+#include "omnidwa/global_path.hpp"
+#include "omnidwa/local_map.hpp"
+#include "omnidwa/planner.hpp"
+#include "omnidwa/sampler.hpp"
+#include "omnidwa/supervisor.hpp"
+#include "omnidwa/tracking.hpp"
+#include "omnidwa/unknown_obstacles.hpp"
+
+namespace omnidwa {
+
+//! Where the supervisor's threat messages come from (paper II-D).
+enum class ThreatSource {
+  None,        //!< no threats
+  Artificial,  //!< messages from outside (on_threats), e.g. the paper's ground-truth messages
+  Tracker,     //!< clusters of the depth frames' non-static points, tracked (ThreatTracker)
+};
+const char* to_string(ThreatSource s);
+
+//! The stack's configuration: the parts' own config structs. It holds no defaults of its own
+//! beyond those of the parts; the cluster parameters have none and must be set when
+//! threat_source is Tracker (the scenario's threats block has them).
+struct AutonomyStackConfig {
+  VehicleModel vehicle;
+  PlannerConfig planner;
+  EvasionParams evasion;
+  SupervisorParams supervisor;
+  bool unknown_obstacles = false;   //!< a depth camera feeds O_u, and the planner checks it
+  UnknownObstacleParams unknown;
+  ThreatSource threat_source = ThreatSource::None;
+  double cluster_tolerance_m = 0.0; //!< Tracker: euclidean_clusters tolerance (no default here)
+  int cluster_min_points = 0;       //!< Tracker: euclidean_clusters min_points (no default here)
+  ThreatTrackerParams tracker;
+};
+
+class AutonomyStack {
+ public:
+  //! Uses `static_map` (not owned: it must outlive the stack). `seed` seeds the planner's
+  //! random generator.
+  AutonomyStack(AutonomyStackConfig config, LocalMap& static_map, std::uint64_t seed);
+  //! Owns a LocalMap built from the static points.
+  AutonomyStack(AutonomyStackConfig config, std::vector<Vec3> static_points_W, LocalMapParams map_params,
+                std::uint64_t seed);
+  ~AutonomyStack();
+  AutonomyStack(const AutonomyStack&) = delete;
+  AutonomyStack& operator=(const AutonomyStack&) = delete;
+
+  //! The global path to follow (a copy is kept; an equal copy keeps the planner's progress,
+  //! a path with another id() is a new path).
+  void set_path(GlobalPath path);
+  //! One depth frame: points in W, the camera's origin in W, stamp t_s [s]. Ignored unless
+  //! config.unknown_obstacles.
+  void on_depth_frame(double t_s, const std::vector<Vec3>& points_W, const Vec3& origin_W);
+  //! The current set of external threat messages (used when threat_source is Artificial).
+  void on_threats(const std::vector<ThreatMessage>& threats);
+  //! One planning cycle at t_s from the odometry (T_W_B, twist in B). The record is valid
+  //! until the next plan(); its out.command is the body twist to apply. The caller may fill
+  //! the fields only it knows (cross_track_m, clearance_m) before writing it to the log.
+  CycleRecord& plan(double t_s, const VehicleState& odometry);
+
+  const Supervisor& supervisor() const { return supervisor_; }
+  const UnknownObstacleMap& unknown_obstacles() const { return unknown_; }
+  const ThreatTracker& tracker() const { return tracker_; }
+  const LocalMap& static_map() const { return *map_; }
+  const GlobalPath& path() const { return path_; }
+  const AutonomyStackConfig& config() const { return config_; }
+  const CycleRecord& last_cycle() const { return record_; }
+  //! Problems of every part's config (supervisor: vehicle, planner, evasion, supervisor params;
+  //! O_u; tracker; the cluster parameters when threat_source is Tracker). Empty when valid.
+  std::vector<std::string> problems() const;
+
+ private:
+  AutonomyStackConfig config_;
+  std::unique_ptr<LocalMap> owned_map_;
+  LocalMap* map_ = nullptr;
+  Supervisor supervisor_;
+  UnknownObstacleMap unknown_;
+  ThreatTracker tracker_;
+  GlobalPath path_;
+  Rng rng_;
+  std::vector<ThreatMessage> external_threats_;
+  std::vector<ThreatMessage> threats_;  // the set of the current cycle
+  std::vector<Vec3> frame_unknown_;     // scratch: a frame's non-static points
+  CycleRecord record_;
+};
+
+}  // namespace omnidwa

@@ -1,0 +1,29 @@
+#pragma once
+// The log schema's records, as plain structs: what one planning cycle of the AutonomyStack
+// did (CycleRecord) and the supervisor's transitions (Transition, supervisor.hpp: the event
+// records). The JSON form (field names, enums by name) is io/include/omnidwa/io/log_schema.hpp;
+// every field, with units and frames, is documented in docs/log.md.
+#include <cstddef>
+#include <optional>
+
+#include "omnidwa/geometry.hpp"
+#include "omnidwa/supervisor.hpp"
+
+namespace omnidwa {
+
+//! One planning cycle (AutonomyStack::plan). The transitions of the cycle are
+//! out.transitions_this_step (each one an event record, written before the cycle record).
+struct CycleRecord {
+  double t = 0.0;               //!< cycle time [s] (the odometry's stamp)
+  VehicleState state;           //!< the odometry the cycle planned from (T_W_B, twist in B)
+  SupervisorOutput out;         //!< command (B), state, mode, the DWA's and evasion's results
+  std::size_t threats = 0;      //!< threat messages given to the supervisor this cycle
+  std::size_t unknown_points = 0;    //!< |O_u| (voxels) after this cycle's expiry
+  std::size_t local_map_points = 0;  //!< points of the local static map used this cycle
+  double planning_time_s = 0.0; //!< wall time of Supervisor::step (diagnostic, not deterministic)
+  //! Known to a simulator only (the stack leaves them empty; written when set):
+  std::optional<double> cross_track_m;  //!< distance of the vehicle to the path [m]
+  std::optional<double> clearance_m;    //!< ground-truth minimum clearance since the last cycle [m]
+};
+
+}  // namespace omnidwa

@@ -1,0 +1,100 @@
+#include "omnidwa/io/log_schema.hpp"
+
+#include <vector>
+
+#include "omnidwa/cost_weights.hpp"
+
+namespace omnidwa::io {
+namespace {
+
+Json pose_json(const Pose& T) {
+  Json j;
+  j.set("p", std::vector<double>{T.p_W.x(), T.p_W.y(), T.p_W.z()});
+  j.set("q", std::vector<double>{T.q_W_B.w(), T.q_W_B.x(), T.q_W_B.y(), T.q_W_B.z()});
+  return j;
+}
+
+std::vector<double> twist_vec(const Twist& t) {
+  const auto a = t.to_array();
+  return {a.begin(), a.end()};
+}
+
+std::vector<double> vec3(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+Json transition_json(const Transition& tr) {
+  Json j;
+  j.set("t", tr.time_s);
+  j.set("transition.from", to_string(tr.from));
+  j.set("transition.to", to_string(tr.to));
+  j.set("transition.reason", to_string(tr.reason));
+  j.set("transition.detail", tr.detail);
+  if (tr.threat_id >= 0) j.set("transition.threat_id", tr.threat_id);
+  if (tr.candidate >= 0) {
+    j.set("transition.candidate", tr.candidate);
+    j.set("transition.candidate_angle_deg", tr.candidate_angle_deg);
+  }
+  if (tr.candidates >= 0) j.set("transition.candidates", tr.candidates);
+  return j;
+}
+
+std::string transition_text(const Transition& tr) {
+  return std::string(to_string(tr.from)) + " -> " + to_string(tr.to) + ": " + tr.detail;
+}
+
+Json cycle_json(const CycleRecord& c) {
+  const SupervisorOutput& out = c.out;
+  const PlanResult& plan = out.plan;
+  Json r;
+  r.set("t", c.t);
+  r.set("pose", pose_json(c.state.T_W_B));
+  r.set("twist", twist_vec(c.state.twist_B));
+  r.set("command", twist_vec(out.command));
+  r.set("state", to_string(out.state));
+  r.set("mode", to_string(out.mode));
+  r.set("status", out.planned ? to_string(plan.status) : "not_planned");
+  if (out.planned) {
+    for (int k = 0; k < kCostTermCount; ++k) {
+      const std::string name = to_string(static_cast<CostTermId>(k));
+      r.set("costs." + name, plan.best_costs[k]);
+      r.set("weighted." + name, plan.best_weighted[k]);
+    }
+    r.set("total_cost", plan.best_total);
+    r.set("counts.sampled", plan.counts.sampled);
+    r.set("counts.rejected_static", plan.counts.rejected_static);
+    r.set("counts.rejected_unknown", plan.counts.rejected_unknown);
+    r.set("counts.feasible", plan.counts.feasible);
+    r.set("progress_m", plan.progress_m);
+    r.set("local_goal", vec3(plan.local_goal.p_W));
+    r.set("window_vx", std::vector<double>{plan.window.lo[0], plan.window.hi[0]});
+    if (!plan.message.empty()) r.set("message", plan.message);
+  }
+  if (out.evasion_evaluated) {
+    r.set("evasion.status", to_string(out.evasion.status));
+    r.set("evasion.chosen", out.evasion.chosen);
+    r.set("evasion.t_cpa_s", out.evasion.cpa.t_cpa_s);
+    r.set("evasion.d_miss_m", out.evasion.cpa.d_miss_m);
+    Json cands = Json::array();
+    for (const auto& cand : out.evasion.candidates)
+      cands.push(Json()
+                     .set("direction", vec3(cand.direction_W))
+                     .set("collision_free", cand.collision_free)
+                     .set("first_colliding_sample", cand.first_colliding_sample));
+    r.set("evasion.candidates", cands);
+  }
+  r.set("threats", c.threats);
+  r.set("unknown_points", c.unknown_points);
+  r.set("planning_time_ms", c.planning_time_s * 1e3);
+  if (c.cross_track_m) r.set("cross_track_m", *c.cross_track_m);
+  if (c.clearance_m) r.set("clearance_m", *c.clearance_m);
+  r.set("local_map_points", c.local_map_points);
+  return r;
+}
+
+void write_cycle(JsonLinesWriter& log, const CycleRecord& c) {
+  for (const auto& tr : c.out.transitions_this_step) log.write(transition_json(tr));
+  log.write(cycle_json(c));
+}
+
+}  // namespace omnidwa::io
