@@ -74,6 +74,13 @@ TEST(Supervisor, ThreatOnACollisionCourseEvadesThenResumesThePath) {
   EXPECT_NE(enter.detail.find("t_cpa 0.50 s"), std::string::npos) << enter.detail;
   EXPECT_NE(enter.detail.find("d_miss 0.30 m"), std::string::npos) << enter.detail;
   EXPECT_NE(enter.detail.find("candidate 0 of 8"), std::string::npos) << enter.detail;
+  EXPECT_EQ(enter.reason, TransitionReason::ThreatAtRisk);
+  EXPECT_STREQ(to_string(enter.reason), "threat_at_risk");
+  EXPECT_EQ(enter.threat_id, 7);
+  EXPECT_EQ(enter.candidate, 0);
+  EXPECT_EQ(enter.candidates, 8);
+  EXPECT_NE(enter.detail.find("(+0 deg)"), std::string::npos) << enter.detail;
+  EXPECT_EQ(enter.candidate_angle_deg, 0.0);
   EXPECT_EQ(out.state, SupervisorState::Evade);
   EXPECT_FALSE(out.planned);
   ASSERT_TRUE(out.evasion_evaluated);
@@ -106,6 +113,8 @@ TEST(Supervisor, ThreatOnACollisionCourseEvadesThenResumesThePath) {
   EXPECT_EQ(out.transitions_this_step[0].from, SupervisorState::Evade);
   EXPECT_EQ(out.transitions_this_step[0].to, SupervisorState::FollowPath);
   EXPECT_EQ(out.transitions_this_step[0].detail, "evasion complete after 1.00 s");
+  EXPECT_EQ(out.transitions_this_step[0].reason, TransitionReason::EvasionComplete);
+  EXPECT_EQ(out.transitions_this_step[0].candidate, -1);
   EXPECT_DOUBLE_EQ(out.transitions_this_step[0].time_s, 1.0);
   EXPECT_EQ(out.state, SupervisorState::FollowPath);
   EXPECT_EQ(out.threats_at_risk, 0u);
@@ -144,6 +153,10 @@ TEST(Supervisor, AbortedEvasionBrakesAndStaysInFollowPath) {
   EXPECT_EQ(tr.to, SupervisorState::FollowPath);
   EXPECT_EQ(tr.detail.rfind("evasion aborted: all 8 candidates blocked", 0), 0u) << tr.detail;
   EXPECT_NE(tr.detail.find("threat id=4"), std::string::npos) << tr.detail;
+  EXPECT_EQ(tr.reason, TransitionReason::EvasionAborted);
+  EXPECT_EQ(tr.threat_id, 4);
+  EXPECT_EQ(tr.candidates, 8);
+  EXPECT_EQ(tr.candidate, -1);
   EXPECT_EQ(out.state, SupervisorState::FollowPath);
   EXPECT_FALSE(out.planned);
   // The dynamic-window braking command: vx in [0.5 - 1 * 0.2, 0.5 + 0.2] closest to 0 = 0.3.
@@ -172,6 +185,9 @@ TEST(Supervisor, AnotherThreatDuringEvasionReplans) {
   EXPECT_EQ(out.transitions_this_step[0].to, SupervisorState::Evade);
   EXPECT_NE(out.transitions_this_step[0].detail.find("new threat id=2"), std::string::npos)
       << out.transitions_this_step[0].detail;
+  EXPECT_EQ(out.transitions_this_step[0].reason, TransitionReason::NewThreat);
+  EXPECT_EQ(out.transitions_this_step[0].threat_id, 2);
+  EXPECT_EQ(out.transitions_this_step[0].candidate, sup.active_evasion().chosen);
   EXPECT_EQ(out.threat_index, 1);
   EXPECT_EQ(sup.active_evasion().threat_id, 2);
   EXPECT_DOUBLE_EQ(sup.active_evasion().start_time_s, 0.2);
@@ -188,6 +204,7 @@ TEST(Supervisor, GoalReachedAndLeavingIt) {
   EXPECT_EQ(out.transitions_this_step[0].to, SupervisorState::GoalReached);
   EXPECT_EQ(out.transitions_this_step[0].detail.rfind("goal reached: progress 1.00 m of 1.00 m", 0), 0u)
       << out.transitions_this_step[0].detail;
+  EXPECT_EQ(out.transitions_this_step[0].reason, TransitionReason::GoalReached);
   EXPECT_EQ(out.state, SupervisorState::GoalReached);
   out = sup.step(0.2, s, path, {}, {}, rng);
   EXPECT_TRUE(out.transitions_this_step.empty());
@@ -199,6 +216,7 @@ TEST(Supervisor, GoalReachedAndLeavingIt) {
   EXPECT_EQ(out.transitions_this_step[0].from, SupervisorState::GoalReached);
   EXPECT_EQ(out.transitions_this_step[0].to, SupervisorState::FollowPath);
   EXPECT_NE(out.transitions_this_step[0].detail.find("left the goal tolerance"), std::string::npos);
+  EXPECT_EQ(out.transitions_this_step[0].reason, TransitionReason::LeftGoal);
 }
 
 TEST(Supervisor, StallsWithoutProgressUntilANewPath) {
@@ -220,6 +238,7 @@ TEST(Supervisor, StallsWithoutProgressUntilANewPath) {
   ASSERT_EQ(out.transitions_this_step.size(), 1u);
   EXPECT_EQ(out.transitions_this_step[0].to, SupervisorState::Stalled);
   EXPECT_EQ(out.transitions_this_step[0].detail, "stalled: progress grew 0.000 m in 1.0 s (needs 0.100 m)");
+  EXPECT_EQ(out.transitions_this_step[0].reason, TransitionReason::Stalled);
   EXPECT_EQ(out.command.v_B, compute_dynamic_window(s.twist_B, v.limits, 0.2).closest_to_zero().v_B);
   sup.step(1.2, s, path, {}, {}, rng, out);
   EXPECT_EQ(out.state, SupervisorState::Stalled);
@@ -228,6 +247,7 @@ TEST(Supervisor, StallsWithoutProgressUntilANewPath) {
   sup.step(1.4, s, other, {}, {}, rng, out);
   ASSERT_EQ(out.transitions_this_step.size(), 1u);
   EXPECT_EQ(out.transitions_this_step[0].detail, "new path");
+  EXPECT_EQ(out.transitions_this_step[0].reason, TransitionReason::NewPath);
   EXPECT_EQ(out.state, SupervisorState::FollowPath);
   EXPECT_TRUE(out.planned);
 }
