@@ -344,6 +344,14 @@ ScenarioSpec parse_scenario_yaml(std::string_view text, std::string_view source,
   ScenarioSpec s;
   s.file = std::filesystem::path(std::string(source));
   if (auto x = m.optional("name")) s.name = x->as_string();
+  if (auto x = m.optional("experiment")) s.experiment = x->as_string();
+  if (auto x = m.optional("labels")) {
+    StrictMap labels = x->as_map();  // a mapping without duplicate keys
+    for (const auto& kv : x->node()) {
+      const std::string key = kv.first.as<std::string>();
+      s.labels[key] = labels.required(key).as_string();
+    }
+  }
   if (auto x = m.optional("seed")) s.seed = static_cast<std::uint64_t>(x->as_int64());
   const std::filesystem::path vehicle_file = resolve(base, m.required("vehicle"));
   s.vehicle = io::load_vehicle(vehicle_file);

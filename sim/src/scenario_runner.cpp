@@ -18,6 +18,13 @@
 #include "omnidwa/sim/world.hpp"
 
 namespace omnidwa::sim {
+
+io::Json labels_json(const std::map<std::string, std::string>& labels) {
+  io::Json j;
+  for (const auto& [k, v] : labels) j.set(k, v);
+  return j;
+}
+
 io::Json summary_json(const TrialResult& r) {
   io::Json j;
   const TrialMetrics& m = r.metrics;
@@ -38,6 +45,8 @@ io::Json summary_json(const TrialResult& r) {
   j.set("realtime_factor", r.wall_time_s > 0 ? m.flight_time_s / r.wall_time_s : 0.0);
   j.set("seed", static_cast<std::int64_t>(r.seed));
   j.set("scenario", r.scenario);
+  j.set("experiment", r.experiment);
+  j.set("labels", labels_json(r.labels));
   j.set("static_points", r.static_points);
   io::Json ev = io::Json::array();
   for (const auto& e : r.events) ev.push(io::Json().set("t", e.time_s).set("what", e.what));
@@ -51,6 +60,8 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   TrialResult res;
   res.seed = seed;
   res.scenario = spec.name;
+  res.experiment = spec.experiment;
+  res.labels = spec.labels;
 
   // ---- world (truth) and the planner's static map (the known meshes only)
   World world;

@@ -203,7 +203,10 @@ TrialsSummary run_trials(const ScenarioSpec& spec, int n, int jobs, std::uint64_
     if (!tmpl.out_dir.empty()) t.out_dir = tmpl.out_dir / trial_dir_name(i);
     tasks.push_back(std::move(t));
   }
-  return summarize_trials(run_trial_tasks(tasks, jobs, progress, tmpl), spec.name, base_seed);
+  TrialsSummary s = summarize_trials(run_trial_tasks(tasks, jobs, progress, tmpl), spec.name, base_seed);
+  s.experiment = spec.experiment;
+  s.labels = spec.labels;
+  return s;
 }
 
 io::Json trial_record_json(const TrialRecord& r) {
@@ -244,6 +247,8 @@ TrialRecord trial_record_from_json(const io::Json& j) {
 io::Json trials_json(const TrialsSummary& s) {
   io::Json j;
   j.set("scenario", s.scenario);
+  j.set("experiment", s.experiment);
+  j.set("labels", labels_json(s.labels));
   j.set("base_seed", static_cast<std::int64_t>(s.base_seed));
   j.set("trials", s.trials);
   j.set("successes", s.successes);
@@ -270,6 +275,8 @@ io::Json trials_json(const TrialsSummary& s) {
 io::Json scenario_geometry_json(const ScenarioSpec& spec) {
   io::Json j;
   j.set("name", spec.name);
+  j.set("experiment", spec.experiment);
+  j.set("labels", labels_json(spec.labels));
   j.set("file", spec.file.empty() ? std::string() : std::filesystem::absolute(spec.file).lexically_normal().string());
   const Waypoint& w0 = spec.path.waypoints().front();
   j.set("start", pose_json(spec.start ? *spec.start : Pose{w0.p_W, w0.q_W_B}));
@@ -309,6 +316,10 @@ io::Json scenario_geometry_json(const ScenarioSpec& spec) {
   j.set("planner.samples", spec.planner.sampler.samples);
   j.set("planner.sampler", spec.planner.sampler.kind == SamplerKind::Uniform ? "uniform" : "adaptive");
   j.set("planner.horizon_s", spec.planner.horizon_s);
+  j.set("planner.exploration_ratio", spec.planner.sampler.exploration_ratio);
+  j.set("planner.focused_ratio", spec.planner.sampler.focused_ratio);
+  j.set("planner.boundary_ratio", spec.planner.sampler.boundary_ratio);
+  j.set("planner.focused_sigma", spec.planner.sampler.focused_sigma);
   return j;
 }
 

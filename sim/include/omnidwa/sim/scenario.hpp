@@ -3,6 +3,7 @@
 // (scenario_io.hpp) only converts; the defaults live here.
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -95,6 +96,8 @@ struct RandomizationSpec {
 
 struct ScenarioSpec {
   std::string name = "scenario";
+  std::string experiment;                     //!< the paper experiment it belongs to (e.g. "e6"), or empty
+  std::map<std::string, std::string> labels;  //!< free labels for the report (e.g. geometry: centred)
   std::filesystem::path file;  //!< where it was loaded from (empty if built in code)
   std::uint64_t seed = 1;
   VehicleModel vehicle;        //!< the planner's model

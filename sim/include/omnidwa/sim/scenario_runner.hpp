@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,8 @@ struct TrialResult {
   double wall_time_s = 0;
   std::uint64_t seed = 0;
   std::string scenario;
+  std::string experiment;                     //!< ScenarioSpec::experiment
+  std::map<std::string, std::string> labels;  //!< ScenarioSpec::labels
   std::size_t static_points = 0;  //!< |O_obs| of the whole map
   std::vector<TrialEvent> events;
   std::vector<Pose> trajectory;
@@ -55,7 +58,9 @@ struct TrialResult {
 TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialOptions& options = {});
 
 //! summary.json: outcome, collisions, metrics, planning_time_ms {mean, p99, max}, wall time,
-//! seed, scenario.
+//! seed, scenario, experiment, labels.
 io::Json summary_json(const TrialResult& r);
+//! Scenario labels as a JSON object (summary.json, trials.json, scenario.json).
+io::Json labels_json(const std::map<std::string, std::string>& labels);
 
 }  // namespace omnidwa::sim

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <span>
 #include <string>
 #include <string_view>
@@ -70,6 +71,8 @@ const std::vector<TrialMetricField>& trial_metric_fields();
 
 struct TrialsSummary {
   std::string scenario;
+  std::string experiment;                     //!< ScenarioSpec::experiment (run_trials)
+  std::map<std::string, std::string> labels;  //!< ScenarioSpec::labels (run_trials)
   std::uint64_t base_seed = 0;
   int trials = 0;
   int successes = 0;
