@@ -5,6 +5,8 @@
 # detour around each pillar and rejoin. The orientation changes along the path: yaw follows
 # the tangent and the roll swings +-15 deg.
 name: default
+experiment: demo
+labels: {}
 seed: 1
 vehicle: ../vehicles/omnicopter.yaml
 world:

@@ -16,3 +16,6 @@ install(TARGETS omnidwa_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_compile_definitions(omnidwa_cli PRIVATE OMNIDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/omnidwa/scenarios)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/vehicles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/omnidwa/vehicles)
+# `omnidwa report` runs the report package (tools/report/) from here when installed.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/report DESTINATION ${CMAKE_INSTALL_DATADIR}/omnidwa/tools
+        PATTERN "__pycache__" EXCLUDE PATTERN "test_*.py" EXCLUDE)

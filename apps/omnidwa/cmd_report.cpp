@@ -1,4 +1,4 @@
-// `omnidwa report DIR [--scenario-dir D]...`: runs tools/report.py (Debian's /usr/bin/python3
+// `omnidwa report DIR [--scenario-dir D]...`: runs tools/report/ (Debian's /usr/bin/python3
 // + matplotlib) on a results folder: PNG plots and DIR/report.md, the paper-vs-ours table.
 // First, every run folder (summary.json) without a recorded scenario.json (`omnidwa run`
 // records none; `omnidwa trials` does) gets one, looked up by the summary's scenario name
@@ -103,9 +103,11 @@ int run_program(const std::vector<std::string>& args) {
 
 int run(const ReportArgs& a) {
   if (!std::filesystem::is_directory(a.dir)) throw std::runtime_error("report: " + a.dir + ": not a directory");
-  const std::filesystem::path script = tool_script_path("report.py");
-  if (!std::filesystem::exists(script))
-    throw std::runtime_error("report: " + script.string() + ": not found (set OMNIDWA_TOOLS_DIR to the tools/ folder)");
+  // The report package (tools/report/: python3 runs its __main__.py).
+  const std::filesystem::path script = tool_script_path("report");
+  if (!std::filesystem::exists(script / "__main__.py"))
+    throw std::runtime_error("report: " + (script / "__main__.py").string() +
+                             ": not found (set OMNIDWA_TOOLS_DIR to the tools/ folder)");
   std::vector<fs::path> sdirs(a.scenario_dirs.begin(), a.scenario_dirs.end());
   if (sdirs.empty()) sdirs.push_back(default_scenario_path().parent_path());
   if (const int n = infer_run_scenarios(a.dir, sdirs); n > 0)

@@ -1,5 +1,5 @@
 #pragma once
-// Where the CLI finds its helper scripts (tools/*.py) and the Python that runs them.
+// Where the CLI finds its helper scripts (tools/*.py, tools/report/) and the Python that runs them.
 #include <filesystem>
 #include <string_view>
 

@@ -6,6 +6,8 @@
 # sampling at 1,000 (all adaptive ones better) and at 5,000 (e_r 0.5, sigma 0.1 on par).
 # Compare mean cross-track and heading errors: `omnidwa trials FILE -n N` (scripts/paper.sh).
 name: e2_uniform_1000
+experiment: e2
+labels: {sampler: uniform}
 seed: 2
 vehicle: ../../vehicles/omnicopter.yaml
 path:

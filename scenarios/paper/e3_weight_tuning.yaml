@@ -8,6 +8,8 @@
 # w_head ~31 %). docs/experiments.md has the sharded version. 2,000 adaptive samples (not
 # the 5,000 of E4) keep a sweep of hundreds of configurations affordable.
 name: e3_weight_tuning
+experiment: e3
+labels: {}
 seed: 3
 vehicle: ../../vehicles/omnicopter.yaml
 path:

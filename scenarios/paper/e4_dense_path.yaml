@@ -3,6 +3,8 @@
 # a roll profile; paper baseline weights (40/20/30/10), adaptive sampling (0.5/0.25/0.25,
 # sigma 0.1). Paper: mean cross-track < 0.1 m, heading ~13 deg, look-ahead ~10 deg.
 name: e4_dense_path
+experiment: e4
+labels: {path: dense}
 seed: 4
 vehicle: ../../vehicles/omnicopter.yaml
 path:

@@ -13,6 +13,8 @@
 # a centred box and at offsets 0.25 and 0.45 m; at 0.6 m, 1 of 3 randomised trials detoured,
 # the others halted; at 0.7 m, 4 of 4 detoured).
 name: e5_detour
+experiment: e5
+labels: {obstacle: detour}
 seed: 5
 vehicle: ../../vehicles/omnicopter.yaml
 world:

@@ -18,6 +18,8 @@
 # passes both. w_head 0 or 2 also pass both walls but never re-level at the end, so they
 # stall at the goal (the goal needs the orientation within goal_tolerance_deg).
 name: e5_gaps_head30
+experiment: e5
+labels: {obstacle: gaps}
 seed: 5
 vehicle: ../../vehicles/omnicopter.yaml
 world:

@@ -6,6 +6,8 @@
 # ground-truth contact. (In Gazebo the paper's wall had no collision properties; here the
 # ground truth would end the trial as `collision` if the vehicle touched it.)
 name: e5_wall
+experiment: e5
+labels: {obstacle: wall}
 seed: 5
 vehicle: ../../vehicles/omnicopter.yaml
 world:

@@ -5,6 +5,8 @@
 # With the paper's w_clear 1 (and 2, 5) every trial stalls in front of the box; scripts/paper.sh
 # flies copies of this file with the paper's Agile weights beside it (docs/experiments.md, E6).
 name: e6_centred
+experiment: e6
+labels: {geometry: centred}
 seed: 1
 vehicle: ../../vehicles/omnicopter.yaml
 world:

@@ -2,6 +2,8 @@
 # crosses the path from the side at 1.5 m/s; the supervisor pre-empts the 6D-DWA, evades,
 # and hands control back to the 6D-DWA, which resumes the path to its end.
 name: e7_evasion_path
+experiment: e7
+labels: {case: path}
 seed: 1
 vehicle: ../../vehicles/omnicopter.yaml
 world:

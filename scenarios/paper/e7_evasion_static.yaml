@@ -3,6 +3,8 @@
 # sphere comes head-on along -x, 0.3 m above the path: e_opt = (v_msg x r)/|v_msg x r| points
 # to +y, into the wall, so the static check rejects it and a rotated candidate is flown.
 name: e7_evasion_static
+experiment: e7
+labels: {case: static}
 seed: 1
 vehicle: ../../vehicles/omnicopter.yaml
 world:

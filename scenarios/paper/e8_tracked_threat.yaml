@@ -2,6 +2,8 @@
 # depth camera. No artificial messages: the camera's non-static points are clustered, tracked
 # by a constant-velocity Kalman filter, and tracks faster than 0.5 m/s become threats.
 name: e8_tracked_threat
+experiment: e8
+labels: {threat: tracked}
 seed: 1
 vehicle: ../../vehicles/omnicopter.yaml
 world:

@@ -1,12 +1,11 @@
 """What the logs and summaries say, per trial set: bench fits, E6 configurations, evasion facts."""
 
 import os
-import re
 
 import numpy as np
 
 from common import GAP_WALLS_X, name_of_set, wilson
-from load import trial_pairs
+from load import is_shipped, labels_of, recorded, scenario_file_keys, trial_pairs
 
 
 def bench_points(bench):
@@ -38,16 +37,9 @@ INFLATION_M = 0.05  # vehicles/omnicopter.yaml inflation_m (r_inf), the planner'
 
 
 def agile_weights(ts):
-    """The set's Agile weights: scenario.json's, else tokens clear<N>, head<N>, face<N> of its name."""
-    agile = (((ts.get("scenario") or {}).get("planner") or {}).get("weights") or {}).get("agile")
-    if isinstance(agile, dict) and agile:
-        return agile
-    out = {}
-    for k in ("clear", "head", "face"):
-        m = re.search(rf"{k}_?(\d+(?:\.\d+)?)", name_of_set(ts))
-        if m:
-            out[k] = float(m.group(1))
-    return out
+    """The set's Agile weights as recorded (scenario.json), or {}."""
+    agile = recorded(ts, "planner", "weights", "agile")
+    return agile if isinstance(agile, dict) else {}
 
 
 def same(a, b):
@@ -55,23 +47,25 @@ def same(a, b):
 
 
 def e6_candidates(res):
-    """E6 configurations: trial sets of e6_* scenarios (off-centre iff the name says "off") and
-    the configurations of sweeps over e6_* scenarios, each with its Agile weights and trials."""
+    """E6 configurations: trial sets of experiment e6 (off-centre iff labels.geometry is
+    offcentre) and the configurations of sweeps over e6 scenario files, each with its Agile
+    weights and trials; "shipped": flown as the file ships (load.is_shipped)."""
     cands = []
-    for t in res.sets_named(r"^e6_"):
+    for t in res.sets_of("e6"):
         w = agile_weights(t)
         d = t["data"]
-        cands.append({"off": "off" in name_of_set(t), "clear": w.get("clear"), "head": w.get("head"), "face": w.get("face"),
-                      "succ": int(d.get("successes", 0)), "n": int(d.get("trials", 0)), "label": name_of_set(t),
-                      "trials": [r for r, _, _ in trial_pairs(t)], "ts": t})
+        cands.append({"off": labels_of(t).get("geometry") == "offcentre", "clear": w.get("clear"), "head": w.get("head"),
+                      "face": w.get("face"), "succ": int(d.get("successes", 0)), "n": int(d.get("trials", 0)),
+                      "label": name_of_set(t), "trials": [r for r, _, _ in trial_pairs(t)], "ts": t, "shipped": is_shipped(t)})
     for p, d in res.sweeps:
         n = str(d.get("scenario", ""))
-        if not n.startswith("e6_"):
+        experiment, labels = scenario_file_keys(str(d.get("scenario_file", "")))
+        if experiment != "e6":
             continue
         for c in d.get("configs", []):
             agile = c.get("weights", {}).get("agile", {})
             trials = c.get("trials", [])
-            cands.append({"off": "off" in n, "clear": agile.get("clear"), "head": agile.get("head"), "face": agile.get("face"),
+            cands.append({"off": labels.get("geometry") == "offcentre", "shipped": False, "clear": agile.get("clear"), "head": agile.get("head"), "face": agile.get("face"),
                           "succ": sum(1 for tr in trials if tr.get("outcome") == "success"), "n": len(trials),
                           "label": f"{n} #{c.get('index')} in {os.path.basename(p)}", "trials": trials, "ts": None})
     return cands
@@ -127,20 +121,19 @@ def evasion_facts(recs):
         if isinstance(tr, dict):
             if tr.get("to") == "evade" and tr.get("from") != "evade":
                 f["evasions"] += 1
-                if f["first_label"] is None:
-                    # "evading along candidate K of N (+A deg)", K the 0-based index
-                    m = re.search(r"candidate (\d+) of (\d+)(?: \(([^)]*)\))?", str(tr.get("reason", "")))
-                    if m:
-                        f["first_label"] = (f"candidate index {m.group(1)} of {m.group(2)}" +
-                                            (f", {m.group(3)}" if m.group(3) else ""))
+                if f["first_label"] is None and isinstance(tr.get("candidate"), int):
+                    # the candidate flown: its 0-based index K of N, rotated by A deg
+                    f["first_label"] = f"candidate index {tr['candidate']} of {tr.get('candidates', '?')}"
+                    if isinstance(tr.get("candidate_angle_deg"), (int, float)):
+                        f["first_label"] += f", {float(tr['candidate_angle_deg']):+.0f} deg"
             if tr.get("from") == "evade" and tr.get("to") == "follow_path":
                 f["returned"] += 1
         ev = r.get("evasion")
         if isinstance(ev, dict):
             st = ev.get("status")
-            if st in (2, "aborted", "Aborted"):
+            if st == "aborted":
                 f["aborts"] += 1
-            if st in (1, "evade", "Evade") and f["first_chosen"] is None:
+            if st == "evade" and f["first_chosen"] is None:
                 f["first_chosen"] = int(ev.get("chosen", -1))
                 cands = ev.get("candidates") or []
                 f["first_blocked"] = bool(cands) and not cands[0].get("collision_free", True)
@@ -154,7 +147,7 @@ def first_evasion(recs):
         if "pose" in r:
             last_p = r["pose"]["p"]
         ev = r.get("evasion")
-        if isinstance(ev, dict) and ev.get("status") in (1, "evade", "Evade") and last_p is not None:
+        if isinstance(ev, dict) and ev.get("status") == "evade" and last_p is not None:
             return np.array(last_p, float), ev, float(r.get("t", 0.0))
     return None
 

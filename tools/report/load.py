@@ -62,17 +62,79 @@ class Results:
         self.trial_sets.sort(key=lambda t: name_of_set(t))
         self.runs.sort(key=lambda r: r["dir"])
 
-    def sets_named(self, pattern):
-        return [t for t in self.trial_sets if re.search(pattern, name_of_set(t))]
+    def sets_of(self, experiment, **labels):
+        """Trial sets whose scenario records this `experiment` (and these labels)."""
+        return [t for t in self.trial_sets if is_of(t, experiment, labels)]
 
-    def runs_named(self, pattern):
-        return [r for r in self.runs if re.search(pattern, r["summary"].get("scenario", os.path.basename(r["dir"])))]
+    def runs_of(self, experiment, **labels):
+        return [r for r in self.runs if is_of(run_as_set(r), experiment, labels)]
 
-    def experiment_sets(self, pattern):
-        """Trial sets of scenarios matching `pattern`; when there are none, the matching single
+    def experiment_sets(self, experiment, **labels):
+        """Trial sets of that experiment (and labels); when there are none, the matching single
         runs, each as a one-trial set."""
-        sets = self.sets_named(pattern)
-        return sets if sets else [run_as_set(r) for r in self.runs_named(pattern)]
+        sets = self.sets_of(experiment, **labels)
+        return sets if sets else [run_as_set(r) for r in self.runs_of(experiment, **labels)]
+
+
+def experiment_of(ts):
+    """The scenario's `experiment` key as recorded (trials.json / summary.json, else scenario.json)."""
+    return ts["data"].get("experiment") or (ts.get("scenario") or {}).get("experiment") or ""
+
+
+def labels_of(ts):
+    """The scenario's `labels` as recorded (trials.json / summary.json, else scenario.json)."""
+    return ts["data"].get("labels") or (ts.get("scenario") or {}).get("labels") or {}
+
+
+def is_of(ts, experiment, labels):
+    got = labels_of(ts)
+    return experiment_of(ts) == experiment and all(str(got.get(k)) == str(v) for k, v in labels.items())
+
+
+def recorded(ts, *keys):
+    """A value of the recorded scenario (scenario.json), e.g. recorded(ts, "planner", "samples"), or None."""
+    v = ts.get("scenario") or {}
+    for k in keys:
+        if not isinstance(v, dict):
+            return None
+        v = v.get(k)
+    return v
+
+
+def is_shipped(ts):
+    """A scenario flown as its file ships: its name is its file's (a variant made with
+    `--set name=...` is not)."""
+    f = recorded(ts, "file") or ""
+    return bool(f) and os.path.splitext(os.path.basename(f))[0] == name_of_set(ts)
+
+
+_FILE_KEYS = {}
+
+
+def scenario_file_keys(path):
+    """(experiment, labels) of a scenario YAML file (a sweep records only its file), or ("", {})."""
+    if path in _FILE_KEYS:
+        return _FILE_KEYS[path]
+    out = ("", {})
+    try:
+        import yaml  # python3-yaml, when installed
+        with open(path, "r", encoding="utf-8") as f:
+            doc = yaml.safe_load(f) or {}
+        out = (str(doc.get("experiment") or ""), {str(k): str(v) for k, v in (doc.get("labels") or {}).items()})
+    except ImportError:
+        try:  # the two top-level keys in the shipped one-line form
+            with open(path, "r", encoding="utf-8") as f:
+                text = f.read()
+            m = re.search(r"^experiment:\s*(\S+)", text, re.M)
+            lm = re.search(r"^labels:\s*\{([^}]*)\}", text, re.M)
+            labels = dict((a.strip(), b.strip()) for a, b in (kv.split(":", 1) for kv in lm.group(1).split(",") if ":" in kv)) if lm else {}
+            out = (m.group(1) if m else "", labels)
+        except OSError:
+            pass
+    except Exception:  # unreadable, or not a YAML mapping: no keys
+        pass
+    _FILE_KEYS[path] = out
+    return out
 
 
 def run_as_set(run):
@@ -82,7 +144,8 @@ def run_as_set(run):
     data = {"scenario": s.get("scenario", os.path.basename(run["dir"])), "trials": 1,
             "successes": int(outcome == "success"), "success_rate": float(outcome == "success"),
             "outcomes": {k: int(outcome == k) for k in ("success", "collision", "timeout", "stalled")},
-            "metrics": metrics, "per_trial": [{"outcome": outcome, "metrics": s}], "single_run": True}
+            "metrics": metrics, "per_trial": [{"outcome": outcome, "metrics": s}], "single_run": True,
+            "experiment": s.get("experiment", ""), "labels": s.get("labels") or {}}
     return {"dir": run["dir"], "data": data, "scenario": run["scenario"],
             "logs": [(os.path.basename(run["dir"]), run["recs"], run["scenario"])]}
 

@@ -1,25 +1,56 @@
-"""The paper-vs-ours table: one row per claim of the paper's section III."""
+"""The paper-vs-ours table: one row per claim of the paper's section III. The paper's side of
+every row (experiment, what is compared, the paper's figure) is in paper_figures.json, keyed by
+the row's name; this file computes our side. Experiments are recognised by the scenario's
+recorded `experiment` and `labels` (trials.json / summary.json / scenario.json) and by its
+recorded config (sampler, weights), never by its name."""
 
-import re
+import json
+import os
 
 import numpy as np
 
 from common import NOT_RUN, fmt, metric, name_of_set, per_trial_values
 from facts import (INFLATION_M, bench_groups, bench_points, box_of, e6_candidates, e6_match, evasion_facts, gap_passes,
                    num, ours_trials, own_fit, passes_box, rate_text, same)
-from load import trial_pairs
+from load import labels_of, recorded, trial_pairs
 
 
-def table_rows(res):
+def ratios(ts):
+    """(e_r, f_r, b_r, sigma) of the set's sampler as recorded (None where not recorded)."""
+    return tuple(recorded(ts, "planner", k) for k in ("exploration_ratio", "focused_ratio", "boundary_ratio", "focused_sigma"))
+
+
+FIGURES_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paper_figures.json")
+
+
+def paper_figures(path=FIGURES_FILE):
+    """{row key: {experiment, what, paper}} from paper_figures.json."""
+    with open(path, "r", encoding="utf-8") as f:
+        return json.load(f)["rows"]
+
+
+def table_rows(res, figures=None):
+    """[(experiment, what, paper, ours)] in table order."""
+    figures = paper_figures() if figures is None else figures
     rows = []
+    cands = []
 
-    def row(exp, what, paper, ours):
-        rows.append((exp, what, paper, ours))
+    def row(key, ours, others_off=None, **what_args):
+        """One row: the paper's side from figures[key] (`what` formatted with what_args), ours;
+        ours None: not run (for E6 with the other configurations of that geometry, if any)."""
+        f = figures[key]
+        if ours is None:
+            ours = NOT_RUN
+            if others_off is not None:
+                others = [f"{c['label']}: {c['succ']}/{c['n']}" for c in cands if c["off"] == others_off]
+                if others:
+                    ours += f" with these weights (other {'off-centre' if others_off else 'centred'} runs: {'; '.join(others[:4])})"
+        rows.append((f["experiment"], f["what"].format(**what_args) if what_args else f["what"], f["paper"], ours))
 
     # E1
     pts, fits = bench_points(res.bench) if res.bench is not None else ([], [])
     if res.bench is None:
-        row("E1 computational performance", "obstacle points at which t_loop crosses 0.2 s, S = 20,000", "~54", NOT_RUN)
+        row("e1.crossing", NOT_RUN)
     else:
         found = []
         for f in fits:
@@ -41,8 +72,7 @@ def table_rows(res):
                 fit = own_fit(rs) if samples == 20000 else None
                 if fit and fit[0] > 0:
                     found.append(f"{fmt((200.0 - fit[1]) / fit[0], 0)} ({backend}, {threads} thr, our fit)")
-        row("E1 computational performance", "obstacle points at which t_loop crosses 0.2 s, S = 20,000", "~54",
-            "; ".join(found) if found else "no S = 20,000 fit in bench.json")
+        row("e1.crossing", "; ".join(found) if found else "no S = 20,000 fit in bench.json")
     # Fig. 1's trend: per backend (and thread count), the fitted slope a and intercept b per S.
     trend = []
     for (backend, threads), rs in sorted({(b, th): [r for r in pts if str(r.get("backend", "?")) == b and int(r.get("threads", 1)) == th]
@@ -61,122 +91,110 @@ def table_rows(res):
                      f"(min {1000 * min(slopes):.2g}, max {1000 * max(slopes):.2g} us/point over S), intercept b "
                      f"{'rises' if grows_s else 'does not rise monotonically'} with S ({fits_s[0][2]:.1f} .. {fits_s[-1][2]:.1f} ms, "
                      f"S = {fits_s[0][0]:,} .. {fits_s[-1][0]:,})")
-    row("E1 computational performance", "t_loop against S and N_o (Fig. 1, our linear fits of the medians)",
-        "grows with both", "; ".join(trend) if trend else NOT_RUN)
+    row("e1.trend", "; ".join(trend) if trend else NOT_RUN)
     # The 5 Hz budget in the closed loop: every trial set's per-trial maximum planning time.
     cyc = [(v, name_of_set(t)) for t in res.trial_sets for v in per_trial_values(t, "planning_time_max_ms")]
     if cyc:
         worst = max(cyc)
         over = sum(1 for v, _ in cyc if v > 200.0)
-        row("E1 computational performance", "closed-loop planning time per cycle vs t_max = 0.2 s (5 Hz)", "below t_max",
-            f"{over} of {len(cyc)} trials had a cycle over 200 ms; slowest cycle {worst[0]:.0f} ms ({worst[1]}); "
+        row("e1.closed_loop", f"{over} of {len(cyc)} trials had a cycle over 200 ms; slowest cycle {worst[0]:.0f} ms ({worst[1]}); "
             f"median of the per-trial p99 {float(np.median([v for t in res.trial_sets for v in per_trial_values(t, 'planning_time_p99_ms')])):.0f} ms")
     else:
-        row("E1 computational performance", "closed-loop planning time per cycle vs t_max = 0.2 s (5 Hz)", "below t_max", NOT_RUN)
+        row("e1.closed_loop", NOT_RUN)
     # E2
-    e2 = res.sets_named(r"^e2_")
-    uni1 = [t for t in e2 if re.search(r"uniform_?1000\b", name_of_set(t))]
-    uni5 = [t for t in e2 if re.search(r"uniform_?5000\b", name_of_set(t))]
-    adaptive = [t for t in e2 if "adaptive" in name_of_set(t)]
+    # E2: the sampler as recorded (scenario.json: planner.sampler, samples and the ratios)
+    e2 = res.sets_of("e2")
+    uni1 = [t for t in e2 if recorded(t, "planner", "sampler") == "uniform" and recorded(t, "planner", "samples") == 1000]
+    uni5 = [t for t in e2 if recorded(t, "planner", "sampler") == "uniform" and recorded(t, "planner", "samples") == 5000]
+    adaptive = [t for t in e2 if recorded(t, "planner", "sampler") == "adaptive"]
     if not uni1 or not adaptive:
-        row("E2 velocity sampling", "adaptive configurations better than uniform 1,000 in both metrics", "all", NOT_RUN)
+        row("e2.adaptive_vs_uniform1000", NOT_RUN)
     else:
         u = uni1[0]
         better = [t for t in adaptive if (metric(t, "cross_track_mean_m") or 1e9) < (metric(u, "cross_track_mean_m") or 0)
                   and (metric(t, "heading_error_mean_deg") or 1e9) < (metric(u, "heading_error_mean_deg") or 0)]
-        row("E2 velocity sampling", "adaptive configurations better than uniform 1,000 in both metrics", "all",
-            f"{len(better)} of {len(adaptive)}")
+        row("e2.adaptive_vs_uniform1000", f"{len(better)} of {len(adaptive)}")
     ct = lambda t: metric(t, "cross_track_mean_m")  # noqa: E731
     hd = lambda t: metric(t, "heading_error_mean_deg")  # noqa: E731
     if uni1 and uni5:
         u1, u5 = uni1[0], uni5[0]
-        row("E2 velocity sampling", "uniform 5,000 vs uniform 1,000 (cross-track / heading)", "lower errors with more samples",
-            f"{fmt(ct(u5), 4)} vs {fmt(ct(u1), 4)} m / {fmt(hd(u5), 2)} vs {fmt(hd(u1), 2)} deg")
+        row("e2.uniform5000_vs_1000", f"{fmt(ct(u5), 4)} vs {fmt(ct(u1), 4)} m / {fmt(hd(u5), 2)} vs {fmt(hd(u1), 2)} deg")
     else:
-        row("E2 velocity sampling", "uniform 5,000 vs uniform 1,000 (cross-track / heading)", "lower errors with more samples", NOT_RUN)
-    narrow = [t for t in adaptive if re.search(r"e10_f90_b00_s10", name_of_set(t))]
+        row("e2.uniform5000_vs_1000", NOT_RUN)
+    narrow = [t for t in adaptive if ratios(t) == (0.1, 0.9, 0.0, 0.1)]
     if narrow and len(adaptive) > 1:
         t = narrow[0]
         r_ct = 1 + sum(1 for o in adaptive if (ct(o) or 1e9) < (ct(t) or 1e9))
         r_hd = 1 + sum(1 for o in adaptive if (hd(o) or 1e9) < (hd(t) or 1e9))
-        row("E2 velocity sampling", "e_r 0.1, f_r 0.9, b_r 0, sigma 0.1 (little exploration): rank among the adaptive (1 = best)",
-            "diminished performance", f"cross-track {r_ct} of {len(adaptive)}, heading {r_hd} of {len(adaptive)} "
+        row("e2.little_exploration", f"cross-track {r_ct} of {len(adaptive)}, heading {r_hd} of {len(adaptive)} "
             f"({fmt(ct(t), 4)} m, {fmt(hd(t), 2)} deg)")
     else:
-        row("E2 velocity sampling", "e_r 0.1, f_r 0.9, b_r 0, sigma 0.1 (little exploration): rank among the adaptive (1 = best)",
-            "diminished performance", NOT_RUN)
+        row("e2.little_exploration", NOT_RUN)
     def fb_tag(t):
-        m = re.search(r"f\d+_b\d+", name_of_set(t))
-        return m.group(0) if m else name_of_set(t)
+        r = ratios(t)
+        return f"f{round(100 * r[1]):02d}_b{round(100 * r[2]):02d}" if None not in r else name_of_set(t)
 
-    fb = sorted([t for t in adaptive if re.search(r"e50_f\d+_b\d+_s10", name_of_set(t))], key=name_of_set)
+    fb = sorted([t for t in adaptive if ratios(t)[0] == 0.5 and ratios(t)[3] == 0.1], key=name_of_set)
     if len(fb) > 1:
-        row("E2 velocity sampling", "f_r / b_r varied at e_r 0.5, sigma 0.1 (cross-track / heading)", "no clear trend",
-            "; ".join(f"{fb_tag(t)}: {fmt(ct(t), 4)} m / {fmt(hd(t), 2)} deg" for t in fb))
+        row("e2.fb_varied", "; ".join(f"{fb_tag(t)}: {fmt(ct(t), 4)} m / {fmt(hd(t), 2)} deg" for t in fb))
         if uni5:
             u = uni5[0]
             both = [t for t in fb if (ct(t) or 1e9) <= (ct(u) or 0) and (hd(t) or 1e9) <= (hd(u) or 0)]
-            row("E2 velocity sampling", "all e_r 0.5, sigma 0.1 configurations vs uniform 5,000: lower in both metrics",
-                "on par or better", f"{len(both)} of {len(fb)}")
+            row("e2.e50_all_vs_uniform5000", f"{len(both)} of {len(fb)}")
     else:
-        row("E2 velocity sampling", "f_r / b_r varied at e_r 0.5, sigma 0.1 (cross-track / heading)", "no clear trend", NOT_RUN)
-    chosen = [t for t in adaptive if re.search(r"e50_f25_b25_s10", name_of_set(t))]
+        row("e2.fb_varied", NOT_RUN)
+    chosen = [t for t in adaptive if ratios(t) == (0.5, 0.25, 0.25, 0.1)]
     if not chosen or not uni5:
-        row("E2 velocity sampling", "e_r 0.5, sigma 0.1 vs uniform 5,000 (cross-track / heading)", "on par or better", NOT_RUN)
+        row("e2.chosen_vs_uniform5000", NOT_RUN)
     else:
         c, u = chosen[0], uni5[0]
-        row("E2 velocity sampling", "e_r 0.5, sigma 0.1 vs uniform 5,000 (cross-track / heading)", "on par or better",
-            f"{fmt(metric(c, 'cross_track_mean_m'), 4)} vs {fmt(metric(u, 'cross_track_mean_m'), 4)} m / "
+        row("e2.chosen_vs_uniform5000", f"{fmt(metric(c, 'cross_track_mean_m'), 4)} vs {fmt(metric(u, 'cross_track_mean_m'), 4)} m / "
             f"{fmt(metric(c, 'heading_error_mean_deg'), 2)} vs {fmt(metric(u, 'heading_error_mean_deg'), 2)} deg")
     # E3
     complete = [(p, d) for p, d in res.sweeps if d.get("complete")]
     if not complete:
-        for what, paper in (("relative w_goal of the top 2 %", "~37 %"), ("relative w_head of the top 2 %", "~31 %")):
-            row("E3 weight tuning", what, paper, NOT_RUN)
+        for key in ("e3.goal", "e3.head"):
+            row(key, NOT_RUN)
     else:
-        for term, what, paper in (("goal", "relative w_goal of the top 2 %", "~37 %"),
-                                  ("head", "relative w_head of the top 2 %", "~31 %"),
-                                  ("look", "relative w_look: Facing-Focused vs Baseline", "higher with Facing-Focused")):
+        for term in ("goal", "head", "look"):
             parts = []
             for p, d in complete:
                 for rk in d.get("rankings", []):
                     v = rk.get("top_relative_percent", {}).get("standard", {}).get(term)
                     parts.append(f"{fmt(v, 1)} % ({rk.get('grading', {}).get('name')}, {d.get('configs_present')} configs)")
-            row("E3 weight tuning", what, paper, "; ".join(parts))
+            row(f"e3.{term}", "; ".join(parts))
     # E4
-    e4 = res.experiment_sets(r"^e4_")
-    for m, what, paper, unit, dg in (("cross_track_mean_m", "mean cross-track error", "< 0.1 m", " m", 3),
-                                     ("heading_error_mean_deg", "mean heading error", "~13 deg", " deg", 1),
-                                     ("lookahead_error_mean_deg", "mean look-ahead error", "~10 deg", " deg", 1)):
+    e4 = res.experiment_sets("e4")
+    for key, m, unit, dg in (("e4.cross_track", "cross_track_mean_m", " m", 3),
+                             ("e4.heading", "heading_error_mean_deg", " deg", 1),
+                             ("e4.lookahead", "lookahead_error_mean_deg", " deg", 1)):
         if e4:
             t = e4[0]
             ours = f"{fmt(metric(t, m), dg, unit)} (mean of {t['data'].get('trials')} trial(s), {ours_trials(t)})"
         else:
             ours = NOT_RUN
-        row("E4 dense-waypoint path", what, paper, ours)
+        row(key, ours)
     # E5
-    wall = res.experiment_sets(r"^e5_wall")
+    wall = res.experiment_sets("e5", obstacle="wall")
     if wall:
         t = wall[0]
         o = t["data"].get("outcomes", {})
-        row("E5 wall across the path", "trajectories into the wall (ground-truth contacts)", "none",
-            f"{o.get('collision', 0)} collisions in {t['data'].get('trials')} trials; halted in front: "
+        row("e5.wall", f"{o.get('collision', 0)} collisions in {t['data'].get('trials')} trials; halted in front: "
             f"{o.get('stalled', 0) + o.get('timeout', 0)}; min clearance {fmt(metric(t, 'min_clearance_m', 'median'), 3, ' m')} (median)")
     else:
-        row("E5 wall across the path", "trajectories into the wall (ground-truth contacts)", "none", NOT_RUN)
-    det = res.experiment_sets(r"^e5_detour")
+        row("e5.wall", NOT_RUN)
+    det = res.experiment_sets("e5", obstacle="detour")
     if det:
         t = det[0]
-        row("E5 detour around a known box", "detour, then rejoin the path", "detours and rejoins",
-            f"{ours_trials(t)}; max cross-track {fmt(metric(t, 'cross_track_max_m'), 2, ' m')}, "
+        row("e5.detour", f"{ours_trials(t)}; max cross-track {fmt(metric(t, 'cross_track_max_m'), 2, ' m')}, "
             f"mean {fmt(metric(t, 'cross_track_mean_m'), 3, ' m')}; min clearance {fmt(metric(t, 'min_clearance_m'), 3, ' m')}")
     else:
-        row("E5 detour around a known box", "detour, then rejoin the path", "detours and rejoins", NOT_RUN)
-    gaps = res.experiment_sets(r"^e5_gaps")
+        row("e5.detour", NOT_RUN)
+    gaps = res.experiment_sets("e5", obstacle="gaps")
     if gaps:
-        def head_of(t):
-            m = re.search(r"head_?(\d+)", name_of_set(t))
-            return int(m.group(1)) if m else -1
+        def head_of(t):  # the recorded Standard w_head
+            h = recorded(t, "planner", "weights", "standard", "head")
+            return int(h) if isinstance(h, (int, float)) else -1
         gaps = sorted(gaps, key=head_of, reverse=True)
         first, second = [], []
         for t in gaps:
@@ -186,23 +204,21 @@ def table_rows(res):
                 n1 = n2 = t["data"].get("successes", 0)
             first.append(f"w_head {head_of(t)}: {n1}/{n}")
             second.append(f"w_head {head_of(t)}: {n2}/{n} ({ours_trials(t)})")
-        row("E5 slot gaps", "45 deg gap passed", "all configurations", "; ".join(first))
-        row("E5 slot gaps", "90 deg gap passed", "w_head 30 halts before it; lower w_head passes", "; ".join(second))
+        row("e5.gap45", "; ".join(first))
+        row("e5.gap90", "; ".join(second))
         near = []
         for t in gaps:
             v = per_trial_values(t, "min_clearance_m")
             if v:
                 near.append(f"w_head {head_of(t)}: {sum(1 for x in v if x < INFLATION_M)}/{len(v)} (min {min(v):.3f} m)")
-        row("E5 slot gaps", f"trials whose body came closer than r_inf = {INFLATION_M} m to the walls (ground truth)",
-            "occasionally (controller overshoot)", "; ".join(near) if near else NOT_RUN)
+        row("e5.gaps_near", "; ".join(near) if near else NOT_RUN, inflation_m=INFLATION_M)
     else:
-        row("E5 slot gaps", "45 deg gap passed", "all configurations", NOT_RUN)
-        row("E5 slot gaps", "90 deg gap passed", "w_head 30 halts before it; lower w_head passes", NOT_RUN)
-        row("E5 slot gaps", f"trials whose body came closer than r_inf = {INFLATION_M} m to the walls (ground truth)",
-            "occasionally (controller overshoot)", NOT_RUN)
+        row("e5.gap45", NOT_RUN)
+        row("e5.gap90", NOT_RUN)
+        row("e5.gaps_near", NOT_RUN, inflation_m=INFLATION_M)
     # E6 (III-E): the configurations of e6_candidates (trial sets of e6_* scenarios, else sweep
     # configurations over them), matched on their Agile weights; w_face 10 unless a row says.
-    cands = e6_candidates(res)
+    cands[:] = e6_candidates(res)
     with_logs = [c for c in cands if c["ts"] is not None]
 
     def e6_rate(off, clear, head=None, face=10.0, label_head=False):
@@ -214,15 +230,6 @@ def table_rows(res):
         return "; ".join((f"w_head {num(c['head'])}: " if label_head or head is None else "") + rate_text(c["succ"], c["n"])
                          for c in found)
 
-    def e6_row(what, paper, ours, others_off=None):
-        if ours is None:
-            ours = NOT_RUN
-            if others_off is not None:
-                others = [f"{c['label']}: {c['succ']}/{c['n']}" for c in cands if c["off"] == others_off]
-                if others:
-                    ours += f" with these weights (other {'off-centre' if others_off else 'centred'} runs: {'; '.join(others[:4])})"
-        row("E6 Agile mode", what, paper, ours)
-
     off_sets = [c for c in with_logs if c["off"]]
     cen_sets = [c for c in with_logs if not c["off"]]
     if with_logs:
@@ -233,14 +240,13 @@ def table_rows(res):
                 continue
             agile = sum(1 for recs in tr if any(str(r.get("mode")) == "agile" for r in recs))
             parts.append(f"{label}: {agile} of {len(tr)} trials (all weights)")
-        e6_row("unknown box detected, Agile mode activated", "consistently (off-centre)", "; ".join(parts) or None)
+        row("e6.agile_activated", "; ".join(parts) or None)
     else:
-        e6_row("unknown box detected, Agile mode activated", "consistently (off-centre)", None)
-    e6_row("off-centre: success, w_clear 1, w_head 30", "72.2 % (w_head not stated: the Standard 30 assumed)",
-           e6_rate(True, 1, 30), True)
-    e6_row("off-centre: success, w_clear 1, w_head 0", "79.3 %", e6_rate(True, 1, 0), True)
-    e6_row("off-centre: success, w_clear 2 (beyond 1)", "lower than at w_clear 1", e6_rate(True, 2, None), True)
-    e6_row("off-centre: success, w_clear 5", "0 %", e6_rate(True, 5, None), True)
+        row("e6.agile_activated", None)
+    row("e6.off_clear1_head30", e6_rate(True, 1, 30), True)
+    row("e6.off_clear1_head0", e6_rate(True, 1, 0), True)
+    row("e6.off_clear2", e6_rate(True, 2, None), True)
+    row("e6.off_clear5", e6_rate(True, 5, None), True)
     sep = sorted([c for c in e6_match(cands, True, head=0) if c["clear"] is not None and c["trials"]], key=lambda c: float(c["clear"]))
     if sep:
         txt = []
@@ -248,10 +254,9 @@ def table_rows(res):
             v = [float(tr["metrics"]["min_clearance_m"]) for tr in c["trials"] if "min_clearance_m" in tr.get("metrics", {})]
             if v:
                 txt.append(f"{num(c['clear'])}: {float(np.median(v)):.2f} m ({c['succ']}/{c['n']} successful)")
-        e6_row("off-centre: separation from the box against w_clear (w_head 0; median min clearance)",
-               "larger with higher w_clear", "w_clear " + ", ".join(txt) if txt else None)
+        row("e6.off_separation", "w_clear " + ", ".join(txt) if txt else None)
     else:
-        e6_row("off-centre: separation from the box against w_clear (w_head 0; median min clearance)", "larger with higher w_clear", None)
+        row("e6.off_separation", None)
     hi = [c for c in e6_match(cands, True) if c["clear"] is not None and float(c["clear"]) >= 1.0]
     if hi:
         outc = {}
@@ -260,14 +265,12 @@ def table_rows(res):
                 if tr.get("outcome") != "success":
                     outc[tr.get("outcome", "?")] = outc.get(tr.get("outcome", "?"), 0) + 1
         n_all = sum(c["n"] for c in hi)
-        e6_row("off-centre: how the trials with w_clear >= 1 fail", "stall or timeout (excessive repulsion)",
-               f"{sum(outc.values())} of {n_all} failed: " + (", ".join(f"{k} {v}" for k, v in sorted(outc.items())) or "none"))
+        row("e6.off_failures", f"{sum(outc.values())} of {n_all} failed: " + (", ".join(f"{k} {v}" for k, v in sorted(outc.items())) or "none"))
     else:
-        e6_row("off-centre: how the trials with w_clear >= 1 fail", "stall or timeout (excessive repulsion)", None)
-    e6_row("centred: success, w_clear 1, w_head 0", "41.4 %", e6_rate(False, 1, 0), False)
+        row("e6.off_failures", None)
+    row("e6.cen_clear1_head0", e6_rate(False, 1, 0), False)
     big = [e6_rate(False, c, None) for c in (2, 5)]
-    e6_row("centred: success, w_clear 2 and 5", "failure (consistently)",
-           "; ".join(f"w_clear {c}: {b}" for c, b in zip((2, 5), big) if b) or None, False)
+    row("e6.cen_clear2_5", "; ".join(f"w_clear {c}: {b}" for c, b in zip((2, 5), big) if b) or None, False)
     if cen_sets:
         plus = minus = 0
         for c in cen_sets:
@@ -276,15 +279,12 @@ def table_rows(res):
                     side, _ = passes_box(recs, box_of(sc))
                     plus += side > 0
                     minus += side < 0
-        e6_row("centred: side of the successful avoidances (all weights)",
-               "predominantly one side (+x in the paper's frame; initial orientation)",
-               f"+y (left of the path): {plus}, -y (right): {minus} (our path runs along +x)")
+        row("e6.cen_side", f"+y (left of the path): {plus}, -y (right): {minus} (our path runs along +x)")
     else:
-        e6_row("centred: side of the successful avoidances (all weights)",
-               "predominantly one side (+x in the paper's frame; initial orientation)", None)
+        row("e6.cen_side", None)
     shipped = {True: None, False: None}
     for c in with_logs:
-        if c["label"] in ("e6_offcentre", "e6_centred"):
+        if c["shipped"]:
             shipped[c["off"]] = c
     face_sets = []
     if shipped[True] is not None:
@@ -300,27 +300,25 @@ def table_rows(res):
             txt.append(f"w_face {f:g}: {rate_text(c['succ'], c['n'])}")
             secs = [a for r, recs, sc in trial_pairs(c["ts"]) for _, a in [passes_box(recs, box_of(sc))] if a is not None]
             late.append(f"w_face {f:g}: {np.mean(secs):.1f} s" if secs else f"w_face {f:g}: n/a")
-        e6_row(f"off-centre: success against w_face (w_clear {num(shipped[True]['clear'])}, w_head {num(shipped[True]['head'])})",
-               "no significant effect (w_face 10 sufficient)", "; ".join(txt))
+        row("e6.off_face", "; ".join(txt), clear=num(shipped[True]['clear']), head=num(shipped[True]['head']))
         means = [float(x.split(": ")[1].split(" ")[0]) for x in late if not x.endswith("n/a")]
         note = (" (equal: our Agile switch also needs an O_u point within agile_trigger_radius_m of the vehicle, "
                 "which ends Agile mode whatever w_face; docs/experiments.md)" if len(means) > 1 and max(means) - min(means) < 0.3 else "")
-        e6_row("off-centre: Agile time after passing the box against w_face (mean)", "longer with higher w_face", "; ".join(late) + note)
+        row("e6.off_face_agile_time", "; ".join(late) + note)
     else:
-        e6_row("off-centre: success against w_face", "no significant effect (w_face 10 sufficient)", None)
-        e6_row("off-centre: Agile time after passing the box against w_face (mean)", "longer with higher w_face", None)
+        row("e6.off_face_not_run", None)
+        row("e6.off_face_agile_time", None)
     for off in (True, False):
         s = shipped[off]
-        what = f"{'off-centre' if off else 'centred'}: success with our shipped Agile weights"
-        paper = "(not in the paper: w_clear 1 is its best)"
+        geometry = "off-centre" if off else "centred"
         if s is None:
-            e6_row(what, paper, None)
+            row("e6.shipped", None, geometry=geometry)
             continue
         txt = f"{rate_text(s['succ'], s['n'])} at w_clear {num(s['clear'])}, w_head {num(s['head'])} ({s['label']})"
         o = s["ts"]["data"].get("outcomes", {})
         if s["succ"] < s["n"]:
             txt += "; failures: " + ", ".join(f"{k} {v}" for k, v in o.items() if k != "success" and v)
-        e6_row(what, paper, txt)
+        row("e6.shipped", txt, geometry=geometry)
     for off in (True, False):
         s = shipped[off]
         if s is None:
@@ -328,11 +326,11 @@ def table_rows(res):
         h30 = e6_match(cands, off, s["clear"], 30)
         h0 = e6_match(cands, off, s["clear"], 0)
         if h30 and h0 and not same(s["head"], 30):
-            e6_row(f"{'off-centre' if off else 'centred'}: w_head 0 vs 30 at our w_clear {num(s['clear'])}",
-                   "w_head 0 better (79.3 vs 72.2 % off-centre, w_clear 1)",
-                   f"w_head 0: {rate_text(h0[0]['succ'], h0[0]['n'])}; w_head 30: {rate_text(h30[0]['succ'], h30[0]['n'])}")
-    # E7 (III-F): trial sets of e7_* scenarios ("static" in the name: the blocked first
-    # candidate; "path": evasion during path following), e8_* (beyond the paper).
+            row("e6.head0_vs_head30",
+                f"w_head 0: {rate_text(h0[0]['succ'], h0[0]['n'])}; w_head 30: {rate_text(h30[0]['succ'], h30[0]['n'])}",
+                geometry="off-centre" if off else "centred", clear=num(s['clear']))
+    # E7 (III-F): trial sets of experiment e7 (labels.case static: the blocked first candidate;
+    # path: evasion during path following), e8 (beyond the paper).
     def evasion_stats(t):
         st = {"n": 0, "evaded": 0, "blocked_first": 0, "labels": {}, "aborts": 0, "returned": 0, "contact": 0,
               "success": 0, "clear": []}
@@ -355,41 +353,35 @@ def table_rows(res):
     def clr(st):
         return f"min clearance {float(np.median(st['clear'])):.2f} m (median)" if st["clear"] else "min clearance n/a"
 
-    e7 = res.sets_named(r"^e7_")
-    e7_static = [t for t in e7 if "static" in name_of_set(t)]
-    e7_path = [t for t in e7 if "path" in name_of_set(t)]
+    e7 = res.sets_of("e7")
+    e7_static = [t for t in e7 if labels_of(t).get("case") == "static"]
+    e7_path = [t for t in e7 if labels_of(t).get("case") == "path"]
     if e7_static:
         t = e7_static[0]
         st = evasion_stats(t)
         common = max(st["labels"].items(), key=lambda kv: kv[1])[0] if st["labels"] else "?"
-        row("E7 evasion, static obstacles", "first evasion candidate blocked by the static map, a rotated one flown",
-            "yes (Fig. 13)", f"{st['blocked_first']} of {st['n']} trials (most often {common}); evaded in {st['evaded']}")
-        row("E7 evasion, static obstacles", "collision-free direction found and flown, no contact", "all trials",
-            f"{st['evaded'] - st['aborts']} of {st['n']} trials evaded without an abort; contacts: {st['contact']}; {clr(st)} "
+        row("e7.static_first_blocked", f"{st['blocked_first']} of {st['n']} trials (most often {common}); evaded in {st['evaded']}")
+        row("e7.static_no_contact", f"{st['evaded'] - st['aborts']} of {st['n']} trials evaded without an abort; contacts: {st['contact']}; {clr(st)} "
             f"({ours_trials(t)})")
     else:
-        row("E7 evasion, static obstacles", "first evasion candidate blocked by the static map, a rotated one flown", "yes (Fig. 13)", NOT_RUN)
-        row("E7 evasion, static obstacles", "collision-free direction found and flown, no contact", "all trials", NOT_RUN)
+        row("e7.static_first_blocked", NOT_RUN)
+        row("e7.static_no_contact", NOT_RUN)
     if e7_path:
         t = e7_path[0]
         st = evasion_stats(t)
-        row("E7 evasion during path following", "threat pre-empts the 6D-DWA, avoided without contact", "all trials",
-            f"evaded in {st['evaded']} of {st['n']} trials; contacts: {st['contact']}; {clr(st)}")
-        row("E7 evasion during path following", "control back to the 6D-DWA, path resumed to its end", "all trials",
-            f"back to path following in {st['returned']} of {st['n']}; goal reached in {st['success']} of {st['n']}")
+        row("e7.path_preempts", f"evaded in {st['evaded']} of {st['n']} trials; contacts: {st['contact']}; {clr(st)}")
+        row("e7.path_resumed", f"back to path following in {st['returned']} of {st['n']}; goal reached in {st['success']} of {st['n']}")
     else:
-        row("E7 evasion during path following", "threat pre-empts the 6D-DWA, avoided without contact", "all trials", NOT_RUN)
-        row("E7 evasion during path following", "control back to the 6D-DWA, path resumed to its end", "all trials", NOT_RUN)
+        row("e7.path_preempts", NOT_RUN)
+        row("e7.path_resumed", NOT_RUN)
     for t in [t for t in e7 if t not in e7_static and t not in e7_path]:
         st = evasion_stats(t)
-        row("E7 evasion", f"{name_of_set(t)}: evaded without contact, goal reached", "all trials",
-            f"evaded in {st['evaded']} of {st['n']}; contacts {st['contact']}; {ours_trials(t)}")
-    e8 = res.sets_named(r"^e8_")
+        row("e7.other", f"evaded in {st['evaded']} of {st['n']}; contacts {st['contact']}; {ours_trials(t)}",
+            scenario=name_of_set(t))
+    e8 = res.sets_of("e8")
     for t in e8:
         st = evasion_stats(t)
-        row("E8 tracked threat (beyond the paper)", "threat from the camera's clusters and Kalman tracks, evaded",
-            "future work (paper: artificial threat messages)",
-            f"evaded in {st['evaded']} of {st['n']} trials; contacts: {st['contact']}; {ours_trials(t)}; {clr(st)}")
+        row("e8.tracked", f"evaded in {st['evaded']} of {st['n']} trials; contacts: {st['contact']}; {ours_trials(t)}; {clr(st)}")
     return rows
 
 
