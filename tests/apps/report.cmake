@@ -1,7 +1,9 @@
-# CLI tests of `omnidwa trials`, `sweep`, `merge` and `report`: a tiny results folder made by
-# real runs of a short scenario (2 m straight path, few samples), then `omnidwa report` on it,
-# then checks that the PNGs are real PNG files (signature, > 5 kB) and that report.md has the
-# paper-vs-ours table. Included from tests/CMakeLists.txt; the same file is the checker when
+# CLI tests of `omnidwa trials`, `sweep`, `merge` and `report` (the package tools/report/): a
+# tiny results folder made by real runs of a short scenario (2 m straight path, few samples),
+# then `omnidwa report` on it, then checks that the PNGs are real PNG files (signature, > 5 kB)
+# and that report.md has the paper-vs-ours table; the package's own tests
+# (tools/report/test_paper_table.py: the paper's figures from paper_figures.json, experiments
+# by recorded fields). Included from tests/CMakeLists.txt; the same file is the checker when
 # run as `cmake -DDIR=... -P report.cmake`.
 
 if(CMAKE_SCRIPT_MODE_FILE)
@@ -35,6 +37,20 @@ if(CMAKE_SCRIPT_MODE_FILE)
       message(FATAL_ERROR "report: report.md lacks '${needle}'")
     endif()
   endforeach()
+  # The run and the trials recorded the scenario's experiment and labels.
+  foreach(f run/summary.json trials/trials.json trials/scenario.json)
+    file(READ ${DIR}/${f} j)
+    string(FIND "${j}" "\"experiment\": \"report_test\"" at)
+    if(at LESS 0)
+      message(FATAL_ERROR "report: ${DIR}/${f} does not record the scenario's experiment")
+    endif()
+  endforeach()
+  # The run's log writes enums by name: the transition's reason and detail.
+  file(READ ${DIR}/run/log.jsonl log)
+  string(FIND "${log}" "\"reason\":\"goal_reached\",\"detail\":\"goal reached: progress" at)
+  if(at LESS 0)
+    message(FATAL_ERROR "report: ${DIR}/run/log.jsonl has no goal_reached transition with its detail")
+  endif()
   # `omnidwa report` recorded the single run's scenario (looked up by name).
   file(READ ${DIR}/run/scenario.json sj)
   string(FIND "${sj}" "\"inferred\": true" at)
@@ -50,6 +66,8 @@ set(omnidwa_report_dir ${CMAKE_CURRENT_BINARY_DIR}/report_results)
 file(WRITE ${omnidwa_report_inputs}/short.yaml
 "# Written by tests/apps/report.cmake: a short scenario for the report tests.
 name: report_short
+experiment: report_test
+labels: {path: short}
 seed: 3
 vehicle: ${PROJECT_SOURCE_DIR}/vehicles/omnicopter.yaml
 world:
@@ -116,6 +134,17 @@ set_tests_properties(report.report PROPERTIES FIXTURES_REQUIRED report_inputs FI
   PASS_REGULAR_EXPRESSION "wrote .*report.md")
 add_test(NAME report.check_outputs COMMAND ${CMAKE_COMMAND} -DDIR=${omnidwa_report_dir} -P ${CMAKE_CURRENT_LIST_FILE})
 set_tests_properties(report.check_outputs PROPERTIES FIXTURES_REQUIRED report_done)
+
+# The report package's unit tests (no build products needed).
+add_test(NAME report.paper_table COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/report/test_paper_table.py)
+# Installed where the CLI looks for it (share/omnidwa/tools/report).
+add_test(NAME report.install_package
+  COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${CMAKE_CURRENT_BINARY_DIR}/report_install)
+set_tests_properties(report.install_package PROPERTIES FIXTURES_SETUP report_installed)
+add_test(NAME report.installed_package_found
+  COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/report_install/share/omnidwa/tools/report/paper_figures.json)
+set_tests_properties(report.installed_package_found PROPERTIES FIXTURES_REQUIRED report_installed
+  PASS_REGULAR_EXPRESSION "\"e6.off_clear1_head0\"")
 
 # scripts/paper.sh checks PAPER_ONLY before it builds, runs or deletes anything.
 add_test(NAME report.paper_sh_bad_stage
