@@ -17,6 +17,10 @@ add_library(omnidwa_core
   src/cost_terms.cpp
   src/planner_config.cpp
   src/planner.cpp
+  src/planner/cycle_context.cpp
+  src/planner/plain_evaluator.cpp
+  src/planner/one_pass_evaluator.cpp
+  src/planner/best_first_evaluator.cpp
   src/path_generation.cpp
   src/distance_field.cpp
   src/path_distance.cpp

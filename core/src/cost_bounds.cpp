@@ -136,9 +136,33 @@ OMNIDWA_SIMD_CLONES void UnknownCostBounds::add_face_lower_bounds(const double* 
   }
 }
 
+double UnknownCostBounds::term_lower_bound(CostTermId id, const Vec3& p_S, const Quat& q_S,
+                                           const Vec3& camera_axis_B) const {
+  switch (id) {
+    case CostTermId::Clear: return clear_lower_bound(p_S);
+    case CostTermId::Face: return face_lower_bound(p_S, q_S * camera_axis_B);
+    default: return 0.0;
+  }
+}
+
+namespace {
+// The fused kernels below know these terms' bounds; the table must agree.
+constexpr bool bounds_match_table() {
+  for (const auto& t : kCostTerms) {
+    const bool end_pose = t.id == CostTermId::Goal || t.id == CostTermId::Head || t.id == CostTermId::Look;
+    const bool unknown = t.id == CostTermId::Clear || t.id == CostTermId::Face;
+    if ((t.bound == CostTermBound::EndPose) != end_pose || (t.bound == CostTermBound::UnknownSet) != unknown) return false;
+  }
+  return true;
+}
+static_assert(bounds_match_table(), "a new term with a bound needs its place in cost_lower_bounds and term_lower_bound");
+}  // namespace
+
 OMNIDWA_SIMD_CLONES void cost_lower_bounds(const LowerBoundContext& ctx, const EndPoses& e, std::size_t first, std::size_t last,
                        double* L) {
-  constexpr int kGoal = 0, kHead = 2, kLook = 3, kClear = 4, kFace = 5;
+  constexpr std::size_t kGoal = cost_term_index(CostTermId::Goal), kHead = cost_term_index(CostTermId::Head),
+                        kLook = cost_term_index(CostTermId::Look), kClear = cost_term_index(CostTermId::Clear),
+                        kFace = cost_term_index(CostTermId::Face);
   const auto& w = ctx.w;
   const std::size_t m = last - first;
   const double* __restrict px = e.px.data() + first;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 namespace omnidwa {
@@ -162,49 +163,76 @@ void cost_clear_face(const Vec3& p_S, const Quat& q_S, const CostContext& c, dou
 
 namespace {
 
-template <CostTermId Id, class F>
+// The exact form of each term, in CostTermId order: what its CostTerm writes for rollout i
+// (the end pose is slot K-1). A new term is a row of kCostTerms plus a row here.
+using CostForm = double (*)(const CostContext&, const RolloutBatch&, std::size_t);
+struct TermForm {
+  CostTermId id;
+  CostForm exact;
+};
+constexpr TermForm kForms[] = {
+    {CostTermId::Goal,
+     [](const CostContext& c, const RolloutBatch& r, std::size_t i) {
+       return cost_goal(r.position(i, r.poses_per_rollout - 1), c.p_goal_W);
+     }},
+    {CostTermId::Path, [](const CostContext& c, const RolloutBatch& r, std::size_t i) { return cost_path(c, r, i); }},
+    {CostTermId::Head,
+     [](const CostContext& c, const RolloutBatch& r, std::size_t i) {
+       return cost_head(r.orientation(i, r.poses_per_rollout - 1), c.q_goal_W);
+     }},
+    {CostTermId::Look,
+     [](const CostContext& c, const RolloutBatch& r, std::size_t i) {
+       const std::size_t k = r.poses_per_rollout - 1;
+       return cost_look(r.position(i, k), r.orientation(i, k), c.camera_axis_B, c.p_look_W);
+     }},
+    {CostTermId::Clear,
+     [](const CostContext& c, const RolloutBatch& r, std::size_t i) {
+       return cost_clear(r.position(i, r.poses_per_rollout - 1), c.unknown, c.field_radius_m,
+                         c.clearance_min_distance_m);
+     }},
+    {CostTermId::Face,
+     [](const CostContext& c, const RolloutBatch& r, std::size_t i) {
+       const std::size_t k = r.poses_per_rollout - 1;
+       return cost_face(r.position(i, k), r.orientation(i, k), c.camera_axis_B, c.unknown);
+     }},
+};
+static_assert(std::size(kForms) == kCostTermCount, "one exact form per row of kCostTerms");
+static_assert([] {
+  for (std::size_t t = 0; t < kCostTerms.size(); ++t)
+    if (kForms[t].id != kCostTerms[t].id) return false;
+  return true;
+}(), "kForms must list the terms in kCostTerms order");
+// cost_clear_face is the fused pass of every EndPoseUnknown term: it knows C_clear and C_face.
+static_assert([] {
+  for (const auto& t : kCostTerms)
+    if ((t.input == CostTermInput::EndPoseUnknown) != (t.id == CostTermId::Clear || t.id == CostTermId::Face))
+      return false;
+  return true;
+}(), "a new EndPoseUnknown term needs its place in cost_clear_face");
+
+template <CostForm Form>
 class Term final : public CostTerm {
  public:
-  explicit Term(F f) : f_(f) {}
-  CostTermId id() const override { return Id; }
+  explicit Term(CostTermId id) : id_(id) {}
+  CostTermId id() const override { return id_; }
   void score(const CostContext& ctx, const RolloutBatch& r, std::span<const std::uint32_t> indices,
              std::span<double> out) const override {
-    for (const std::uint32_t i : indices) out[i] = f_(ctx, r, i);
+    for (const std::uint32_t i : indices) out[i] = Form(ctx, r, i);
   }
 
  private:
-  F f_;
+  CostTermId id_;
 };
-
-template <CostTermId Id, class F>
-std::unique_ptr<CostTerm> make_term(F f) {
-  return std::make_unique<Term<Id, F>>(f);
-}
 
 }  // namespace
 
+double cost_term(CostTermId id, const CostContext& ctx, const RolloutBatch& r, std::size_t i) {
+  return kForms[cost_term_index(id)].exact(ctx, r, i);
+}
+
 std::vector<std::unique_ptr<CostTerm>> make_cost_terms() {
   std::vector<std::unique_ptr<CostTerm>> t;
-  t.push_back(make_term<CostTermId::Goal>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
-    return cost_goal(r.position(i, r.poses_per_rollout - 1), c.p_goal_W);
-  }));
-  t.push_back(make_term<CostTermId::Path>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
-    return cost_path(c, r, i);
-  }));
-  t.push_back(make_term<CostTermId::Head>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
-    return cost_head(r.orientation(i, r.poses_per_rollout - 1), c.q_goal_W);
-  }));
-  t.push_back(make_term<CostTermId::Look>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
-    const std::size_t k = r.poses_per_rollout - 1;
-    return cost_look(r.position(i, k), r.orientation(i, k), c.camera_axis_B, c.p_look_W);
-  }));
-  t.push_back(make_term<CostTermId::Clear>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
-    return cost_clear(r.position(i, r.poses_per_rollout - 1), c.unknown, c.field_radius_m, c.clearance_min_distance_m);
-  }));
-  t.push_back(make_term<CostTermId::Face>([](const CostContext& c, const RolloutBatch& r, std::size_t i) {
-    const std::size_t k = r.poses_per_rollout - 1;
-    return cost_face(r.position(i, k), r.orientation(i, k), c.camera_axis_B, c.unknown);
-  }));
+  for_each_cost_term([&](auto I) { t.push_back(std::make_unique<Term<kForms[I].exact>>(kForms[I].id)); });
   return t;
 }
 

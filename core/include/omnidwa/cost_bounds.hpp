@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "omnidwa/cost_weights.hpp"
 #include "omnidwa/geometry.hpp"
 #include "omnidwa/rollout.hpp"
 
@@ -51,6 +52,9 @@ class UnknownCostBounds {
   //! L[j] += weight * face_lower_bound(p_j, n_j), vectorised.
   void add_face_lower_bounds(const double* px, const double* py, const double* pz, const double* nx, const double* ny,
                              const double* nz, std::size_t m, double weight, double* L) const;
+  //! The bound of term `id` (a term whose kCostTerms bound is UnknownSet): clear_lower_bound or
+  //! face_lower_bound at the end pose (p_S, q_S); 0 for any other term.
+  double term_lower_bound(CostTermId id, const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B) const;
 
  private:
   struct Group {
@@ -67,14 +71,15 @@ class UnknownCostBounds {
 
 //! What the batched lower bound of J needs: eq. 2's weights and the terms' targets.
 struct LowerBoundContext {
-  std::array<double, 6> w{};  //!< weights in CostTermId order (goal, path, head, look, clear, face)
+  std::array<double, kCostTermCount> w{};  //!< weights in CostTermId order (kCostTerms)
   Vec3 p_goal_W = Vec3::Zero(), p_look_W = Vec3::Zero(), camera_axis_B = Vec3::UnitX();
   Quat q_goal_W = Quat::Identity();
   const UnknownCostBounds* unknown = nullptr;  //!< null: the C_clear and C_face bounds are 0
 };
 
 //! L[i] for i in [first, last): a lower bound of J_i - w_path C_path,i (so of J_i) from the end
-//! poses alone, summed w_goal, w_head, w_look, w_clear, w_face: C_goal and C_look as computed
+//! poses alone, summed w_goal, w_head, w_look, w_clear, w_face (the terms whose kCostTerms
+//! bound is EndPose or UnknownSet, fused in one vectorised kernel; a term of bound None adds 0): C_goal and C_look as computed
 //! here (another order of operations than cost_terms.cpp, so scaled by 1 - 1e-12 and lowered
 //! by 1e-12, which covers the difference), cost_head_lower_bound, the O_u bounds. Loops over
 //! samples, vectorised; no allocation. L is indexed by sample, like `ends`.

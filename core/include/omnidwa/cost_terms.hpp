@@ -1,5 +1,5 @@
 #pragma once
-// The six cost terms of the paper's objective (section II-C). Each term scores a batch of
+// The cost terms of the paper's objective (section II-C). Each term scores a batch of
 // rollouts at once and returns its RAW value; the weights live outside the terms
 // (CostWeights), so each term's weighted contribution can be reported separately.
 //   J = w_goal C_goal + w_path C_path + w_head C_head + w_look C_look
@@ -47,8 +47,13 @@ class CostTerm {
                      std::span<const std::uint32_t> indices, std::span<double> out) const = 0;
 };
 
-//! The six terms, in CostTermId order.
+//! The terms of kCostTerms, in CostTermId order.
 std::vector<std::unique_ptr<CostTerm>> make_cost_terms();
+
+//! The exact form of term `id` for rollout i of r (its end pose is slot K-1): bit for bit
+//! what make_cost_terms()'s term `id` writes for i. The forms are declared once, in
+//! cost_terms.cpp, beside kCostTerms' order.
+double cost_term(CostTermId id, const CostContext& ctx, const RolloutBatch& r, std::size_t i);
 
 // Single-rollout forms (the same formulas; used by the terms and by tests).
 double cost_goal(const Vec3& p_S, const Vec3& p_goal);                                  // eq. 3

@@ -1,0 +1,184 @@
+#include "cycle_context.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+
+namespace omnidwa::planner_detail {
+
+namespace {
+// finish_pruned sums J in two parts around eq. 1 (the EndPose and Rollout terms, then the
+// EndPoseUnknown ones); that is eq. 2's CostTermId order only if the latter come last.
+static_assert([] {
+  bool unknown_seen = false;
+  for (const auto& t : kCostTerms) {
+    if (t.input == CostTermInput::EndPoseUnknown) unknown_seen = true;
+    else if (unknown_seen) return false;
+  }
+  return true;
+}(), "the EndPoseUnknown terms must be the last rows of kCostTerms");
+constexpr std::size_t kClear = cost_term_index(CostTermId::Clear), kFace = cost_term_index(CostTermId::Face);
+}  // namespace
+
+struct ParallelArena::Impl {
+  tbb::task_arena arena;
+  explicit Impl(int threads) : arena(threads) {}
+};
+
+ParallelArena::ParallelArena(int threads) : impl_(std::make_unique<Impl>(std::max(1, threads))) {}
+ParallelArena::~ParallelArena() = default;
+
+void ParallelArena::parallel_for(std::size_t first, std::size_t last, std::size_t grain, RangeFn fn) {
+  impl_->arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(first, last, grain),
+                      [&](const tbb::blocked_range<std::size_t>& r) { fn(r.begin(), r.end()); });
+  });
+}
+
+void SampleBuffers::resize(std::size_t n, std::size_t k) {
+  twists.resize(n);
+  stages.resize(n);
+  rollouts.resize(n, k);
+  hit_static.resize(n);
+  hit_unknown.resize(n);
+  for (auto& c : costs) c.resize(n);
+  total.resize(n);
+  feasible_idx.resize(n);
+  feasible_count.resize(chunk_count(n));
+  pruned_count.resize(chunk_count(n));
+  pruned.resize(n);
+}
+
+void CycleContext::sample_range(std::size_t first, std::size_t last) {
+  if (streams)
+    sample_twists_streams(config.sampler, window, twist_B, previous_best, stream_seed, s.stages, s.twists, first, last);
+}
+
+void CycleContext::build_path_grid() {
+  if (!want_path_grid || cost.path_grid) return;
+  // Rollout positions stay within |v| H of the vehicle (the body origin moves at |v_B|), and
+  // every sampled |v_B| is at most the window's largest; outside the grid the exact loop is
+  // used anyway.
+  double vmax2 = 0.0;
+  for (int d = 0; d < 3; ++d) vmax2 += std::max(window.lo[d] * window.lo[d], window.hi[d] * window.hi[d]);
+  const double reach = std::sqrt(vmax2) * config.horizon_s + 0.05;
+  path_grid.build(*path, cost.path_segment_first, cost.path_segment_last, T0.p_W, reach, config.path_grid_cell_m);
+  cost.path_grid = &path_grid;
+}
+
+bool CycleContext::past_deadline() const {
+  if (!(config.deadline_s > 0.0)) return false;
+  const auto t_stop =
+      t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(config.deadline_s));
+  return std::chrono::steady_clock::now() >= t_stop;
+}
+
+std::size_t CycleContext::run_chunks(std::size_t first_chunk, RangeFn chunk) {
+  const bool deadline = config.deadline_s > 0.0;
+  if (config.threads > 1) {
+    const std::size_t wave = static_cast<std::size_t>(config.threads);
+    for (std::size_t c0 = first_chunk; c0 < chunks;) {
+      if (c0 > 0 && past_deadline()) return c0;
+      const std::size_t c1 = std::min(chunks, c0 + (deadline ? wave : chunks));
+      arena.parallel_for(c0, c1, 1, chunk);
+      c0 = c1;
+    }
+    return chunks;
+  }
+  for (std::size_t c = first_chunk; c < chunks; ++c) {
+    if (c > 0 && past_deadline()) return c;
+    chunk(c, c + 1);
+  }
+  return chunks;
+}
+
+void CycleContext::end_pose_terms(std::size_t i, double* cst) const {
+  for (int t = 0; t < kCostTermCount; ++t) cst[t] = 0.0;
+  for_each_cost_term([&](auto t) {
+    if constexpr (kCostTerms[t].input == CostTermInput::EndPose)
+      if (w[t] != 0.0) cst[t] = cost_term(kCostTerms[t].id, cost, s.rollouts, i);
+  });
+}
+
+double CycleContext::finish_pruned(std::size_t i, double* cst, double bound, bool& was_pruned) {
+  was_pruned = false;
+  const Vec3 pS = s.rollouts.position(i, K - 1);
+  const Quat qS = s.rollouts.orientation(i, K - 1);
+  const Twist xi = s.twists.get(i);
+  // Partial sum: each term's bound (kCostTerms[t].bound), in CostTermId order.
+  double P = 0.0;
+  for_each_cost_term([&](auto t) {
+    if constexpr (kCostTerms[t].bound == CostTermBound::EndPose) {
+      P += w[t] * cst[t];
+    } else if constexpr (kCostTerms[t].bound == CostTermBound::UnknownSet) {
+      P += unknown_bounds && w[t] != 0.0
+               ? w[t] * unknown_bounds->term_lower_bound(kCostTerms[t].id, pS, qS, cost.camera_axis_B)
+               : 0.0;
+    }
+  });
+  auto prune = [&] {
+    was_pruned = true;
+    s.hit_static[i] = s.hit_unknown[i] = -1;
+    reject(i);
+    return kInf;
+  };
+  if (beyond(P, bound)) return prune();
+  compute_rollout(T0, xi, {pS, qS}, H, s.rollouts, i);
+  for_each_cost_term([&](auto t) {
+    if constexpr (kCostTerms[t].input == CostTermInput::Rollout)
+      if (w[t] != 0.0) cst[t] = cost_term(kCostTerms[t].id, cost, s.rollouts, i);
+  });
+  double J = 0.0;  // eq. 2, summed in CostTermId order (the same sums as the plain path)
+  for_each_cost_term([&](auto t) {
+    if constexpr (kCostTerms[t].input != CostTermInput::EndPoseUnknown) J += w[t] * cst[t];
+  });
+  if (beyond(J, bound)) return prune();
+  if (!check_validity(i)) {
+    reject(i);
+    return kInf;
+  }
+  // The EndPoseUnknown terms, fused in one pass over O_u (cost_clear_face).
+  if (w[kClear] != 0.0 || w[kFace] != 0.0) {
+    double cl, fa;
+    cost_clear_face(pS, qS, cost, &cl, &fa);
+    if (w[kClear] != 0.0) cst[kClear] = cl;
+    if (w[kFace] != 0.0) cst[kFace] = fa;
+  }
+  for_each_cost_term([&](auto t) {
+    if constexpr (kCostTerms[t].input == CostTermInput::EndPoseUnknown) J += w[t] * cst[t];
+  });
+  for (int t = 0; t < kCostTermCount; ++t) s.costs[t][i] = cst[t];
+  s.total[i] = J;
+  return J;
+}
+
+Evaluation CycleContext::reduce_chunks(std::size_t done_chunks) {
+  Evaluation e;
+  e.best = n;
+  e.deadline_hit = done_chunks < chunks;
+  const std::size_t n_eval = std::min(n, done_chunks * kChunk);
+  for (std::size_t i = n_eval; i < n; ++i) {  // not evaluated (deadline): neither valid nor rejected
+    s.hit_static[i] = s.hit_unknown[i] = -1;
+    s.pruned[i] = 0;
+    for (auto& cc : s.costs) cc[i] = kNaN;
+    s.total[i] = kInf;
+  }
+  // Deterministic reduction: lowest J, ties to the lowest index.
+  for (std::size_t c = 0; c < done_chunks; ++c)
+    for (std::uint32_t j = 0; j < s.feasible_count[c]; ++j) {
+      const std::uint32_t i = s.feasible_idx[c * kChunk + j];
+      if (s.total[i] < e.best_J || (s.total[i] == e.best_J && i < e.best)) e.best_J = s.total[i], e.best = i;
+    }
+  e.counts.evaluated = n_eval;
+  for (std::size_t i = 0; i < n_eval; ++i) {
+    e.counts.rejected_static += s.hit_static[i] >= 0;
+    e.counts.rejected_unknown += s.hit_unknown[i] >= 0;
+  }
+  for (std::size_t c = 0; c < done_chunks; ++c) e.counts.pruned += s.pruned_count[c];
+  e.counts.feasible = n_eval - e.counts.rejected_static - e.counts.rejected_unknown - e.counts.pruned;
+  return e;
+}
+
+}  // namespace omnidwa::planner_detail

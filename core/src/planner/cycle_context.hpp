@@ -1,0 +1,204 @@
+#pragma once
+// Private to the planner (core/src/planner*): what the evaluations of one planning cycle share.
+// Planner::plan() fills a CycleContext (window, CostContext, weights, maps, d0 bounds, the
+// sampled twists and their rollouts) and hands it to one evaluation: PlainEvaluator (every
+// rollout in full; also record_all_rollouts), OnePassEvaluator (chunked branch and bound) or
+// BestFirstEvaluator (lower bounds first, then the most promising samples in full). Each
+// returns an Evaluation (arg-min of eq. 2 and the counts); the per-sample results are in
+// SampleBuffers.
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <type_traits>
+#include <vector>
+
+#include "omnidwa/collision.hpp"
+#include "omnidwa/cost_bounds.hpp"
+#include "omnidwa/cost_terms.hpp"
+#include "omnidwa/planner.hpp"
+
+namespace omnidwa::planner_detail {
+
+// Rollouts are evaluated in fixed chunks so the work split never depends on the thread
+// count (each rollout's result depends only on its own inputs anyway).
+inline constexpr std::size_t kChunk = 256;
+inline constexpr std::size_t chunk_count(std::size_t n) { return (n + kChunk - 1) / kChunk; }
+
+//! A non-owning reference to a callable void(std::size_t begin, std::size_t end) (no allocation).
+class RangeFn {
+ public:
+  template <class F>
+    requires(!std::is_same_v<F, RangeFn> && !std::is_same_v<F, const RangeFn>)
+  RangeFn(F& f)  // NOLINT: implicit, like a function_ref
+      : obj_(&f), call_([](void* o, std::size_t b, std::size_t e) { (*static_cast<F*>(o))(b, e); }) {}
+  void operator()(std::size_t begin, std::size_t end) const { call_(obj_, begin, end); }
+
+ private:
+  void* obj_;
+  void (*call_)(void*, std::size_t, std::size_t);
+};
+
+//! The planner's TBB arena, behind a plain interface (TBB stays in cycle_context.cpp).
+class ParallelArena {
+ public:
+  explicit ParallelArena(int threads);
+  ~ParallelArena();
+  //! fn(begin, end) over sub-ranges (tbb::blocked_range of `grain`) of [first, last), in parallel.
+  void parallel_for(std::size_t first, std::size_t last, std::size_t grain, RangeFn fn);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+//! The per-sample results every evaluation writes; last_rollouts() and the result read them.
+struct SampleBuffers {
+  TwistBatch twists;
+  std::vector<SampleStage> stages;
+  RolloutBatch rollouts;
+  std::vector<int> hit_static, hit_unknown;
+  std::vector<double> costs[kCostTermCount];
+  std::vector<double> total;
+  std::vector<std::uint32_t> feasible_idx;    // per chunk, written at the chunk's offset
+  std::vector<std::uint32_t> feasible_count;  // per chunk
+  std::vector<std::uint32_t> pruned_count;    // per chunk
+  std::vector<std::uint8_t> pruned;           // per sample
+
+  void resize(std::size_t n, std::size_t k);
+};
+
+//! What an evaluation found: the arg-min of eq. 2 (ties to the lowest index) and the counts.
+struct Evaluation {
+  std::size_t best = 0;  //!< n: no feasible sample
+  double best_J = std::numeric_limits<double>::infinity();
+  PlanCounts counts;     //!< all but `sampled`
+  bool deadline_hit = false;
+};
+
+//! Everything one planning cycle's evaluation reads, and the sample-level steps the
+//! evaluations share.
+struct CycleContext {
+  CycleContext(const PlannerConfig& config_, const CollisionChecker& checker_,
+               std::span<const std::unique_ptr<CostTerm>> terms_, ParallelArena& arena_, SampleBuffers& s_,
+               PathDistanceGrid& path_grid_)
+      : config(config_), checker(checker_), terms(terms_), arena(arena_), s(s_), path_grid(path_grid_) {}
+
+  // The planner's, fixed across cycles.
+  const PlannerConfig& config;
+  const CollisionChecker& checker;
+  std::span<const std::unique_ptr<CostTerm>> terms;  //!< make_cost_terms(), CostTermId order
+  ParallelArena& arena;
+  SampleBuffers& s;
+  PathDistanceGrid& path_grid;
+
+  // This cycle's.
+  std::chrono::steady_clock::time_point t0{};
+  DynamicWindow window{};
+  Twist twist_B{};        //!< the current body twist (sampler input)
+  Twist previous_best{};  //!< the previous cycle's command (sampler input)
+  Pose T0{};              //!< the start pose (quaternion normalised)
+  double H = 0.0;       //!< horizon [s]
+  std::size_t n = 0, K = 0, chunks = 0;  //!< samples (N + 2), poses per rollout, chunks of kChunk
+  bool streams = false;                  //!< SamplerConfig::parallel_streams: sampled chunk by chunk
+  std::uint64_t stream_seed = 0;
+  const GlobalPath* path = nullptr;
+  CostContext cost;
+  std::array<double, kCostTermCount> w{};  //!< this mode's weights, CostTermId order
+  const DistanceQuery* stat = nullptr;     //!< O_obs
+  const DistanceQuery* unk = nullptr;      //!< O_u as a hard constraint (eq. 1), or null
+  double d0_static = 0.0, d0_unknown = 0.0;  //!< start clearance lower bounds (rollout_bound_early_out)
+  bool want_path_grid = false;
+  //! The O_u bounds of the UnknownSet terms (built this cycle), or null when not pruning by them.
+  const UnknownCostBounds* unknown_bounds = nullptr;
+  //! Pruning margin for the rounding of the terms a partial sum skips (sum w * rounding_below_zero).
+  double prune_margin = 0.0;
+
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+  //! Samples twists [first, last) when sampling by streams (else they are sampled already).
+  void sample_range(std::size_t first, std::size_t last);
+  double speed(std::size_t i) const {
+    const double vx = s.twists.v[0][i], vy = s.twists.v[1][i], vz = s.twists.v[2][i];
+    return std::sqrt(vx * vx + vy * vy + vz * vz);
+  }
+  //! eq. 1 against `map`: the first colliding pose of rollout i, or -1.
+  int first_hit(std::size_t i, const DistanceQuery* map, double d0) const {
+    if (!map || map->size() == 0) return -1;
+    if (checker.rollout_clear_by_bound(d0, speed(i), H)) return -1;
+    return checker.first_collision(s.rollouts, i, *map);
+  }
+  //! eq. 1 against O_obs, then O_u, into hit_static[i], hit_unknown[i]; true if valid.
+  bool check_validity(std::size_t i) {
+    s.hit_static[i] = first_hit(i, stat, d0_static);                              // eq. 1, O_obs
+    s.hit_unknown[i] = s.hit_static[i] < 0 ? first_hit(i, unk, d0_unknown) : -1;  // eq. 1, O_u
+    return s.hit_static[i] < 0 && s.hit_unknown[i] < 0;
+  }
+  void reject(std::size_t i) {
+    for (auto& cc : s.costs) cc[i] = kNaN;
+    s.total[i] = kInf;
+  }
+  //! Pruned only if the partial sum exceeds the bound by more than the rounding of the skipped
+  //! terms can explain.
+  bool beyond(double partial, double bound) const {
+    return partial > bound + 1e-12 * (1.0 + std::abs(bound)) + prune_margin;
+  }
+  //! Builds the C_path grid (same costs bit for bit) once, if this cycle wants one.
+  void build_path_grid();
+  bool past_deadline() const;
+  //! Runs chunk(c, c + 1)... for c in [first_chunk, chunks); returns the number of chunks done
+  //! (all of them unless the deadline ran out). Parallel: one wave of `threads` chunks at a
+  //! time with a deadline (the wave in flight finishes, no further wave starts), else all at once.
+  std::size_t run_chunks(std::size_t first_chunk, RangeFn chunk);
+
+  //! cst[t] (exact) of the terms whose input is EndPose (0 for the others and for weight 0), of
+  //! sample i, whose end pose is in slot K-1.
+  void end_pose_terms(std::size_t i, double* cst) const;
+  //! The rest of a sample's evaluation once its end pose (slot K-1) and its EndPose terms are
+  //! known: J, or +inf if pruned against `bound` or invalid (eq. 1). Writes the sample's
+  //! costs, total and hits (not `pruned`).
+  double finish_pruned(std::size_t i, double* cst, double bound, bool& was_pruned);
+  //! end_pose_terms then finish_pruned.
+  double eval_one_pruned(std::size_t i, double bound, bool& was_pruned) {
+    double cst[kCostTermCount];
+    end_pose_terms(i, cst);
+    return finish_pruned(i, cst, bound, was_pruned);
+  }
+  //! What the chunked evaluations (plain, one-pass) found in chunks [0, done_chunks): marks the
+  //! samples past them not evaluated, reduces to the arg-min, counts.
+  Evaluation reduce_chunks(std::size_t done_chunks);
+};
+
+class PlainEvaluator {
+ public:
+  Evaluation run(CycleContext& c);
+};
+
+class OnePassEvaluator {
+ public:
+  Evaluation run(CycleContext& c);
+};
+
+class BestFirstEvaluator {
+ public:
+  void resize(std::size_t n);
+  Evaluation run(CycleContext& c);
+
+ private:
+  struct Run;
+  std::vector<double> lower_;           // pass 1: lower bound of J per sample
+  EndPoses ends_;                       // pass 1: end poses, contiguous
+  std::vector<std::uint32_t> heap_;     // pass 2: samples not yet decided
+  std::vector<std::uint32_t> batch_;    // pass 2: the batch in evaluation
+  std::vector<std::uint32_t> top_;      // per chunk, its kFirstBatch smallest (L, index)
+  std::vector<std::uint32_t> top_count_;  // per chunk
+  std::vector<std::uint8_t> sorted_;      // per chunk: its survivor list is sorted by (L, index)
+  std::vector<std::uint8_t> taken_;       // in the first batch (cleared after)
+};
+
+}  // namespace omnidwa::planner_detail
