@@ -4,6 +4,16 @@
 // (CostWeights), so each term's weighted contribution can be reported separately.
 //   J = w_goal C_goal + w_path C_path + w_head C_head + w_look C_look
 //       + w_clear C_clear + w_face C_face                                 (eq. 2)
+//
+// A new term: its row in kCostTerms (cost_weights.hpp: CostTermId, kCostTermCount, its
+// CostWeights member and defaults, name, equation, input, bound, rounding), its single-rollout
+// form below and its row of exact forms in cost_terms.cpp. Every per-term array, name, the
+// planner's evaluations (plain, one-pass, best-first: their loops run over kCostTerms) and
+// the pruning margin follow. Only the fused kernels name terms, and static_asserts stop the
+// build when a new row needs them: a term of input EndPoseUnknown needs its place in
+// cost_clear_face, a term of bound EndPose or UnknownSet in cost_lower_bounds /
+// UnknownCostBounds::term_lower_bound (cost_bounds.cpp); a term of input EndPose or Rollout
+// and bound None needs neither.
 #include <array>
 #include <cstdint>
 #include <memory>
