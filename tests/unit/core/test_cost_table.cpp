@@ -148,9 +148,10 @@ TEST(CostTable, FusedUnknownPassIsTheEndPoseUnknownTerms) {
     double fused[kCostTermCount] = {};
     cost_clear_face(e.p_W, e.q_W_B, ctx, &fused[cost_term_index(CostTermId::Clear)],
                     &fused[cost_term_index(CostTermId::Face)]);
-    for (const auto& row : kCostTerms)
-      if (row.input == CostTermInput::EndPoseUnknown)
-        EXPECT_TRUE(same_bits(fused[cost_term_index(row.id)], cost_term(row.id, ctx, r, 0))) << row.name;
+    for (const auto& row : kCostTerms) {
+      if (row.input != CostTermInput::EndPoseUnknown) continue;
+      EXPECT_TRUE(same_bits(fused[cost_term_index(row.id)], cost_term(row.id, ctx, r, 0))) << row.name;
+    }
   }
 }
 
