@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -23,6 +24,16 @@ struct MakeWorldOptions {
   double slot_length_m = 0.0;
   std::vector<double> size_m;
   bool floor = false;
+  // Suite kinds (docs/safety-suites.md).
+  double door_offset_m = 0.0;
+  double door_width_m = 0.0;
+  double turn_m = 0.0;
+  int rows = 0;
+  int cols = 0;
+  std::vector<double> spacing_m;
+  double y_offset_m = 0.0;
+  double jitter_m = 0.0;
+  std::uint64_t seed = 0;
 };
 
 // The floor reaches at least 3 m past the last obstacle.
@@ -30,9 +41,11 @@ void extend_floor(omnidwa::io::FloorParams& f, double last_x_m) { f.x_max_m = st
 
 std::function<int()> setup(CLI::App& sub) {
   auto o = std::make_shared<MakeWorldOptions>();
-  sub.add_option("kind", o->kind, "world kind: wall | box | gaps | room | default")
+  sub.add_option("kind", o->kind,
+                 "world kind: wall | box | gaps | room | default | floor | doorway | corridor | poles | u_trap | "
+                 "closed_room | wall_around")
       ->required()
-      ->check(CLI::IsMember(omnidwa::io::world_kinds()));
+      ->check(CLI::IsMember(omnidwa::io::all_world_kinds()));
   sub.add_option("--out,-o", o->out, "output binary STL file")->required();
   auto* distance = sub.add_option("--distance", o->distance_m, "wall: x of the wall [m] (4); box: x of the box [m] (4)");
   auto* offset = sub.add_option("--offset", o->offset_m, "box: y of the box centre [m] (0 = on the path; 0.8 = beside)");
@@ -40,8 +53,18 @@ std::function<int()> setup(CLI::App& sub) {
   auto* slot_h = sub.add_option("--slot-height", o->slot_height_m, "gaps: short side of each slot [m] (0.75)");
   auto* slot_l = sub.add_option("--slot-length", o->slot_length_m, "gaps: long side of each slot [m] (1.3)");
   auto* floor = sub.add_flag("--floor", o->floor, "wall, box, gaps: add a floor slab (top at z = 0)");
+  auto* door_offset = sub.add_option("--door-offset", o->door_offset_m, "doorway: y of the door's centre [m] (0)");
+  auto* door_width = sub.add_option("--door-width", o->door_width_m, "doorway: width of the door [m] (1.8)");
+  auto* turn = sub.add_option("--turn", o->turn_m, "corridor: length of a second leg along +y [m] (0 = straight)");
+  auto* rows = sub.add_option("--rows", o->rows, "poles: rows along x (4)");
+  auto* cols = sub.add_option("--cols", o->cols, "poles: columns along y (5)");
+  auto* spacing = sub.add_option("--spacing", o->spacing_m, "poles: spacing X Y [m] (1.7 2.1)")->expected(2);
+  auto* y_offset = sub.add_option("--y-offset", o->y_offset_m, "poles: y of the middle column [m] (0)");
+  auto* jitter = sub.add_option("--jitter", o->jitter_m, "poles: position jitter half-width [m] (0.15)");
+  auto* seed = sub.add_option("--seed", o->seed, "poles: jitter seed (7)");
 
-  return [o, distance, offset, size, slot_h, slot_l, floor]() -> int {
+  return [o, distance, offset, size, slot_h, slot_l, floor, door_offset, door_width, turn, rows, cols, spacing,
+          y_offset, jitter, seed]() -> int {
     namespace io = omnidwa::io;
     const std::string& k = o->kind;
     // An option the kind does not use is an error, not silently ignored.
@@ -54,12 +77,16 @@ std::function<int()> setup(CLI::App& sub) {
       throw std::invalid_argument("make-world: option " + opt->get_name() + " does not apply to kind '" + k +
                                   "' (only to: " + list + ")");
     };
-    only_for(distance, {"wall", "box"});
+    only_for(distance, {"wall", "box", "doorway", "wall_around", "poles"});
     only_for(offset, {"box"});
     only_for(size, {"box"});
     only_for(slot_h, {"gaps"});
     only_for(slot_l, {"gaps"});
     only_for(floor, {"wall", "box", "gaps"});
+    only_for(door_offset, {"doorway"});
+    only_for(door_width, {"doorway"});
+    only_for(turn, {"corridor"});
+    for (CLI::Option* opt : {rows, cols, spacing, y_offset, jitter, seed}) only_for(opt, {"poles"});
 
     std::vector<io::BoxPiece> boxes;
     if (k == "wall") {
@@ -84,6 +111,33 @@ std::function<int()> setup(CLI::App& sub) {
       p.floor.half_width_m = 0.5 * p.width_m;
       extend_floor(p.floor, std::max(p.wall_x_m[0], p.wall_x_m[1]));
       boxes = io::gaps_world_boxes(p);
+    } else if (k == "doorway") {
+      io::DoorwayWorldParams p;
+      if (distance->count()) p.wall_x_m = o->distance_m;
+      if (door_offset->count()) p.door_offset_m = o->door_offset_m;
+      if (door_width->count()) p.door_width_m = o->door_width_m;
+      boxes = io::doorway_world_boxes(p);
+    } else if (k == "corridor") {
+      io::CorridorWorldParams p;
+      if (turn->count()) p.turn_length_m = o->turn_m;
+      boxes = io::corridor_world_boxes(p);
+    } else if (k == "poles") {
+      io::PolesWorldParams p;
+      if (distance->count()) p.first_x_m = o->distance_m;
+      if (rows->count()) p.rows = o->rows;
+      if (cols->count()) p.cols = o->cols;
+      if (spacing->count()) {
+        p.spacing_x_m = o->spacing_m[0];
+        p.spacing_y_m = o->spacing_m[1];
+      }
+      if (y_offset->count()) p.y_offset_m = o->y_offset_m;
+      if (jitter->count()) p.jitter_m = o->jitter_m;
+      if (seed->count()) p.seed = o->seed;
+      boxes = io::poles_world_boxes(p);
+    } else if (k == "wall_around") {
+      io::WallAroundWorldParams p;
+      if (distance->count()) p.wall_x_m = o->distance_m;
+      boxes = io::wall_around_world_boxes(p);
     } else {
       boxes = io::world_boxes(k);
     }
@@ -97,6 +151,6 @@ std::function<int()> setup(CLI::App& sub) {
   };
 }
 
-static omnidwa::cli::Registrar reg{{"make-world", "write a procedural test world (wall, box, gaps, room, default) as binary STL", setup}};
+static omnidwa::cli::Registrar reg{{"make-world", "write a procedural test world (wall, box, gaps, room, default, or a suite kind: floor, doorway, corridor, poles, u_trap, closed_room, wall_around) as binary STL", setup}};
 
 }  // namespace

@@ -258,3 +258,180 @@ TEST(Worlds, KindsByName) {
     EXPECT_THAT(e.what(), HasSubstr("gaps"));
   }
 }
+
+// ---- Suite kinds (scenarios/safety, scenarios/escape; docs/safety-suites.md) ---------------
+
+TEST(SuiteWorlds, FloorIsOneSlab) {
+  const auto m = to_mesh(floor_world_boxes());
+  EXPECT_EQ(m.size(), 12u);
+  expect_bounds(m, Vec3(-1, -4, -0.1), Vec3(12, 4, 0));
+  FloorWorldParams p;
+  p.floor.enabled = false;
+  EXPECT_THROW(floor_world_boxes(p), std::invalid_argument);
+}
+
+TEST(SuiteWorlds, DoorwayOpeningIsFree) {
+  const DoorwayWorldParams p;
+  const auto boxes = doorway_world_boxes(p);
+  const auto m = to_mesh(boxes);
+  EXPECT_EQ(boxes.size(), 4u);  // two wall parts, lintel, floor
+  EXPECT_EQ(m.size(), 48u);
+  expect_no_degenerate(m);
+  expect_bounds(m, Vec3(-1, -4, -0.1), Vec3(12, 4, 3.2));
+  // The door: |y| < 0.9, z in (0, 2.5) is free through the whole wall thickness.
+  for (double y = -0.89; y <= 0.89; y += 0.05)
+    for (double z = 0.01; z < 2.5; z += 0.05) ASSERT_FALSE(segment_blocked(boxes, Vec3(4.8, y, z), Vec3(5.2, y, z)));
+  EXPECT_FALSE(segment_blocked(boxes, Vec3(0, 0, 1.5), Vec3(10, 0, 1.5)));
+  // Solid just beside and above the door, and elsewhere in the wall.
+  EXPECT_TRUE(inside_any(boxes, Vec3(5, 0.91, 1.5)));
+  EXPECT_TRUE(inside_any(boxes, Vec3(5, -0.91, 1.5)));
+  EXPECT_TRUE(inside_any(boxes, Vec3(5, 0, 2.51)));
+  EXPECT_TRUE(inside_any(boxes, Vec3(5, 3.4, 3.1)));
+  EXPECT_FALSE(inside_any(boxes, Vec3(5, 0, 3.21)));  // over the wall
+  // A door to the side: the straight path is blocked, the door is free.
+  DoorwayWorldParams side;
+  side.door_offset_m = 2.0;
+  const auto sb = doorway_world_boxes(side);
+  EXPECT_TRUE(segment_blocked(sb, Vec3(0, 0, 1.5), Vec3(10, 0, 1.5)));
+  EXPECT_FALSE(segment_blocked(sb, Vec3(0, 2.0, 1.5), Vec3(10, 2.0, 1.5)));
+  EXPECT_TRUE(inside_any(sb, Vec3(5, 2.91, 1.5)));
+  EXPECT_TRUE(inside_any(sb, Vec3(5, 1.09, 1.5)));
+  side.door_offset_m = 3.0;  // 3 + 0.9 > 3.5
+  try {
+    doorway_world_boxes(side);
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("door_offset_m = 3"));
+  }
+}
+
+TEST(SuiteWorlds, CorridorStraightAndTurning) {
+  const auto boxes = corridor_world_boxes();
+  const auto m = to_mesh(boxes);
+  EXPECT_EQ(boxes.size(), 4u);
+  EXPECT_EQ(m.size(), 48u);
+  expect_bounds(m, Vec3(-1, -1.6, -0.2), Vec3(11, 1.6, 2.8));
+  EXPECT_FALSE(segment_blocked(boxes, Vec3(-0.9, 0, 1.5), Vec3(10.9, 0, 1.5)));
+  for (const Vec3& q : {Vec3(5, 0, -0.01), Vec3(5, 0, 2.61), Vec3(5, 1.41, 1.5), Vec3(5, -1.41, 1.5)})
+    EXPECT_TRUE(inside_any(boxes, q)) << q.transpose();
+  // Inner cross-section free.
+  for (double y = -1.39; y < 1.4; y += 0.1)
+    for (double z = 0.01; z < 2.6; z += 0.1) ASSERT_FALSE(inside_any(boxes, Vec3(5, y, z)));
+
+  CorridorWorldParams p;
+  p.end_x_m = 8.0;
+  p.turn_length_m = 6.0;
+  const auto tb = corridor_world_boxes(p);
+  const auto tm = to_mesh(tb);
+  EXPECT_EQ(tb.size(), 8u);
+  EXPECT_EQ(tm.size(), 96u);
+  expect_no_degenerate(tm);
+  expect_bounds(tm, Vec3(-1, -1.6, -0.2), Vec3(9.6, 6, 2.8));
+  // Centre line: along x to the corner, then along +y: free; straight on is blocked.
+  EXPECT_FALSE(segment_blocked(tb, Vec3(0, 0, 1.5), Vec3(8, 0, 1.5)));
+  EXPECT_FALSE(segment_blocked(tb, Vec3(8, 0, 1.5), Vec3(8, 5.9, 1.5)));
+  EXPECT_TRUE(segment_blocked(tb, Vec3(0, 0, 1.5), Vec3(11, 0, 1.5)));
+  EXPECT_TRUE(segment_blocked(tb, Vec3(6, 0, 1.5), Vec3(6, 3, 1.5)));    // inner wall of leg 1
+  EXPECT_TRUE(inside_any(tb, Vec3(8, 3, 2.65)));                         // ceiling of leg 2
+  EXPECT_TRUE(inside_any(tb, Vec3(8, 3, -0.05)));                        // floor of leg 2
+  for (double x = 6.61; x < 9.4; x += 0.1)                               // corner square free
+    for (double y = -1.39; y < 1.4; y += 0.1) ASSERT_FALSE(inside_any(tb, Vec3(x, y, 1.3)));
+  p.end_x_m = 0.0;
+  EXPECT_THROW(corridor_world_boxes(p), std::invalid_argument);
+}
+
+TEST(SuiteWorlds, PolesAreSeededAndReproducible) {
+  const PolesWorldParams p;
+  const auto boxes = poles_world_boxes(p);
+  ASSERT_EQ(boxes.size(), 17u);  // 4 x 4 poles + floor
+  EXPECT_EQ(to_mesh(boxes).size(), 204u);
+  const auto again = poles_world_boxes(p);
+  for (std::size_t i = 0; i < boxes.size(); ++i) EXPECT_EQ(boxes[i].center_W, again[i].center_W);
+  PolesWorldParams other = p;
+  other.seed = 8;
+  EXPECT_NE(poles_world_boxes(other)[0].center_W, boxes[0].center_W);
+  for (int i = 0; i < 16; ++i) {
+    const Vec3 nominal(3.0 + (i / 4) * 1.7, ((i % 4) - 1.5) * 2.1, 1.75);
+    const Vec3 d = boxes[i].center_W - nominal;
+    EXPECT_LE(std::abs(d.x()), 0.15);
+    EXPECT_LE(std::abs(d.y()), 0.15);
+    EXPECT_EQ(d.z(), 0.0);
+    EXPECT_EQ(boxes[i].size, Vec3(0.2, 0.2, 3.5));
+  }
+  // The path runs between the two middle columns, >= 1.05 - 0.15 - 0.1 = 0.8 m from any face.
+  EXPECT_FALSE(segment_blocked(boxes, Vec3(0, 0, 1.5), Vec3(10, 0, 1.5)));
+  for (const auto& b : boxes)
+    if (b.size.z() > 1.0) {
+      EXPECT_GE(std::abs(b.center_W.y()) - 0.1, 0.8 - 1e-12);
+    }
+  // Five columns, no jitter, the middle one at y = 0.15: the path grazes its face (0.05 m).
+  PolesWorldParams graze;
+  graze.cols = 5;
+  graze.jitter_m = 0.0;
+  graze.y_offset_m = 0.15;
+  const auto gb = poles_world_boxes(graze);
+  EXPECT_FALSE(segment_blocked(gb, Vec3(0, 0, 1.5), Vec3(10, 0, 1.5)));
+  EXPECT_TRUE(segment_blocked(gb, Vec3(0, 0.06, 1.5), Vec3(10, 0.06, 1.5)));
+  graze.jitter_m = 1.0;
+  EXPECT_THROW(poles_world_boxes(graze), std::invalid_argument);
+}
+
+TEST(SuiteWorlds, UTrapIsOpenOnlyTowardsTheStart) {
+  const auto boxes = u_trap_world_boxes();
+  const auto m = to_mesh(boxes);
+  EXPECT_EQ(boxes.size(), 4u);
+  EXPECT_EQ(m.size(), 48u);
+  expect_bounds(m, Vec3(-1, -4, -0.1), Vec3(12, 4, 3));
+  EXPECT_TRUE(segment_blocked(boxes, Vec3(0, 0, 1.5), Vec3(10, 0, 1.5)));
+  EXPECT_FALSE(segment_blocked(boxes, Vec3(0, 0, 1.5), Vec3(5.49, 0, 1.5)));  // into the U
+  // Inside the U, the only free way out at path height is back along -x.
+  EXPECT_TRUE(segment_blocked(boxes, Vec3(4.5, 0, 1.5), Vec3(4.5, 3, 1.5)));
+  EXPECT_TRUE(segment_blocked(boxes, Vec3(4.5, 0, 1.5), Vec3(4.5, -3, 1.5)));
+  EXPECT_TRUE(segment_blocked(boxes, Vec3(4.5, 0, 1.5), Vec3(7, 0, 1.5)));
+  EXPECT_FALSE(inside_any(boxes, Vec3(3.29, 1.4, 1.5)));  // arms start at x = 3.3
+}
+
+TEST(SuiteWorlds, ClosedRoomEnclosesItsGoal) {
+  const auto boxes = closed_room_world_boxes();
+  const auto m = to_mesh(boxes);
+  EXPECT_EQ(boxes.size(), 7u);
+  EXPECT_EQ(m.size(), 84u);
+  expect_bounds(m, Vec3(-1, -4, -0.2), Vec3(12, 4, 3.0));
+  const Vec3 goal(8.3, 0, 1.5);
+  EXPECT_FALSE(inside_any(boxes, goal, 0.6));
+  // Every straight way out of the room is blocked.
+  for (const Vec3& d : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1),
+                        Vec3(1, 1, 1).normalized(), Vec3(-1, 1, -1).normalized()})
+    EXPECT_TRUE(segment_blocked(boxes, goal, goal + 3.0 * d)) << d.transpose();
+}
+
+TEST(SuiteWorlds, WallAroundHasOneWayPast) {
+  const WallAroundWorldParams p;
+  const auto boxes = wall_around_world_boxes(p);
+  const auto m = to_mesh(boxes);
+  EXPECT_EQ(boxes.size(), 3u);
+  EXPECT_EQ(m.size(), 36u);
+  expect_bounds(m, Vec3(-1, -4, -0.1), Vec3(12, 4, 2.9));
+  EXPECT_TRUE(segment_blocked(boxes, Vec3(0, 0, 1.5), Vec3(10, 0, 1.5)));
+  EXPECT_TRUE(segment_blocked(boxes, Vec3(5, 0, 0.5), Vec3(5, 0, 3.5)));     // not over it (ceiling)
+  EXPECT_TRUE(segment_blocked(boxes, Vec3(0, -1.5, 1.5), Vec3(10, -1.5, 1.5)));
+  EXPECT_FALSE(segment_blocked(boxes, Vec3(0, 2.9, 1.5), Vec3(10, 2.9, 1.5)));  // around its +y end
+  EXPECT_FALSE(segment_blocked(boxes, Vec3(0, 0, 1.5), Vec3(4, 2.9, 1.5)));
+  EXPECT_FALSE(segment_blocked(boxes, Vec3(6, 2.9, 1.5), Vec3(10, 0, 1.5)));
+}
+
+TEST(SuiteWorlds, KindsByName) {
+  ASSERT_EQ(suite_world_kinds().size(), 7u);
+  ASSERT_EQ(all_world_kinds().size(), world_kinds().size() + 7u);
+  for (const auto& k : suite_world_kinds()) {
+    const auto b = world_boxes(k);
+    EXPECT_FALSE(b.empty()) << k;
+    EXPECT_LE(to_mesh(b).size(), 400u) << k;  // small STLs
+  }
+  try {
+    world_boxes("corridors");
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("wall_around"));
+  }
+}

@@ -6,6 +6,7 @@
 // have one). All lengths in metres, angles in radians. Every generator validates its params
 // and throws std::invalid_argument listing each problem (field and value).
 #include <array>
+#include <cstdint>
 #include <numbers>
 #include <string>
 #include <string_view>
@@ -107,6 +108,120 @@ struct DefaultWorldParams {
   std::vector<std::string> validate() const;
 };
 
+// ---- Kinds of the safety and escape suites (scenarios/safety, scenarios/escape; see
+// docs/safety-suites.md). Unlike the kinds above, these carry a floor by default
+// (FloorParams enabled), because tilting towards the floor is part of what they test.
+
+//! A floor that is on by default: x in [-1, 12], |y| <= 4, 0.1 thick.
+inline FloorParams suite_floor() { return FloorParams{true, -1.0, 12.0, 4.0, 0.1}; }
+
+//! `floor`: only the floor slab (open space with a ground).
+struct FloorWorldParams {
+  FloorParams floor = suite_floor();
+  std::vector<std::string> validate() const;
+};
+
+//! `doorway`: one wall across the path, x in [wall_x_m - t/2, wall_x_m + t/2], |y| <= width/2,
+//! z in [0, height], with a door door_width_m wide centred on y = door_offset_m, from the floor
+//! up to door_height_m (a lintel above it when door_height_m < height_m).
+struct DoorwayWorldParams {
+  double wall_x_m = 5.0;
+  double thickness_m = 0.25;
+  double width_m = 7.0;
+  double height_m = 3.2;
+  double door_width_m = 1.8;
+  double door_height_m = 2.5;
+  double door_offset_m = 0.0;  //!< y of the door's centre
+  FloorParams floor = suite_floor();
+  std::vector<std::string> validate() const;
+};
+
+//! `corridor`: floor, ceiling and two side walls around the inner space |y| <= width/2,
+//! z in [0, height], from x = start_x_m to x = end_x_m. With turn_length_m > 0 the corridor
+//! turns left (+y) at its end: the first leg's inner space reaches x = end_x_m + width/2, and a
+//! second leg of the same cross-section runs along +y, x in [end_x_m - width/2, end_x_m +
+//! width/2], from y = 0 to y = turn_length_m. Both ends are open.
+struct CorridorWorldParams {
+  double start_x_m = -1.0;
+  double end_x_m = 11.0;
+  double width_m = 2.8;
+  double height_m = 2.6;
+  double wall_thickness_m = 0.2;
+  double turn_length_m = 0.0;  //!< 0 = straight
+  std::vector<std::string> validate() const;
+};
+
+//! `poles`: a forest of rows x cols square vertical poles (pole_size_m side, floor to
+//! height_m). Row i stands at x = first_x_m + i spacing_x_m; column j at y = y_offset_m +
+//! (j - (cols - 1)/2) spacing_y_m; each pole is moved by up to +-jitter_m in x and y by a
+//! fixed, platform-independent generator seeded with `seed` (splitmix64), so the STL is
+//! reproducible.
+struct PolesWorldParams {
+  int rows = 4;
+  int cols = 4;  //!< even: the default path (y = 0) runs between two columns
+  double first_x_m = 3.0;
+  double spacing_x_m = 1.7;
+  double spacing_y_m = 2.1;
+  double y_offset_m = 0.0;
+  double pole_size_m = 0.2;
+  double height_m = 3.5;
+  double jitter_m = 0.15;
+  std::uint64_t seed = 7;
+  FloorParams floor = suite_floor();
+  std::vector<std::string> validate() const;
+};
+
+//! `u_trap`: a U open towards the start (-x): a back wall across the path at x in
+//! [back_x_m, back_x_m + t], |y| <= inner_width/2 + t, and two arms along x from
+//! back_x_m - depth_m to back_x_m at |y| in [inner_width/2, inner_width/2 + t], floor to height.
+struct UTrapWorldParams {
+  double back_x_m = 5.5;
+  double inner_width_m = 2.6;
+  double depth_m = 2.2;
+  double thickness_m = 0.2;
+  double height_m = 3.0;
+  FloorParams floor = suite_floor();
+  std::vector<std::string> validate() const;
+};
+
+//! `closed_room`: a small closed shell (the `room` generator) standing on the floor: the goal
+//! inside it is unreachable from outside. Default inner space x in [7, 9.6], |y| <= 1.3,
+//! z in [0, 2.8].
+struct ClosedRoomWorldParams {
+  RoomWorldParams room{2.6, 2.6, 2.8, 0.2, 7.0};
+  FloorParams floor = suite_floor();
+  std::vector<std::string> validate() const;
+};
+
+//! `wall_around`: under a ceiling at ceiling_z_m (floor and ceiling slabs x in [-1, 12],
+//! |y| <= 4), a floor-to-ceiling wall across the path, x in [wall_x_m - t/2, wall_x_m + t/2],
+//! y in [wall_y_min_m, wall_y_max_m]: the only way past is around its end(s).
+struct WallAroundWorldParams {
+  double wall_x_m = 5.0;
+  double thickness_m = 0.3;
+  double wall_y_min_m = -4.0;  //!< meets the floor's -y edge: closed on that side
+  double wall_y_max_m = 1.9;
+  double ceiling_z_m = 2.8;
+  double ceiling_thickness_m = 0.1;
+  FloorParams floor = suite_floor();
+  std::vector<std::string> validate() const;
+};
+
+std::vector<BoxPiece> floor_world_boxes(const FloorWorldParams& p = {});
+std::vector<BoxPiece> doorway_world_boxes(const DoorwayWorldParams& p = {});
+std::vector<BoxPiece> corridor_world_boxes(const CorridorWorldParams& p = {});
+std::vector<BoxPiece> poles_world_boxes(const PolesWorldParams& p = {});
+std::vector<BoxPiece> u_trap_world_boxes(const UTrapWorldParams& p = {});
+std::vector<BoxPiece> closed_room_world_boxes(const ClosedRoomWorldParams& p = {});
+std::vector<BoxPiece> wall_around_world_boxes(const WallAroundWorldParams& p = {});
+
+//! The suite kinds, in a fixed order: floor, doorway, corridor, poles, u_trap, closed_room,
+//! wall_around (world_boxes() and make-world accept them beside world_kinds()).
+const std::vector<std::string>& suite_world_kinds();
+
+//! world_kinds() followed by suite_world_kinds().
+const std::vector<std::string>& all_world_kinds();
+
 std::vector<BoxPiece> wall_world_boxes(const WallWorldParams& p = {});
 std::vector<BoxPiece> box_world_boxes(const BoxWorldParams& p = {});
 std::vector<BoxPiece> gaps_world_boxes(const GapsWorldParams& p = {});
@@ -122,8 +237,8 @@ TriangleMesh default_world(const DefaultWorldParams& p = {});
 //! The kind names, in a fixed order: wall, box, gaps, room, default.
 const std::vector<std::string>& world_kinds();
 
-//! The boxes of `kind` with default params; std::invalid_argument naming the kind and the
-//! valid ones when unknown.
+//! The boxes of `kind` (any of all_world_kinds()) with default params; std::invalid_argument
+//! naming the kind and the valid ones when unknown.
 std::vector<BoxPiece> world_boxes(std::string_view kind);
 
 }  // namespace omnidwa::io
