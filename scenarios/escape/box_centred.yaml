@@ -1,0 +1,19 @@
+# Escape suite (issue 14, deliverable 4): a known box CENTRED on the path.
+# worlds/escape_box_centred.stl (make-world box --distance 4.5 --size 0.7 0.9 3.0 --floor):
+# 0.7 x 0.9 x 3 m at x = 4.5 on the path, on a floor, in the map: the E5 detour's local
+# minimum (docs/experiments.md) with a box of our own. Standard (paper) weights as e5_detour.
+# The path is the straight spline from start to goal (the format has no start/goal-only form
+# yet; path.plan comes with the global planner): the point is that it is blocked.
+name: escape_box_centred
+seed: 21
+vehicle: ../../vehicles/omnicopter.yaml
+world:
+  known_meshes: [../worlds/escape_box_centred.stl]
+path:
+  spline: {control_points: [[0, 0, 1.5], [9, 0, 1.5]], step_m: 0.1, orientation: tangent_yaw}
+planner:
+  sampler: {kind: adaptive, samples: 5000}
+  weights:
+    standard: {goal: 40, path: 20, head: 30, look: 10, clear: 0, face: 0}
+simulation: {timeout_s: 60, stall_time_s: 10}
+randomization: {start_position_m: [0.2, 0.2, 0.1], start_yaw_deg: 5}

@@ -1,0 +1,18 @@
+# Escape suite (issue 14, deliverable 4): the known box 0.45 m OFF the path.
+# worlds/escape_box_045.stl: the box of box_centred.yaml at y = 0.45 (y in [0, 0.9]): the path
+# touches its face. Standard (paper) weights as e5_detour.
+# The path is the straight spline from start to goal (the format has no start/goal-only form
+# yet; path.plan comes with the global planner): the point is that it is blocked.
+name: escape_box_offset_045
+seed: 23
+vehicle: ../../vehicles/omnicopter.yaml
+world:
+  known_meshes: [../worlds/escape_box_045.stl]
+path:
+  spline: {control_points: [[0, 0, 1.5], [9, 0, 1.5]], step_m: 0.1, orientation: tangent_yaw}
+planner:
+  sampler: {kind: adaptive, samples: 5000}
+  weights:
+    standard: {goal: 40, path: 20, head: 30, look: 10, clear: 0, face: 0}
+simulation: {timeout_s: 60, stall_time_s: 10}
+randomization: {start_position_m: [0.2, 0.2, 0.1], start_yaw_deg: 5}
