@@ -1,12 +1,12 @@
 # Safety suite (issue 13, deliverable 6): a threat that STOPS in front of the vehicle.
 # LIMITATION: the scenario format cannot stop a moving obstacle: MovingObstacleSpec is one
 # constant velocity from start_time_s (before it the object waits at `position`). The closest
-# thing it allows: a sphere that comes in from the side fast enough to be a threat for the
-# tracker (0.6 m/s > its 0.5 m/s threat speed) and is timed to arrive on the path ~2-3 m
-# ahead of the vehicle, where it lingers: it needs ~0.8 s to cross the vehicle's 0.5 m
-# radius band and keeps drifting off the path at that speed (it never leaves the corridor of
-# the camera's view during the approach). A true stop (velocity -> 0 on the path) needs a
-# piecewise motion in the simulator; see docs/safety-suites.md.
+# thing it allows: a sphere that waits beside the path (objects wait at `position` until
+# start_time_s), then comes in from the side just fast enough to be a threat for the tracker
+# (0.6 m/s > its 0.5 m/s threat speed), timed to be on the path ~1.5 m ahead of the vehicle
+# (which flies ~0.5 m/s here) and to cross it slowly: ~2 s inside the vehicle's 0.6 m band
+# around the path, then it drifts on to -y instead of staying. A true stop (velocity -> 0 on
+# the path) needs a piecewise motion in the simulator; see docs/safety-suites.md.
 # Camera + tracker as e8_tracked_threat (no ground-truth messages), floor in the map.
 name: safety_threat_stops
 seed: 18
@@ -14,7 +14,7 @@ vehicle: ../../vehicles/omnicopter.yaml
 world:
   known_meshes: [../worlds/suite_floor.stl]
   moving_obstacles:
-    - {kind: sphere, position: [5.5, 2.4, 1.5], velocity: [0, -0.6, 0], radius_m: 0.3, start_time_s: 1.0}
+    - {kind: sphere, position: [6.0, 2.4, 1.5], velocity: [0, -0.6, 0], radius_m: 0.3, start_time_s: 6.0}
 path:
   spline: {control_points: [[0, 0, 1.5], [10, 0, 1.5]], step_m: 0.1, orientation: tangent_yaw}
 planner:
