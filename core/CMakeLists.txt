@@ -24,6 +24,7 @@ add_library(omnidwa_core
   src/evasion.cpp
   src/supervisor.cpp
   src/tracking.cpp
+  src/config/schema.cpp
 )
 add_library(omnidwa::core ALIAS omnidwa_core)
 set_target_properties(omnidwa_core PROPERTIES EXPORT_NAME core OUTPUT_NAME omnidwa_core)

@@ -9,7 +9,7 @@ set_target_properties(omnidwa_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME omnidwa
 target_include_directories(omnidwa_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
+)
 # Embree, FCL and yaml-cpp stay private: no heavy header leaks into users of omnidwa::sim.
 target_link_libraries(omnidwa_sim PUBLIC omnidwa::core omnidwa::io TBB::tbb PRIVATE embree fcl yaml-cpp)
 install(TARGETS omnidwa_sim EXPORT omnidwaTargets

@@ -1,4 +1,5 @@
 #include "omnidwa/cost_weights.hpp"
+#include "omnidwa/config/planner_settings.hpp"
 
 #include <cmath>
 
@@ -27,13 +28,8 @@ double CostWeights::operator[](CostTermId id) const { return this->*kCostTerms[s
 double& CostWeights::operator[](CostTermId id) { return this->*kCostTerms[static_cast<std::size_t>(id)].weight; }
 
 std::vector<std::string> CostWeights::validate(const std::string& prefix) const {
-  std::vector<std::string> p;
-  for (const auto& t : kCostTerms) {
-    const double v = this->*t.weight;
-    if (!std::isfinite(v) || v < 0.0)
-      p.push_back(prefix + "." + t.name + " must be finite and >= 0, got " + std::to_string(v));
-  }
-  return p;
+  return config::range_problems(*this, prefix);
 }
+
 
 }  // namespace omnidwa

@@ -1,4 +1,5 @@
 #include "omnidwa/evasion.hpp"
+#include "omnidwa/config/reactive_settings.hpp"
 #include "omnidwa/validation.hpp"
 
 #include <algorithm>
@@ -41,29 +42,16 @@ bool ThreatMessage::is_valid() const {
 }
 
 std::vector<std::string> EvasionParams::validate() const {
-  std::vector<std::string> p;
-  auto check = [&](const char* n, double v, bool allow_zero) {
-    if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0))
-      p.push_back(std::string("evasion.") + n + " must be finite and " + (allow_zero ? ">= 0" : "> 0") + ", got " +
-                  format_number(v));
-  };
-  check("t_cpa_threshold_s", t_cpa_threshold_s, true);
-  check("safety_margin_m", safety_margin_m, true);
-  check("candidate_step_rad", candidate_step_rad, false);
+  std::vector<std::string> p = config::range_problems(*this, "evasion");
   if (std::isfinite(candidate_step_rad) && candidate_step_rad > 2.0 * kPi + 1e-12)
-    p.push_back("evasion.candidate_step_rad must be <= 2 pi, got " + format_number(candidate_step_rad));
-  check("evasion_speed_mps", evasion_speed_mps, false);
-  check("evasion_duration_s", evasion_duration_s, false);
-  check("sample_dt_s", sample_dt_s, false);
+    p.push_back("evasion.candidate_step_deg must be <= 360, got " + format_number(candidate_step_rad / config::kDegToRad));
   if (std::isfinite(evasion_duration_s) && std::isfinite(sample_dt_s) && sample_dt_s > 0.0 &&
       evasion_duration_s / sample_dt_s > 100000.0)
     p.push_back("evasion.evasion_duration_s / sample_dt_s must be <= 100000, got " +
                 format_number(evasion_duration_s / sample_dt_s));
-  check("min_relative_speed_mps", min_relative_speed_mps, false);
-  check("min_speed_mps", min_speed_mps, false);
-  check("parallel_sin_tolerance", parallel_sin_tolerance, false);
   return p;
 }
+
 
 const char* to_string(EvasionPlan::Status s) {
   switch (s) {

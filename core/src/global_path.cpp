@@ -1,4 +1,5 @@
 #include "omnidwa/global_path.hpp"
+#include "omnidwa/config/planner_settings.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -65,19 +66,9 @@ double GlobalPath::project_on_segment(std::size_t i, const Vec3& p, double* arc_
 }
 
 std::vector<std::string> PathTrackingParams::validate() const {
-  std::vector<std::string> p;
-  auto pos = [&](const char* n, double v) {
-    if (!std::isfinite(v) || v <= 0.0)
-      p.push_back(std::string("path.") + n + " must be finite and > 0, got " + std::to_string(v));
-  };
-  pos("goal_distance_m", goal_distance_m);
-  pos("search_ahead_m", search_ahead_m);
-  pos("goal_tolerance_m", goal_tolerance_m);
-  pos("goal_tolerance_rad", goal_tolerance_rad);
-  if (lookahead_waypoints < 0)
-    p.push_back("path.lookahead_waypoints must be >= 0, got " + std::to_string(lookahead_waypoints));
-  return p;
+  return config::range_problems(*this, "path_tracking");
 }
+
 
 PathTracker::PathTracker(const GlobalPath* path, PathTrackingParams params)
     : path_(path), params_(params) {}

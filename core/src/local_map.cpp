@@ -1,4 +1,5 @@
 #include "omnidwa/local_map.hpp"
+#include "omnidwa/config/reactive_settings.hpp"
 #include "omnidwa/validation.hpp"
 
 #include <algorithm>
@@ -12,22 +13,16 @@ namespace omnidwa {
 const char* to_string(StaticBackend b) { return b == StaticBackend::KdTree ? "kdtree" : "distance-field"; }
 
 std::vector<std::string> LocalMapParams::validate() const {
-  std::vector<std::string> p;
-  if (!std::isfinite(radius_m) || radius_m <= 0.0)
-    p.push_back("local_map.radius_m must be finite and > 0, got " + std::to_string(radius_m));
-  if (!std::isfinite(refresh_distance_m) || refresh_distance_m < 0.0 || refresh_distance_m >= radius_m)
-    p.push_back("local_map.refresh_distance_m must be finite, >= 0 and < radius_m, got " +
-                std::to_string(refresh_distance_m));
-  if (!std::isfinite(field_cell_m) || field_cell_m <= 0.0)
-    p.push_back("local_map.field_cell_m must be finite and > 0, got " + std::to_string(field_cell_m));
-  if (!std::isfinite(field_half_extent_m) || field_half_extent_m < 0.0)
-    p.push_back("local_map.field_half_extent_m must be finite and >= 0, got " + std::to_string(field_half_extent_m));
-  if (background && (!std::isfinite(background_slack_m) || background_slack_m < 0.0 ||
-                     refresh_distance_m + background_slack_m >= radius_m))
-    p.push_back("local_map.background_slack_m must be >= 0 with refresh_distance_m + background_slack_m < radius_m, got " +
-                std::to_string(background_slack_m));
+  std::vector<std::string> p = config::range_problems(*this, "local_map");
+  if (std::isfinite(refresh_distance_m) && refresh_distance_m >= radius_m)
+    p.push_back("local_map.local_refresh_m must be < local_radius_m (" + format_number(radius_m) + "), got " +
+                format_number(refresh_distance_m));
+  if (background && std::isfinite(background_slack_m) && refresh_distance_m + background_slack_m >= radius_m)
+    p.push_back("local_map.background_slack_m: local_refresh_m + background_slack_m must be < local_radius_m (" +
+                format_number(radius_m) + "), got " + format_number(background_slack_m));
   return p;
 }
+
 
 LocalMap::LocalMap(std::vector<Vec3> static_points_W, LocalMapParams params) : params_(params) {
   throw_if_invalid(params_.validate(), "LocalMap");

@@ -1,4 +1,5 @@
 #include "omnidwa/sampler.hpp"
+#include "omnidwa/config/planner_settings.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,25 +19,15 @@ const char* to_string(SampleStage s) {
 }
 
 std::vector<std::string> SamplerConfig::validate() const {
-  std::vector<std::string> p;
-  auto ratio = [&](const char* name, double v) {
-    if (!std::isfinite(v) || v < 0.0 || v > 1.0)
-      p.push_back(std::string("sampler.") + name + " must be in [0, 1], got " + std::to_string(v));
-  };
-  if (samples < 1) p.push_back("sampler.samples must be >= 1, got " + std::to_string(samples));
+  std::vector<std::string> p = config::range_problems(*this, "sampler");
   if (kind == SamplerKind::Adaptive) {
-    ratio("exploration_ratio", exploration_ratio);
-    ratio("focused_ratio", focused_ratio);
-    ratio("boundary_ratio", boundary_ratio);
     const double sum = exploration_ratio + focused_ratio + boundary_ratio;
     if (!(std::abs(sum - 1.0) <= 1e-9))
-      p.push_back("sampler: exploration_ratio + focused_ratio + boundary_ratio must be 1, got " +
-                  std::to_string(sum));
-    if (!std::isfinite(focused_sigma) || focused_sigma <= 0.0)
-      p.push_back("sampler.focused_sigma must be finite and > 0, got " + std::to_string(focused_sigma));
+      p.push_back("sampler: exploration_ratio + focused_ratio + boundary_ratio must be 1, got " + format_number(sum));
   }
   return p;
 }
+
 
 StageCounts stage_counts(const SamplerConfig& c) {
   StageCounts s;

@@ -1,4 +1,5 @@
 #include "omnidwa/supervisor.hpp"
+#include "omnidwa/config/reactive_settings.hpp"
 #include "omnidwa/validation.hpp"
 
 #include <cmath>
@@ -42,18 +43,9 @@ const char* to_string(SupervisorState s) {
 }
 
 std::vector<std::string> SupervisorParams::validate() const {
-  std::vector<std::string> p;
-  auto check = [&](const char* n, double v, bool allow_zero) {
-    if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0))
-      p.push_back(std::string("supervisor.") + n + " must be finite and " + (allow_zero ? ">= 0" : "> 0") +
-                  ", got " + format_number(v));
-  };
-  check("stall_time_s", stall_time_s, false);
-  check("stall_progress_m", stall_progress_m, true);
-  check("evasion_min_duration_s", evasion_min_duration_s, true);
-  check("evasion_lookahead_s", evasion_lookahead_s, true);
-  return p;
+  return config::range_problems(*this, "supervisor");
 }
+
 
 Supervisor::Supervisor(VehicleModel vehicle, PlannerConfig planner_config, EvasionParams evasion_params,
                        SupervisorParams params)

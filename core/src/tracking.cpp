@@ -1,4 +1,5 @@
 #include "omnidwa/tracking.hpp"
+#include "omnidwa/config/reactive_settings.hpp"
 #include "omnidwa/validation.hpp"
 
 #include <algorithm>
@@ -113,27 +114,13 @@ double ConstantVelocityKF::mahalanobis_squared(const Vec3& z) const {
 }
 
 std::vector<std::string> ThreatTrackerParams::validate() const {
-  std::vector<std::string> p;
-  auto positive = [&](const char* n, double v) {
-    if (!std::isfinite(v) || v <= 0.0) p.push_back(std::string("tracker.") + n + " must be finite and > 0, got " + format_number(v));
-  };
-  auto non_negative = [&](const char* n, double v) {
-    if (!std::isfinite(v) || v < 0.0) p.push_back(std::string("tracker.") + n + " must be finite and >= 0, got " + format_number(v));
-  };
-  positive("gate_chi2", gate_chi2);
+  std::vector<std::string> p = config::range_problems(*this, "tracker");
   if (!std::isfinite(spawn_gate_chi2) || spawn_gate_chi2 < gate_chi2)
     p.push_back("tracker.spawn_gate_chi2 must be finite and >= gate_chi2 (" + format_number(gate_chi2) + "), got " +
                 format_number(spawn_gate_chi2));
-  if (confirm_hits < 1) p.push_back("tracker.confirm_hits must be >= 1, got " + std::to_string(confirm_hits));
-  if (max_misses < 0) p.push_back("tracker.max_misses must be >= 0, got " + std::to_string(max_misses));
-  non_negative("speed_threshold_mps", speed_threshold_mps);
-  non_negative("q_m2ps3", q_m2ps3);
-  positive("sigma_m", sigma_m);
-  positive("initial_velocity_std_mps", initial_velocity_std_mps);
-  non_negative("max_threat_age_s", max_threat_age_s);
-  if (max_tracks < 1) p.push_back("tracker.max_tracks must be >= 1, got 0");
   return p;
 }
+
 
 ThreatTracker::ThreatTracker(ThreatTrackerParams params) : params_(params), problems_(params.validate()) {}
 

@@ -1,4 +1,5 @@
 #include "omnidwa/unknown_obstacles.hpp"
+#include "omnidwa/config/reactive_settings.hpp"
 #include "omnidwa/validation.hpp"
 
 #include <algorithm>
@@ -15,23 +16,13 @@ constexpr double kMaxOriginNorm_m = 1e9;  // keeps voxel keys far from int64 ove
 }  // namespace
 
 std::vector<std::string> UnknownObstacleParams::validate() const {
-  std::vector<std::string> p;
-  auto finite_ge = [&](const char* n, double v, double lo, bool strict) {
-    if (!std::isfinite(v) || (strict ? !(v > lo) : !(v >= lo)))
-      p.push_back(std::string("unknown_obstacles.") + n + " must be finite and " + (strict ? "> " : ">= ") +
-                  format_number(lo) + ", got " + format_number(v));
-  };
-  finite_ge("range_min_m", range_min_m, 0.0, false);
-  finite_ge("range_max_m", range_max_m, 0.0, true);
+  std::vector<std::string> p = config::range_problems(*this, "unknown_obstacles");
   if (std::isfinite(range_min_m) && std::isfinite(range_max_m) && range_max_m < range_min_m)
     p.push_back("unknown_obstacles.range_max_m must be >= range_min_m (" + format_number(range_min_m) + "), got " +
                 format_number(range_max_m));
-  finite_ge("voxel_size_m", voxel_size_m, 0.0, true);
-  finite_ge("static_detection_threshold_m", static_detection_threshold_m, 0.0, false);
-  finite_ge("ttl_s", ttl_s, 0.0, true);
-  if (max_voxels < 1) p.push_back("unknown_obstacles.max_voxels must be >= 1, got 0");
   return p;
 }
+
 
 UnknownObstacleMap::UnknownObstacleMap(UnknownObstacleParams params)
     : params_(params), problems_(params.validate()), query_(std::make_unique<KdTreeMap>(std::vector<Vec3>{})) {}

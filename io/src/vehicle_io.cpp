@@ -2,19 +2,19 @@
 
 #include <string>
 
-#include "detail/yaml_strict.hpp"
+#include "omnidwa/io/yaml_strict.hpp"
 
 namespace omnidwa::io {
 
-VehicleModel load_vehicle(const std::filesystem::path& file) {
-  return parse_vehicle_yaml(read_text_file(file), file.string());
+VehicleModel load_vehicle(const std::filesystem::path& file, const VehicleSectionsReader& sections) {
+  return parse_vehicle_yaml(read_text_file(file), file.string(), sections);
 }
 
-VehicleModel parse_vehicle_yaml(std::string_view text, std::string_view source_name) {
-  using detail::StrictMap;
-  using detail::Value;
+VehicleModel parse_vehicle_yaml(std::string_view text, std::string_view source_name, const VehicleSectionsReader& sections) {
+  using yaml::StrictMap;
+  using yaml::Value;
 
-  const Value root = detail::parse_document(text, source_name, "vehicle");
+  const Value root = yaml::parse_document(text, source_name, "vehicle");
   StrictMap top = root.as_map();
   VehicleModel model;
 
@@ -46,11 +46,12 @@ VehicleModel parse_vehicle_yaml(std::string_view text, std::string_view source_n
     l.finish();
   }
 
-  top.ignore("simulation");  // simulator dynamics; read by the simulator's loader
-  top.ignore("body");        // true collision geometry for ground truth; read by the simulator
+  const std::optional<Value> simulation = top.optional("simulation");  // simulator dynamics
+  const std::optional<Value> body = top.optional("body");  // true collision geometry for ground truth
   top.finish();
 
-  detail::throw_if_problems(root, "vehicle", model.validate());
+  yaml::throw_if_problems(root, "vehicle", model.validate());
+  if (sections) sections(root, simulation ? &*simulation : nullptr, body ? &*body : nullptr);
   return model;
 }
 

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <system_error>
 
-#include "detail/yaml_strict.hpp"
+#include "omnidwa/io/yaml_strict.hpp"
 
 namespace omnidwa::io {
 
@@ -35,7 +35,7 @@ std::string read_text_file(const std::filesystem::path& file) {
   return s.str();
 }
 
-namespace detail {
+namespace yaml {
 namespace {
 
 
@@ -98,6 +98,16 @@ int YamlDocument::line_for(std::string_view root, std::string_view text) const {
   return best_line;
 }
 
+const std::string* YamlDocument::override_origin(std::string_view path, bool or_below) const {
+  const std::string* found = nullptr;
+  for (const auto& [p, origin] : overrides_) {  // the last override wins
+    const bool at_or_above = path.substr(0, p.size()) == p && boundary(path, p.size());
+    const bool below = or_below && std::string_view(p).substr(0, path.size()) == path && boundary(p, path.size());
+    if (at_or_above || below) found = &origin;
+  }
+  return found;
+}
+
 // ---- Value ---------------------------------------------------------------------------------
 
 Value::Value(YAML::Node node, std::string path, std::shared_ptr<YamlDocument> doc)
@@ -105,8 +115,11 @@ Value::Value(YAML::Node node, std::string path, std::shared_ptr<YamlDocument> do
 
 int Value::line() const { return line_of(node_); }
 
-void Value::fail(std::string_view message) const {
-  throw ConfigError(source(), line(), path_ + ": " + std::string(message));
+void Value::fail(std::string_view message) const { fail_plain(path_ + ": " + std::string(message)); }
+
+void Value::fail_plain(std::string_view message) const {
+  if (const std::string* origin = doc_->override_origin(path_)) throw ConfigError(*origin, 0, std::string(message));
+  throw ConfigError(source(), line(), std::string(message));
 }
 
 void Value::fail_expected(std::string_view expected) const {
@@ -169,6 +182,17 @@ std::string Value::as_string() const {
 }
 
 std::string Value::as_one_of(std::initializer_list<std::string_view> choices) const {
+  std::string list;
+  for (const auto c : choices) list += (list.empty() ? "" : ", ") + std::string(c);
+  if (node_.IsScalar()) {
+    const std::string& s = node_.Scalar();
+    for (const auto c : choices)
+      if (s == c) return s;
+  }
+  fail_expected("one of {" + list + "}");
+}
+
+std::string Value::as_one_of(const std::vector<std::string_view>& choices) const {
   std::string list;
   for (const auto c : choices) list += (list.empty() ? "" : ", ") + std::string(c);
   if (node_.IsScalar()) {
@@ -316,6 +340,8 @@ void StrictMap::finish() const {
       }
     std::string m = "unknown key '" + e.key + "' in '" + map_.path() + "' (" + hint +
                     "allowed: " + (allowed.empty() ? "none" : allowed) + ")";
+    if (const std::string* origin = map_.document()->override_origin(map_.path() + "." + e.key, true))
+      throw ConfigError(*origin, 0, m);
     if (msg.empty()) {
       first_line = e.line;
       msg = std::move(m);
@@ -324,6 +350,12 @@ void StrictMap::finish() const {
     }
   }
   if (!msg.empty()) throw ConfigError(map_.source(), first_line, msg);
+}
+
+std::vector<std::string> StrictMap::keys() const {
+  std::vector<std::string> k;
+  for (const auto& e : entries_) k.push_back(e.key);
+  return k;
 }
 
 // ---- documents -----------------------------------------------------------------------------
@@ -351,6 +383,53 @@ Value parse_document(std::string_view text, std::string_view source, std::string
   return v;
 }
 
+Override Override::parse(std::string_view text) {
+  const auto eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0)
+    throw ConfigError("--set " + std::string(text), 0, "expected KEY=VALUE with KEY a dotted path such as planner.sampler.samples");
+  return {std::string(text.substr(0, eq)), std::string(text.substr(eq + 1))};
+}
+
+Value parse_document(std::string_view text, std::string_view source, std::string root,
+                     const std::vector<Override>& overrides) {
+  Value v = parse_document(text, source, root);
+  YAML::Node top = v.node();  // shares the tree with v
+  for (const auto& o : overrides) {
+    const std::string origin = o.origin();
+    std::vector<std::string> keys;
+    for (std::size_t b = 0;;) {
+      const std::size_t e = o.key.find('.', b);
+      keys.push_back(o.key.substr(b, e == std::string::npos ? std::string::npos : e - b));
+      if (e == std::string::npos) break;
+      b = e + 1;
+    }
+    for (const auto& k : keys)
+      if (k.empty()) throw ConfigError(origin, 0, "empty key in the dotted path '" + o.key + "'");
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.value);
+    } catch (const YAML::Exception& e) {
+      throw ConfigError(origin, 0, "YAML syntax error in the value: " + e.msg);
+    }
+    YAML::Node node = top;
+    std::string path = root;
+    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+      path += "." + keys[i];
+      YAML::Node child = node[keys[i]];
+      if (!child.IsDefined() || child.IsNull()) {
+        node[keys[i]] = YAML::Node(YAML::NodeType::Map);
+        child = node[keys[i]];
+      } else if (!child.IsMap()) {
+        throw ConfigError(origin, 0, "'" + path + "' is not a mapping, cannot set a key below it");
+      }
+      node.reset(child);
+    }
+    node[keys.back()] = value;
+    v.document()->record_override(root + "." + o.key, origin);
+  }
+  return v;
+}
+
 void throw_if_problems(const Value& root, std::string_view what,
                        const std::vector<std::string>& problems) {
   if (problems.empty()) return;
@@ -361,5 +440,5 @@ void throw_if_problems(const Value& root, std::string_view what,
   throw ConfigError(root.source(), 0, msg);
 }
 
-}  // namespace detail
+}  // namespace yaml
 }  // namespace omnidwa::io

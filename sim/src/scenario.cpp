@@ -1,37 +1,16 @@
 #include "omnidwa/sim/scenario.hpp"
 
+#include "omnidwa/sim/scenario_settings.hpp"
+
 #include <cmath>
 
 namespace omnidwa::sim {
 
-std::vector<std::string> SimulationSpec::validate() const {
-  std::vector<std::string> p;
-  auto positive = [&](const char* n, double v) {
-    if (!std::isfinite(v) || v <= 0.0) p.push_back(std::string("simulation.") + n + " must be finite and > 0, got " + std::to_string(v));
-  };
-  positive("timeout_s", timeout_s);
-  positive("stall_time_s", stall_time_s);
-  positive("ground_truth_cap_m", ground_truth_cap_m);
-  if (!std::isfinite(stall_progress_m) || stall_progress_m < 0.0)
-    p.push_back("simulation.stall_progress_m must be finite and >= 0, got " + std::to_string(stall_progress_m));
-  if (!std::isfinite(latency.fixed_s) || latency.fixed_s < 0.0)
-    p.push_back("simulation.latency.fixed_s must be finite and >= 0, got " + std::to_string(latency.fixed_s));
-  for (auto& e : ground_truth.validate("simulation.ground_truth_")) p.push_back(std::move(e));
-  return p;
-}
+std::vector<std::string> SimulationSpec::validate() const { return config::range_problems(*this, "simulation"); }
 
 std::vector<std::string> ThreatSpec::validate() const {
-  std::vector<std::string> p;
-  auto nonneg = [&](const char* n, double v) {
-    if (!std::isfinite(v) || v < 0.0) p.push_back(std::string("threats.") + n + " must be finite and >= 0, got " + std::to_string(v));
-  };
-  nonneg("latency_s", latency_s);
-  nonneg("position_noise_m", position_noise_m);
-  nonneg("velocity_noise_mps", velocity_noise_mps);
-  if (!std::isfinite(cluster_tolerance_m) || cluster_tolerance_m <= 0.0)
-    p.push_back("threats.cluster_tolerance_m must be finite and > 0, got " + std::to_string(cluster_tolerance_m));
-  if (cluster_min_points < 1) p.push_back("threats.cluster_min_points must be >= 1, got " + std::to_string(cluster_min_points));
-  for (auto& e : tracker.validate()) p.push_back("threats.tracker." + e);
+  std::vector<std::string> p = config::range_problems(*this, "threats");
+  config::append_rebased(p, tracker.validate(), "tracker", "threats.tracker");
   return p;
 }
 
@@ -45,13 +24,13 @@ std::vector<std::string> ScenarioSpec::validate() const {
   add(dynamics.validate(), "dynamics.");
   add(planner.validate(), "");
   add(map.validate(), "map.");
-  add(local_map.validate(), "map.");
+  config::append_rebased(p, local_map.validate(), "local_map", "map");
   add(sim.validate(), "");
-  add(perception.camera_params.validate(), "perception.camera.");
-  add(perception.unknown.validate(), "perception.unknown.");
+  add(perception.camera_params.validate(), "perception.camera_params.");
+  config::append_rebased(p, perception.unknown.validate(), "unknown_obstacles", "perception.unknown");
   add(threats.validate(), "");
-  add(evasion.validate(), "evasion.");
-  add(supervisor.validate(), "supervisor.");
+  add(evasion.validate(), "");
+  add(supervisor.validate(), "");
   if (threats.source == ThreatSpec::Tracker && !perception.camera)
     p.push_back("threats.source: tracker needs perception.camera: true");
   if (path.empty()) p.push_back("path: no waypoints");

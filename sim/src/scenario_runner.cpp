@@ -87,8 +87,6 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   LocalMap local_map(std::move(static_points), spec.local_map);
 
   SupervisorParams sup_params = spec.supervisor;
-  sup_params.stall_time_s = spec.sim.stall_time_s;
-  sup_params.stall_progress_m = spec.sim.stall_progress_m;
   Supervisor supervisor(spec.vehicle, spec.planner, spec.evasion, sup_params);
   throw_if_invalid(supervisor.problems(), "scenario '" + spec.name + "' planner");
   // Ground truth at every physics step; the exact FCL check runs only when the conservative
@@ -255,7 +253,7 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
       }
       if (out.state == SupervisorState::Stalled) {
         res.outcome = Outcome::Stalled;
-        res.events.push_back({t, "stalled: no progress for " + std::to_string(spec.sim.stall_time_s) + " s"});
+        res.events.push_back({t, "stalled: no progress for " + std::to_string(spec.supervisor.stall_time_s) + " s"});
         break;
       }
       if (out.planned && plan.status == PlanStatus::InvalidInput)

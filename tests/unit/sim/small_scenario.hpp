@@ -23,7 +23,7 @@ inline sim::ScenarioSpec small_scenario(double length_m = 1.5, int samples = 150
   s.path = GlobalPath(std::move(w));
   s.planner.sampler.samples = samples;
   s.sim.timeout_s = 12.0;
-  s.sim.stall_time_s = 6.0;
+  s.supervisor.stall_time_s = 6.0;
   return s;
 }
 

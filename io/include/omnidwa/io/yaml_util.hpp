@@ -1,7 +1,7 @@
 #pragma once
-// The public face of the strict YAML config layer: the error every config adapter throws, and
-// plain file reading. The YAML reader itself (StrictMap, typed getters) lives in the private
-// header io/src/detail/yaml_strict.hpp so that yaml-cpp never reaches users of omnidwa::io.
+// The light face of the strict YAML config layer: the error every config adapter throws, and
+// plain file reading. The YAML reader itself (StrictMap, typed getters) is yaml_strict.hpp and
+// the description visitor config_yaml.hpp; both include yaml-cpp, so only .cpp files include them.
 #include <filesystem>
 #include <stdexcept>
 #include <string>

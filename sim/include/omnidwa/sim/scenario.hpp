@@ -1,8 +1,10 @@
 #pragma once
-// A scenario: everything one closed-loop trial needs, as plain structs. The YAML adapter
-// (scenario_io.hpp) only converts; the defaults live here.
+// A scenario: everything one closed-loop trial needs, as plain structs. The defaults live here;
+// the settings' keys, ranges and docs in scenario_settings.hpp; the YAML adapter (scenario_io.hpp)
+// only converts.
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,9 +54,7 @@ struct LatencySpec {
 };
 
 struct SimulationSpec {
-  double timeout_s = 120.0;        //!< simulated time limit -> Timeout
-  double stall_time_s = 15.0;      //!< no progress of stall_progress_m for this long -> Stalled
-  double stall_progress_m = 0.1;
+  double timeout_s = 120.0;        //!< simulated time limit -> Timeout (stall: SupervisorParams)
   LatencySpec latency;
   double ground_truth_cap_m = 2.0; //!< clearance above this is reported as this
   //! Conservative skipping of exact ground-truth checks (YAML: ground_truth_skip,
@@ -95,6 +95,8 @@ struct RandomizationSpec {
 
 struct ScenarioSpec {
   std::string name = "scenario";
+  std::string experiment;                     //!< the experiment it belongs to ("e6"), for reports
+  std::map<std::string, std::string> labels;  //!< free-form labels for reports ("geometry": "centred")
   std::filesystem::path file;  //!< where it was loaded from (empty if built in code)
   std::uint64_t seed = 1;
   VehicleModel vehicle;        //!< the planner's model
@@ -112,7 +114,7 @@ struct ScenarioSpec {
   PerceptionSpec perception;
   ThreatSpec threats;
   EvasionParams evasion;
-  SupervisorParams supervisor;
+  SupervisorParams supervisor;  //!< incl. stall_time_s / stall_progress_m (-> Stalled)
 
   //! Every problem of every part (vehicle, planner, map, simulation), naming the field.
   std::vector<std::string> validate() const;

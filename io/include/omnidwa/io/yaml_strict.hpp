@@ -1,6 +1,7 @@
 #pragma once
-// Strict YAML reading shared by the io adapters (private: includes yaml-cpp; never include it
-// from a public header). Every error is a ConfigError "FILE:LINE: message" that names the
+// Strict YAML reading: the layer under every config reader (io's vehicle reader, the scenario
+// reader, config_yaml.hpp's description visitor). It includes yaml-cpp: include it from .cpp
+// files only, never from another public header. Every error is a ConfigError "FILE:LINE: message" that names the
 // field path ("vehicle.spheres[2].radius_m") and, for a bad value, the value as written.
 //
 // Usage:
@@ -29,7 +30,7 @@
 #include "omnidwa/geometry.hpp"
 #include "omnidwa/io/yaml_util.hpp"
 
-namespace omnidwa::io::detail {
+namespace omnidwa::io::yaml {
 
 //! What all Values of one parsed document share: the source name and the line of every field
 //! handed out so far (so validate() problems, which name fields, can be given lines).
@@ -40,6 +41,13 @@ class YamlDocument {
 
   void record(const std::string& path, int line) { lines_.emplace_back(path, line); }
 
+  //! A value that came from the command line (`--set KEY=VALUE`) instead of the file: errors
+  //! about `path` (or below it) name `origin` ("--set KEY=VALUE") instead of FILE:LINE.
+  void record_override(std::string path, std::string origin) { overrides_.emplace_back(std::move(path), std::move(origin)); }
+  //! The origin of the override at or above `path`, or nullptr. With `or_below`, also one
+  //! below `path` (an unknown key that only an override introduced).
+  const std::string* override_origin(std::string_view path, bool or_below = false) const;
+
   //! Line of the longest recorded field path that `text` starts with (followed by end, '.',
   //! '[', ':' or ' '), after stripping `root` + "." from the recorded paths. 0 if none.
   int line_for(std::string_view root, std::string_view text) const;
@@ -47,6 +55,7 @@ class YamlDocument {
  private:
   std::string source_;
   std::vector<std::pair<std::string, int>> lines_;
+  std::vector<std::pair<std::string, std::string>> overrides_;
 };
 
 class StrictMap;
@@ -80,6 +89,7 @@ class Value {
   std::string as_string() const;
   //! as_string() that must be one of `choices`; the error lists them.
   std::string as_one_of(std::initializer_list<std::string_view> choices) const;
+  std::string as_one_of(const std::vector<std::string_view>& choices) const;
 
   //! [x, y, z], finite.
   Vec3 as_vec3() const;
@@ -109,6 +119,8 @@ class Value {
 
   //! Throws ConfigError "FILE:LINE: path: message".
   [[noreturn]] void fail(std::string_view message) const;
+  //! Throws ConfigError "FILE:LINE: message" (the message names the field itself).
+  [[noreturn]] void fail_plain(std::string_view message) const;
   //! "'text'" for scalars, "null", "a sequence of N items", "a mapping".
   std::string describe() const;
 
@@ -141,6 +153,8 @@ class StrictMap {
   void ignore(std::string_view key);
   //! Throws one ConfigError listing every present key that was never asked for.
   void finish() const;
+  //! The keys present, in file order.
+  std::vector<std::string> keys() const;
 
  private:
   struct Entry {
@@ -161,10 +175,27 @@ class StrictMap {
 //! at column C: ...".
 Value parse_document(std::string_view text, std::string_view source, std::string root);
 
+//! One `--set KEY=VALUE`: KEY a dotted path of mapping keys below the root ("planner.sampler.samples"),
+//! VALUE a YAML scalar or flow collection ("0", "[1, 2, 3]", "{a: 1}").
+struct Override {
+  std::string key;
+  std::string value;
+  //! Splits "KEY=VALUE" at the first '='; throws ConfigError naming the text when there is
+  //! none or KEY is empty.
+  static Override parse(std::string_view key_equals_value);
+  std::string origin() const { return "--set " + key + "=" + value; }
+};
+
+//! parse_document, then each override replaces (or adds) its key in the tree, creating the
+//! mappings on its path; later overrides win. Errors about an overridden value name the
+//! override ("--set KEY=VALUE: ...") instead of FILE:LINE.
+Value parse_document(std::string_view text, std::string_view source, std::string root,
+                     const std::vector<Override>& overrides);
+
 //! Throws ConfigError "FILE: invalid WHAT, N problem(s):" followed by one "FILE:LINE: problem"
 //! line per problem (LINE from the field each problem names, when it was read from `root`'s
 //! document). Does nothing when `problems` is empty.
 void throw_if_problems(const Value& root, std::string_view what,
                        const std::vector<std::string>& problems);
 
-}  // namespace omnidwa::io::detail
+}  // namespace omnidwa::io::yaml

@@ -1,0 +1,76 @@
+#pragma once
+// The descriptions (config/setting.hpp) of the planner's settings: PlannerConfig and its parts.
+// The keys are the YAML keys of a scenario's `planner:` block.
+#include "omnidwa/config/setting.hpp"
+#include "omnidwa/cost_weights.hpp"
+#include "omnidwa/planner_config.hpp"
+
+namespace omnidwa {
+
+template <class V>
+void describe(SamplerConfig& c, V& v) {
+  v.choice("kind", c.kind, {{"adaptive", SamplerKind::Adaptive}, {"uniform", SamplerKind::Uniform}},
+           "adaptive (exploration / focused / boundary, paper II-A) or uniform (the baseline)");
+  v.integer("samples", c.samples, config::Range::at_least(1), "", "N, the sampled commands (2 fixed ones come on top)");
+  // The ratios and sigma only matter (and are only checked) for the adaptive sampler.
+  const config::Range ratio = c.kind == SamplerKind::Adaptive ? config::Range::in(0.0, 1.0) : config::Range::none();
+  v.number("exploration_ratio", c.exploration_ratio, ratio, "", "e_r (adaptive; e_r + f_r + b_r = 1)");
+  v.number("focused_ratio", c.focused_ratio, ratio, "", "f_r (adaptive)");
+  v.number("boundary_ratio", c.boundary_ratio, ratio, "", "b_r (adaptive)");
+  v.number("focused_sigma", c.focused_sigma,
+           c.kind == SamplerKind::Adaptive ? config::Range::positive() : config::Range::none(), "",
+           "focused-search std dev as a fraction of each axis's window width (adaptive)");
+  v.flag("parallel_streams", c.parallel_streams,
+         "per-sample random streams (any thread count, same samples); false = one sequential mt19937_64");
+}
+
+template <class V>
+void describe(CostWeights& w, V& v) {
+  for (const auto& t : kCostTerms) v.number(t.name, w.*t.weight, config::Range::non_negative(), "", t.meaning);
+}
+
+template <class V>
+void describe(PathTrackingParams& c, V& v) {
+  v.number("goal_distance_m", c.goal_distance_m, config::Range::positive(), "m", "local goal: this far ahead of the progress point");
+  v.integer("lookahead_waypoints", c.lookahead_waypoints, config::Range::at_least(0), "", "p_look: waypoint index offset ahead");
+  v.number("search_ahead_m", c.search_ahead_m, config::Range::positive(), "m", "progress may advance at most this far per update");
+  v.number("goal_tolerance_m", c.goal_tolerance_m, config::Range::positive(), "m", "goal reached: position within this of the last waypoint");
+  v.angle_deg("goal_tolerance_deg", c.goal_tolerance_rad, config::Range::positive(), "... and orientation within this angle");
+}
+
+template <class V>
+void describe(PlannerConfig& c, V& v) {
+  using config::Range;
+  v.number("period_s", c.period_s, Range::positive(), "s", "planning period = dynamic-window dt");
+  v.number("horizon_s", c.horizon_s, Range::positive(), "s", "rollout horizon H");
+  v.integer("poses_per_rollout", c.poses_per_rollout, Range::in(1, 1000), "", "K evenly spaced poses per rollout");
+  v.integer("threads", c.threads, Range::at_least(1), "", "evaluation threads (results identical for any count)");
+  v.number("deadline_s", c.deadline_s, Range::non_negative(), "s", "anytime budget for evaluating rollouts (0 = none; not deterministic)");
+  v.flag("agile_mode", c.agile_mode_enabled, "eq. 9: Agile weights while O_u is non-empty; false = always Standard");
+  v.number("agile_trigger_radius_m", c.agile_trigger_radius_m, Range::non_negative(), "m",
+           "Agile only while an O_u point lies within this distance (0 = any O_u point, the paper's rule)");
+  v.flag("unknown_as_hard_constraint", c.unknown_as_hard_constraint, "O_u points also invalidate rollouts (eq. 1)");
+  v.number("field_radius_m", c.field_radius_m, Range::positive(), "m", "r_field of eq. 7");
+  v.number("clearance_min_distance_m", c.clearance_min_distance_m, Range::positive(), "m", "eq. 7 guard");
+  v.number("path_window_behind_m", c.path_window_behind_m, Range::non_negative(), "m", "C_path segment window behind the progress point");
+  v.number("path_window_ahead_m", c.path_window_ahead_m, Range::positive(), "m", "C_path segment window ahead of the progress point");
+  v.number("path_grid_cell_m", c.path_grid_cell_m, Range::non_negative(), "m", "cell of the C_path accelerator grid (same costs); 0 = plain loop");
+  v.flag("prune_by_cost_bound", c.prune_by_cost_bound, "branch and bound over J (same command); false = score all");
+  v.flag("best_first", c.best_first, "bound every sample first, evaluate in ascending bound; false = one pass per chunk");
+  v.flag("record_all_rollouts", c.record_all_rollouts, "keep every rollout's costs for visualisation (turns pruning off)");
+  v.number("max_quaternion_norm_error", c.max_quaternion_norm_error, Range::positive(), "",
+           "the state quaternion must have |norm - 1| <= this");
+  v.group("sampler", c.sampler, "the sampler (SamplerConfig)");
+  v.section("weights", "the weights of eq. 2 (one key per cost term)", [&](auto& w) {
+    w.group("standard", c.standard, "Standard mode weights");
+    w.group("agile", c.agile, "Agile mode weights");
+  });
+  v.group("path_tracking", c.path, "progress, local goal and look-ahead along the global path (PathTrackingParams)");
+  v.section("collision", "collision-test early-outs (CollisionOptions; same answers)", [&](auto& s) {
+    s.flag("bounding_sphere_early_out", c.collision.bounding_sphere_early_out,
+           "test the inflated bounding sphere first; false = the paper's per-sphere test");
+    s.flag("rollout_bound_early_out", c.collision.rollout_bound_early_out, "whole-rollout bound from the start clearance");
+  });
+}
+
+}  // namespace omnidwa

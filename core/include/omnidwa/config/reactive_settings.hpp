@@ -1,0 +1,83 @@
+#pragma once
+// The descriptions (config/setting.hpp) of the reactive layer's settings: unknown obstacles
+// (O_u), the threat tracker, evasion and the supervisor, and the local static map.
+#include "omnidwa/config/setting.hpp"
+#include "omnidwa/evasion.hpp"
+#include "omnidwa/local_map.hpp"
+#include "omnidwa/supervisor.hpp"
+#include "omnidwa/tracking.hpp"
+#include "omnidwa/unknown_obstacles.hpp"
+
+namespace omnidwa {
+
+template <class V>
+void describe(UnknownObstacleParams& c, V& v) {
+  using config::Range;
+  v.number("range_min_m", c.range_min_m, Range::non_negative(), "m", "range of interest from the sensor origin: nearest");
+  v.number("range_max_m", c.range_max_m, Range::positive(), "m", "... farthest (>= range_min_m)");
+  v.number("voxel_size_m", c.voxel_size_m, Range::positive(), "m", "O_u voxel edge");
+  v.number("static_detection_threshold_m", c.static_detection_threshold_m, Range::non_negative(), "m",
+           "closer than this to O_obs = a known obstacle, dropped");
+  v.number("ttl_s", c.ttl_s, Range::positive(), "s", "a voxel not re-observed this long is removed");
+  v.integer("max_voxels", c.max_voxels, Range::at_least(1), "", "capacity of O_u");
+}
+
+template <class V>
+void describe(ThreatTrackerParams& c, V& v) {
+  using config::Range;
+  v.number("gate_chi2", c.gate_chi2, Range::positive(), "", "Mahalanobis gate (chi-square 3 DoF)");
+  v.number("spawn_gate_chi2", c.spawn_gate_chi2, Range::any(), "",
+           "no new track within this squared Mahalanobis distance of a confirmed one (>= gate_chi2)");
+  v.integer("confirm_hits", c.confirm_hits, Range::at_least(1), "", "confirmed after this many consecutive hits");
+  v.integer("max_misses", c.max_misses, Range::at_least(0), "", "a confirmed track is deleted after more misses than this");
+  v.number("speed_threshold_mps", c.speed_threshold_mps, Range::non_negative(), "m/s", "only tracks faster than this are threats");
+  v.number("q_m2ps3", c.q_m2ps3, Range::non_negative(), "m^2/s^3", "process noise (white acceleration PSD)");
+  v.number("sigma_m", c.sigma_m, Range::positive(), "m", "measurement noise std dev per axis");
+  v.number("initial_velocity_std_mps", c.initial_velocity_std_mps, Range::positive(), "m/s", "velocity std dev of a new track");
+  v.number("max_threat_age_s", c.max_threat_age_s, Range::non_negative(), "s", "threats skip tracks not updated for this long");
+  v.integer("max_tracks", c.max_tracks, Range::at_least(1), "", "clusters beyond this many tracks start none");
+}
+
+template <class V>
+void describe(EvasionParams& c, V& v) {
+  using config::Range;
+  v.number("t_cpa_threshold_s", c.t_cpa_threshold_s, Range::non_negative(), "s", "risk only if 0 <= t_cpa <= this");
+  v.number("safety_margin_m", c.safety_margin_m, Range::non_negative(), "m", "added to r_bounding + r_obstacle");
+  v.angle_deg("candidate_step_deg", c.candidate_step_rad, Range::positive(), "rotation step of the candidates (<= 360)");
+  v.number("evasion_speed_mps", c.evasion_speed_mps, Range::positive(), "m/s", "speed cap of the manoeuvre");
+  v.number("evasion_duration_s", c.evasion_duration_s, Range::positive(), "s", "duration of the manoeuvre");
+  v.number("sample_dt_s", c.sample_dt_s, Range::positive(), "s", "collision-check sampling of the manoeuvre");
+  v.flag("check_braking", c.check_braking, "also check the braking that must follow the manoeuvre");
+  v.number("min_relative_speed_mps", c.min_relative_speed_mps, Range::positive(), "m/s", "below: t_cpa = 0");
+  v.number("min_speed_mps", c.min_speed_mps, Range::positive(), "m/s", "|v_msg| below: the threat counts as not moving");
+  v.number("parallel_sin_tolerance", c.parallel_sin_tolerance, Range::positive(), "", "sin(angle(axis, r)) below: head-on fallback");
+}
+
+template <class V>
+void describe(SupervisorParams& c, V& v) {
+  using config::Range;
+  v.number("stall_time_s", c.stall_time_s, Range::positive(), "s", "Stalled if progress grew less than stall_progress_m within this");
+  v.number("stall_progress_m", c.stall_progress_m, Range::non_negative(), "m", "... see stall_time_s");
+  v.number("evasion_min_duration_s", c.evasion_min_duration_s, Range::non_negative(), "s",
+           "an evasion may end early once no threat is at risk, not before this");
+  v.number("evasion_lookahead_s", c.evasion_lookahead_s, Range::non_negative(), "s",
+           "the Evade command at t is the manoeuvre velocity at t + this");
+}
+
+//! The local map's settings; keys as in a scenario's `map:` block (which also holds the static
+//! map build's, io::StaticMapParams).
+template <class V>
+void describe(LocalMapParams& c, V& v) {
+  using config::Range;
+  v.number("local_radius_m", c.radius_m, Range::positive(), "m", "local map radius");
+  v.number("local_refresh_m", c.refresh_distance_m, Range::non_negative(), "m", "rebuild after this much motion (< local_radius_m)");
+  v.choice("backend", c.backend, {{"distance-field", StaticBackend::DistanceField}, {"kdtree", StaticBackend::KdTree}},
+           "static distance queries: distance-field or kdtree (paper-faithful); identical decisions");
+  v.number("field_cell_m", c.field_cell_m, Range::positive(), "m", "distance-field cell edge");
+  v.number("field_half_extent_m", c.field_half_extent_m, Range::non_negative(), "m", "distance-field box half-extent (0 = local_radius_m)");
+  v.flag("background", c.background, "rebuild the local map in a background thread");
+  v.number("background_slack_m", c.background_slack_m, c.background ? Range::non_negative() : Range::none(), "m",
+           "background: motion beyond local_refresh_m before update() waits for the rebuild");
+}
+
+}  // namespace omnidwa

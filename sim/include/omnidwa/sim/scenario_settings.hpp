@@ -1,0 +1,98 @@
+#pragma once
+// The descriptions (omnidwa/config/setting.hpp) of a scenario file's settings: every key of
+// docs/scenarios.md's reference table comes from here and from the core structs' descriptions
+// (config/planner_settings.hpp, config/reactive_settings.hpp, io/map_settings.hpp). The keys
+// marked custom (vehicle, world, path, start) are read by hand in scenario_io.cpp.
+#include "omnidwa/config/planner_settings.hpp"
+#include "omnidwa/config/reactive_settings.hpp"
+#include "omnidwa/io/map_settings.hpp"
+#include "omnidwa/sim/scenario.hpp"
+
+namespace omnidwa::sim {
+
+template <class V>
+void describe(DepthCameraParams& c, V& v) {
+  using config::Range;
+  v.integer("width_px", c.width_px, Range::in(1, 16384), "px", "image width");
+  v.integer("height_px", c.height_px, Range::in(1, 16384), "px", "image height");
+  v.number("horizontal_fov_deg", c.horizontal_fov_deg, Range{0.0, 180.0, true, true}, "deg", "horizontal field of view");
+  v.number("min_range_m", c.min_range_m, Range::positive(), "m", "nearest depth (along the optical axis)");
+  v.number("max_range_m", c.max_range_m, Range::any(), "m", "farthest depth (> min_range_m)");
+  v.number("rate_hz", c.rate_hz, Range::positive(), "Hz", "frame rate");
+  v.number("noise_stddev_m", c.noise_stddev_m, Range::non_negative(), "m", "constant part of the depth noise std dev");
+  v.number("noise_per_m2", c.noise_per_m2, Range::non_negative(), "1/m", "depth^2 part: sigma += noise_per_m2 * z^2");
+  v.integer("pixel_stride", c.pixel_stride, Range::at_least(1), "", "cast every stride-th column and row");
+}
+
+template <class V>
+void describe(SimulationSpec& s, V& v) {
+  using config::Range;
+  v.number("timeout_s", s.timeout_s, Range::positive(), "s", "simulated time limit -> Timeout");
+  v.number("ground_truth_cap_m", s.ground_truth_cap_m, Range::positive(), "m", "clearance above this is reported as this");
+  v.flag("ground_truth_skip", s.ground_truth.enabled, "skip exact ground-truth checks where a bound proves clearance (same contacts)");
+  v.number("ground_truth_tolerance_m", s.ground_truth.tolerance_m, Range::non_negative(), "m",
+           "absolute part of the reported min-clearance tolerance");
+  v.number("ground_truth_tolerance_fraction", s.ground_truth.tolerance_fraction, Range{0.0, 1.0, false, true}, "",
+           "relative part of the min-clearance tolerance");
+  v.number("ground_truth_contact_band_m", s.ground_truth.contact_band_m, Range::positive(), "m", "exact check whenever the bound is below this");
+  v.number("ground_truth_max_interval_s", s.ground_truth.max_interval_s, Range::positive(), "s", "exact check at least this often");
+  v.section("latency", "when a command takes effect", [&](auto& l) {
+    l.choice("mode", s.latency.mode, {{"fixed", LatencySpec::Fixed}, {"measured", LatencySpec::Measured}},
+             "fixed: from t + fixed_s; measured: from t + the measured planning time");
+    l.number("fixed_s", s.latency.fixed_s, Range::non_negative(), "s", "fixed: the command computed at t applies from t + this");
+  });
+}
+
+template <class V>
+void describe(PerceptionSpec& p, V& v) {
+  v.flag("camera", p.camera, "simulate the depth camera and build O_u from it");
+  v.group("camera_params", p.camera_params, "the depth camera (DepthCameraParams)");
+  v.group("unknown", p.unknown, "the unknown-obstacle set O_u (UnknownObstacleParams)");
+}
+
+template <class V>
+void describe(ThreatSpec& t, V& v) {
+  using config::Range;
+  v.choice("source", t.source, {{"none", ThreatSpec::None}, {"artificial", ThreatSpec::Artificial}, {"tracker", ThreatSpec::Tracker}},
+           "threat messages: none, artificial (ground truth, the paper's) or tracker (needs perception.camera)");
+  v.number("latency_s", t.latency_s, Range::non_negative(), "s", "artificial: the message describes the state this long ago");
+  v.number("position_noise_m", t.position_noise_m, Range::non_negative(), "m", "artificial: Gaussian noise std dev per axis");
+  v.number("velocity_noise_mps", t.velocity_noise_mps, Range::non_negative(), "m/s", "artificial: Gaussian velocity noise std dev");
+  v.number("cluster_tolerance_m", t.cluster_tolerance_m, Range::positive(), "m", "tracker: Euclidean clustering distance");
+  v.integer("cluster_min_points", t.cluster_min_points, Range::at_least(1), "", "tracker: smallest cluster");
+  v.group("tracker", t.tracker, "the constant-velocity Kalman tracker (ThreatTrackerParams)");
+}
+
+template <class V>
+void describe(RandomizationSpec& r, V& v) {
+  v.vec3("start_position_m", r.start_position_m, "m", "uniform jitter half-width of the start position per axis");
+  v.number("start_yaw_deg", r.start_yaw_deg, config::Range::any(), "deg", "uniform jitter half-width of the start yaw");
+  v.vec3("obstacle_position_m", r.obstacle_position_m, "m", "jitter of unknown boxes and moving obstacles");
+}
+
+template <class V>
+void describe(ScenarioSpec& s, V& v) {
+  using config::Range;
+  v.text("name", s.name, "used in output folders and summaries");
+  v.text("experiment", s.experiment, "the experiment this scenario belongs to (reports group by it), e.g. e6");
+  v.string_map("labels", s.labels, "free-form labels for reports, e.g. {geometry: centred}");
+  v.integer("seed", s.seed, Range::any(), "", "default seed (run/trials --seed override it)");
+  v.custom("vehicle", "file", "required: the vehicle file (planner model, `simulation:`, `body:`; docs/vehicle.md)");
+  v.custom("world", "mapping", "known_meshes, unknown_meshes, unknown_boxes, moving_obstacles (see the example)");
+  v.custom("path", "mapping", "required: exactly one of waypoints, file or spline (see the example)");
+  v.custom("start", "pose", "{position: [x, y, z], orientation: [w, x, y, z]}; default: the first waypoint");
+  v.group("planner", s.planner, "the 6D-DWA (PlannerConfig, docs/planner.md)");
+  v.section("map", "the static map build (io::StaticMapParams) and the local map (LocalMapParams)", [&](auto& m) {
+    describe(s.map, m);
+    describe(s.local_map, m);
+    m.flag("cache", s.map_cache, "read and write the static-map cache");
+  });
+  v.group("simulation", s.sim, "the closed loop (SimulationSpec)");
+  v.group("perception", s.perception, "depth camera and O_u (PerceptionSpec)");
+  v.group("threats", s.threats, "where the supervisor's threat messages come from (ThreatSpec)");
+  v.group("evasion", s.evasion, "the evasion manoeuvre (EvasionParams, paper II-D)");
+  v.group("supervisor", s.supervisor, "the supervisor state machine (SupervisorParams)");
+  v.group("randomization", s.randomization, "per-trial jitter for `omnidwa trials` (RandomizationSpec)");
+}
+
+}  // namespace omnidwa::sim
