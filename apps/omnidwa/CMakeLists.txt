@@ -3,7 +3,7 @@ find_package(fmt REQUIRED)
 file(GLOB omnidwa_cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(NOT TARGET omnidwa::sim)
   # Sub-commands that fly the simulator need omnidwa::sim.
-  list(FILTER omnidwa_cli_srcs EXCLUDE REGEX "cmd_(run|trials|sweep|report|merge)\\.cpp$")
+  list(FILTER omnidwa_cli_srcs EXCLUDE REGEX "cmd_(run|trials|sweep|report|merge|config)\\.cpp$")
 endif()
 add_executable(omnidwa_cli ${omnidwa_cli_srcs})
 set_target_properties(omnidwa_cli PROPERTIES OUTPUT_NAME omnidwa)

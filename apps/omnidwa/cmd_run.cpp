@@ -1,4 +1,7 @@
-// `omnidwa run [SCENARIO] [--seed N] [--out DIR] [--json]`: one closed-loop trial.
+// `omnidwa run [SCENARIO] [--seed N] [--set KEY=VALUE]... [--trial DIR/trial_NNN] [--out DIR] [--json]`:
+// one closed-loop trial. --trial replays one trial of `omnidwa trials` exactly: its scenario and
+// --set overrides (DIR/invocation.json), its seed (trial_NNN/summary.json) and the same
+// per-trial randomisation (sim::randomized) as the trials run.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <unistd.h>
@@ -9,10 +12,13 @@
 #include <optional>
 
 #include "command.hpp"
+#include "omnidwa/io/json.hpp"
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
 #include "omnidwa/sim/scenario_runner.hpp"
+#include "omnidwa/sim/trials.hpp"
 #include "paths.hpp"
+#include "scenario_options.hpp"
 
 namespace omnidwa::cli {
 namespace {
@@ -20,21 +26,63 @@ namespace {
 struct RunArgs {
   std::string scenario;
   std::optional<std::uint64_t> seed;
+  std::vector<std::string> sets;
+  std::string trial;
   std::string out;
   std::string cache_dir;
   bool no_cache = false;
   bool json = false;
 };
 
+//! The scenario and seed of one trial of an `omnidwa trials` run, randomised as that run did.
+struct Replay {
+  std::filesystem::path file;
+  std::vector<std::string> sets;
+  std::uint64_t seed = 0;
+};
+
+Replay read_trial(const RunArgs& a) {
+  const std::filesystem::path dir(a.trial);
+  const io::Json summary = io::Json::load(dir / "summary.json");
+  Replay r;
+  r.seed = static_cast<std::uint64_t>(summary.get_int("seed"));
+  const std::filesystem::path inv_file = invocation_file(dir.lexically_normal().parent_path());
+  if (std::filesystem::exists(inv_file)) {
+    const io::Json inv = io::Json::load(inv_file);
+    r.file = inv.get_string("scenario_file");
+    const io::Json sets = inv.get("set");
+    for (std::size_t i = 0; i < sets.size(); ++i) r.sets.push_back(sets.at(i).as_string());
+  } else if (a.scenario.empty()) {
+    throw std::runtime_error(inv_file.string() + " not found: give the scenario file the trials ran");
+  }
+  if (!a.scenario.empty()) r.file = a.scenario;
+  if (a.seed) throw std::runtime_error("--trial replays the trial's own seed; leave out --seed");
+  for (const auto& s : a.sets) r.sets.push_back(s);  // after the trials run's own
+  return r;
+}
+
 int run(const RunArgs& a) {
-  const std::filesystem::path file = a.scenario.empty() ? default_scenario_path() : std::filesystem::path(a.scenario);
-  const sim::ScenarioSpec spec = sim::load_scenario(file);
-  const std::uint64_t seed = a.seed.value_or(spec.seed);
+  std::filesystem::path file = a.scenario.empty() ? default_scenario_path() : std::filesystem::path(a.scenario);
+  std::vector<std::string> sets = a.sets;
+  std::optional<Replay> replay;
+  if (!a.trial.empty()) {
+    replay = read_trial(a);
+    file = replay->file;
+    sets = replay->sets;
+  }
+  sim::ScenarioSpec spec = sim::load_scenario(file, sets);
+  const std::uint64_t seed = replay ? replay->seed : a.seed.value_or(spec.seed);
+  if (replay) {  // exactly as trials runs each trial
+    spec = sim::randomized(spec, seed);
+    spec.planner.threads = 1;
+  }
   sim::TrialOptions opt;
   opt.out_dir = a.out.empty() ? std::filesystem::path("results") / "run" / spec.name : std::filesystem::path(a.out);
   if (!a.no_cache) opt.cache_dir = a.cache_dir.empty() ? io::default_cache_dir() : std::filesystem::path(a.cache_dir);
   const bool live = !a.json && ::isatty(STDOUT_FILENO);
-  if (!a.json) fmt::print("omnidwa run: scenario '{}' ({}), seed {}\n", spec.name, file.string(), seed);
+  if (!a.json)
+    fmt::print("omnidwa run: scenario '{}' ({}), seed {}{}\n", spec.name, file.string(), seed,
+               replay ? ", replaying " + a.trial + " (randomised as in the trials run)" : std::string());
   if (live) {
     opt.on_cycle = [](const sim::TrialProgress& p) {
       fmt::print("\r  t {:6.1f} s  progress {:5.1f}/{:.1f} m  {:8s}  {:22s}  plan {:6.2f} ms ", p.time_s, p.progress_m,
@@ -68,7 +116,11 @@ Registrar reg{{"run", "Fly one closed-loop trial of a scenario (default: the shi
                [](CLI::App& sub) -> std::function<int()> {
                  auto a = std::make_shared<RunArgs>();
                  sub.add_option("scenario", a->scenario, "Scenario YAML file (default: scenarios/default.yaml)");
-                 sub.add_option("--seed", a->seed, "Random seed (default: the scenario's)");
+                 sub.add_option("--seed", a->seed, "Random seed (default: the scenario's); no per-trial randomisation");
+                 add_set_option(sub, a->sets);
+                 sub.add_option("--trial", a->trial,
+                                "Replay one trial of `omnidwa trials` exactly: DIR/trial_NNN (its seed, the run's scenario, "
+                                "--set overrides and randomisation)");
                  sub.add_option("--out", a->out, "Output folder for log.jsonl and summary.json (default results/run/NAME)");
                  sub.add_option("--cache-dir", a->cache_dir, "Static-map cache folder");
                  sub.add_flag("--no-cache", a->no_cache, "Do not read or write the static-map cache");

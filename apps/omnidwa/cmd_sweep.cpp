@@ -1,5 +1,5 @@
 // `omnidwa sweep SCENARIO --grid 'goal=10:50:10,head=0:40:10,...' [-n TRIALS_PER_CONFIG]
-//  [-j J] [--shard K/M] [--grading baseline|facing] [--out FILE.json] [--json]`:
+//  [-j J] [--set KEY=VALUE]... [--shard K/M] [--grading baseline|facing] [--out FILE.json] [--json]`:
 // the paper's weight-tuning grid search (section III-C); sharded runs merge exactly
 // (`omnidwa merge`).
 #include <CLI/CLI.hpp>
@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "command.hpp"
+#include "scenario_options.hpp"
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
 #include "omnidwa/sim/sweep.hpp"
@@ -24,6 +25,7 @@ namespace {
 
 struct SweepArgs {
   std::string scenario;
+  std::vector<std::string> sets;
   std::string grid;
   int n = 1;
   int jobs = 0;
@@ -38,7 +40,7 @@ struct SweepArgs {
 
 int run(const SweepArgs& a) {
   const std::filesystem::path file(a.scenario);
-  const sim::ScenarioSpec spec = sim::load_scenario(file);
+  const sim::ScenarioSpec spec = sim::load_scenario(file, a.sets);
   sim::SweepOptions o;
   o.grid = sim::parse_weight_grid(a.grid);
   o.trials_per_config = a.n;
@@ -89,6 +91,7 @@ Registrar reg{{"sweep", "Grid search over the cost weights (paper III-C): grade 
                  sub.add_option("scenario", a->scenario, "Scenario YAML file")->required();
                  sub.add_option("--grid", a->grid, "Weights to sweep: KEY=start:stop:step or KEY=value, comma-separated; "
                                                    "KEY = goal|path|head|look|clear|face or agile.KEY")->required();
+                 add_set_option(sub, a->sets);
                  sub.add_option("-n,--trials", a->n, "Trials per configuration (default 1)")->check(CLI::PositiveNumber);
                  sub.add_option("-j,--jobs", a->jobs, "Parallel trials (default: the number of cores)")->check(CLI::PositiveNumber);
                  sub.add_option("--seed", a->seed, "Base seed: trial t of every configuration uses splitmix64(seed + t)");

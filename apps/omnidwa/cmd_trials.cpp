@@ -1,4 +1,4 @@
-// `omnidwa trials SCENARIO -n N [-j J] [--seed S] [--out DIR] [--json]`: N Monte-Carlo trials
+// `omnidwa trials SCENARIO -n N [-j J] [--seed S] [--set KEY=VALUE]... [--out DIR] [--json]`: N Monte-Carlo trials
 // of a scenario in parallel (randomised per the scenario's `randomization:`), their success
 // rate with its 95 % Wilson interval, and mean / median / p95 of every metric.
 #include <CLI/CLI.hpp>
@@ -13,6 +13,8 @@
 #include <thread>
 
 #include "command.hpp"
+#include "omnidwa/io/json.hpp"
+#include "scenario_options.hpp"
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
 #include "omnidwa/sim/trials.hpp"
@@ -22,6 +24,7 @@ namespace {
 
 struct TrialsArgs {
   std::string scenario;
+  std::vector<std::string> sets;
   int n = 0;
   int jobs = 0;
   std::optional<std::uint64_t> seed;
@@ -45,7 +48,7 @@ std::string progress_bar(int done, int n, double elapsed_s) {
 
 int run(const TrialsArgs& a) {
   const std::filesystem::path file(a.scenario);
-  const sim::ScenarioSpec spec = sim::load_scenario(file);
+  const sim::ScenarioSpec spec = sim::load_scenario(file, a.sets);
   const std::uint64_t seed = a.seed.value_or(spec.seed);
   const int jobs = a.jobs > 0 ? a.jobs : default_jobs();
   const std::filesystem::path out = a.out.empty() ? std::filesystem::path("results") / "trials" / spec.name : std::filesystem::path(a.out);
@@ -54,6 +57,15 @@ int run(const TrialsArgs& a) {
   if (!a.no_logs) opt.out_dir = out;
   std::filesystem::create_directories(out);
   io::write_text_file(out / "scenario.json", sim::scenario_geometry_json(spec).dump(1) + "\n");
+  {  // what `omnidwa run --trial OUT/trial_NNN` needs to replay one trial
+    io::Json sets = io::Json::array();
+    for (const auto& s : a.sets) sets.push(std::string_view(s));
+    io::Json inv;
+    inv.set("scenario_file", std::filesystem::absolute(file).lexically_normal().string());
+    inv.set("set", sets);
+    inv.set("base_seed", static_cast<std::int64_t>(seed));
+    io::write_text_file(invocation_file(out), inv.dump(2) + "\n");
+  }
 
   const bool live = !a.json && ::isatty(STDOUT_FILENO);
   if (!a.json)
@@ -98,10 +110,11 @@ Registrar reg{{"trials", "Run N randomised closed-loop trials of a scenario in p
                [](CLI::App& sub) -> std::function<int()> {
                  auto a = std::make_shared<TrialsArgs>();
                  sub.add_option("scenario", a->scenario, "Scenario YAML file")->required();
+                 add_set_option(sub, a->sets);
                  sub.add_option("-n,--trials", a->n, "Number of trials")->required()->check(CLI::PositiveNumber);
                  sub.add_option("-j,--jobs", a->jobs, "Parallel trials (default: the number of cores)")->check(CLI::PositiveNumber);
                  sub.add_option("--seed", a->seed, "Base seed; trial i uses splitmix64(seed + i) (default: the scenario's)");
-                 sub.add_option("--out", a->out, "Output folder: trials.json, scenario.json, trial_NNN/ (default results/trials/NAME)");
+                 sub.add_option("--out", a->out, "Output folder: trials.json, scenario.json, invocation.json, trial_NNN/ (default results/trials/NAME)");
                  sub.add_option("--cache-dir", a->cache_dir, "Static-map cache folder");
                  sub.add_flag("--no-cache", a->no_cache, "Do not read or write the static-map cache");
                  sub.add_flag("--no-logs", a->no_logs, "Do not write the per-trial folders (log.jsonl, summary.json)");

@@ -105,6 +105,15 @@ Json& Json::push(double v) {
   impl_->v.push_back(number(v));
   return *this;
 }
+Json& Json::push(std::string_view v) {
+  if (!impl_->v.is_array()) throw std::logic_error("json: push on a non-array");
+  impl_->v.push_back(std::string(v));
+  return *this;
+}
+std::string Json::as_string() const {
+  if (!impl_->v.is_string()) throw std::runtime_error("json: value is not a string");
+  return impl_->v.get<std::string>();
+}
 
 bool Json::has(std::string_view k) const { return find(impl_->v, k) != nullptr; }
 double Json::get_double(std::string_view k) const {

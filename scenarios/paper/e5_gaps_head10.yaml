@@ -36,6 +36,7 @@ map:
   local_radius_m: 5.5
 simulation:
   timeout_s: 90
+supervisor:
   stall_time_s: 15
 randomization:
   start_position_m: [0.1, 0.1, 0.05]

@@ -21,6 +21,7 @@ planner:
     standard: {goal: 40, path: 20, head: 30, look: 10, clear: 0, face: 0}
 simulation:
   timeout_s: 40
+supervisor:
   stall_time_s: 10
 randomization:
   start_position_m: [0.2, 0.2, 0.1]

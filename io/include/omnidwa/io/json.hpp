@@ -38,6 +38,7 @@ class Json {
   //! Appends to an array (this must be an array).
   Json& push(const Json& v);
   Json& push(double v);
+  Json& push(std::string_view v);
 
   bool has(std::string_view key) const;
   double get_double(std::string_view key) const;  //!< dotted key; throws if absent/not a number
@@ -47,6 +48,8 @@ class Json {
   std::size_t size() const;  //!< array length / object member count
   Json at(std::size_t i) const;
   bool is_array() const;
+  //! This value as a string (it must be one).
+  std::string as_string() const;
   std::vector<std::string> keys() const;
 
   //! Compact one-line text (indent < 0) or pretty text.
