@@ -8,9 +8,10 @@
 #   E4  omnidwa trials  e4_dense_path    -> results/paper/e4/
 #   E5  omnidwa trials  e5_*.yaml        -> results/paper/e5/NAME/
 #   E6  omnidwa trials  e6_offcentre, e6_centred as shipped (Agile w_clear 0.1, w_head 0) and
-#       copies with the paper's Agile weights w_clear 1, 2, 5 x w_head 30, 0 (III-E), our
+#       variants with the paper's Agile weights w_clear 1, 2, 5 x w_head 30, 0 (III-E), our
 #       w_clear 0.2, 0.5 (w_head 0) and 0.1 (w_head 30), and off-centre w_face 2, 30
-#                                        -> results/paper/e6/NAME/ (copies: e6/scenarios/)
+#       (variants: --set planner.weights.agile.KEY=VALUE --set name=NAME)
+#                                        -> results/paper/e6/NAME/
 #   E7  omnidwa trials  e7_*.yaml and e8_tracked_threat (beyond the paper: camera-tracked
 #       threat)                          -> results/paper/e7/NAME/
 # and `omnidwa report results/paper` (report.md: paper vs ours, plots/*.png).
@@ -139,36 +140,21 @@ if wants e5; then
   done
 fi
 
-# e6_variant SRC NAME KEY=VALUE...: writes e6/scenarios/NAME.yaml, a copy of SRC named NAME
-# whose Agile weights KEY (goal, path, head, look, clear, face) are VALUE, with SRC's relative
-# paths made absolute; prints its path. The trials of a copy are those of
-# `omnidwa sweep SRC --grid agile.KEY=VALUE,...` with the same seed (same starts, same draws).
-e6_variant() {
-  local src="$1" name="$2" dst="${out}/e6/scenarios/$2.yaml" kv k v
+e6_trials() {  # e6_trials FILE N [--set KEY=VALUE]...: the trials of FILE into e6/NAME (NAME: the scenario's)
+  local f="$1" n="$2"
   shift 2
-  local sed_args=(-e "s/^name: .*/name: ${name}/")
-  for kv in "$@"; do
-    k="${kv%%=*}" v="${kv#*=}"
-    sed_args+=(-e "/^ *agile: *{/s/\\b${k}: *[0-9.eE+-]*/${k}: ${v}/")
-  done
-  sed_args+=(-e "s#\\([ :[,]\\)\\.\\./\\.\\./#\\1${root}/#g" -e "s#\\([ :[,]\\)\\.\\./#\\1${root}/scenarios/#g")
-  mkdir -p "${out}/e6/scenarios"
-  { echo "# Written by scripts/paper.sh: ${src} with Agile weights $*"; sed "${sed_args[@]}" "${src}"; } > "${dst}"
-  for kv in "$@"; do
-    k="${kv%%=*}" v="${kv#*=}"
-    grep -qE "^ *agile: *\{.*\b${k}: ${v//./\\.}[,}]" "${dst}" ||
-      { echo "paper.sh: ${src}: could not set Agile ${k} = ${v} (expected one line 'agile: {..., ${k}: N, ...}')" >&2; exit 1; }
-  done
-  echo "${dst}"
+  run "${omnidwa}" trials "${f}" -n "${n}" -j "${jobs}" --out "${out}/e6/$(basename "${f}" .yaml)" "$@"
 }
-e6_trials() {  # e6_trials FILE N: the trials of FILE into e6/NAME (NAME: the file's name)
-  run "${omnidwa}" trials "$1" -n "$2" -j "${jobs}" --out "${out}/e6/$(basename "$1" .yaml)"
-}
-e6_run() {  # e6_run N SRC NAME KEY=VALUE...: the trials of e6_variant SRC NAME KEY=VALUE...
-  local n="$1" f
-  shift
-  f="$(e6_variant "$@")"
-  e6_trials "${f}" "${n}"
+# e6_run N SRC NAME KEY=VALUE...: the trials of SRC named NAME with its Agile weights KEY (goal,
+# path, head, look, clear, face) set to VALUE (`--set planner.weights.agile.KEY=VALUE`), into
+# e6/NAME. The same trials as `omnidwa sweep SRC --grid agile.KEY=VALUE,...` with the same seed
+# (same starts, same draws).
+e6_run() {
+  local n="$1" src="$2" name="$3" kv
+  shift 3
+  local sets=(--set "name=${name}")
+  for kv in "$@"; do sets+=(--set "planner.weights.agile.${kv}"); done
+  run "${omnidwa}" trials "${src}" -n "${n}" -j "${jobs}" --out "${out}/e6/${name}" "${sets[@]}"
 }
 
 if wants e6; then

@@ -3,7 +3,9 @@
 
 #include <fstream>
 
+#include "omnidwa/config/schema.hpp"
 #include "omnidwa/io/yaml_util.hpp"
+#include "omnidwa/sim/scenario_settings.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
 #include "omnidwa_test_support.hpp"
 
@@ -97,5 +99,82 @@ TEST(ScenarioIo, ShippedScenariosLoad) {
     const auto s = sim::load_scenario(std::filesystem::path(OMNIDWA_SOURCE_DIR) / f);
     EXPECT_FALSE(s.path.empty()) << f;
     EXPECT_TRUE(s.validate().empty()) << f;
+  }
+}
+
+TEST(ScenarioIo, SupervisorExperimentAndLabelsAreRead) {
+  const auto s = sim::parse_scenario_yaml(base_text() +
+                                              "experiment: e6\nlabels: {geometry: centred, weights: wc1}\n"
+                                              "supervisor: {stall_time_s: 7, stall_progress_m: 0.2, evasion_lookahead_s: 0.1}\n",
+                                          "t.yaml", ".");
+  EXPECT_EQ(s.experiment, "e6");
+  EXPECT_EQ(s.labels.at("geometry"), "centred");
+  EXPECT_EQ(s.labels.at("weights"), "wc1");
+  EXPECT_EQ(s.supervisor.stall_time_s, 7.0);
+  EXPECT_EQ(s.supervisor.stall_progress_m, 0.2);
+  EXPECT_EQ(s.supervisor.evasion_lookahead_s, 0.1);
+  const auto d = sim::parse_scenario_yaml(base_text(), "t.yaml", ".");
+  EXPECT_EQ(d.experiment, "");
+  EXPECT_TRUE(d.labels.empty());
+  EXPECT_EQ(d.supervisor.stall_time_s, SupervisorParams{}.stall_time_s);
+}
+
+TEST(ScenarioIo, OutOfRangeValuesNameFileLineKeyAndRange) {
+  // 'planner' is on line 7, 'sampler' on 8.
+  EXPECT_THAT(error_of(base_text() + "planner:\n  sampler:\n    samples: 0\n"),
+              HasSubstr("bad.yaml:9: planner.sampler.samples must be >= 1, got 0"));
+  EXPECT_THAT(error_of(base_text() + "supervisor: {stall_time_s: 0}\n"),
+              HasSubstr("bad.yaml:7: supervisor.stall_time_s must be finite and > 0, got 0"));
+  EXPECT_THAT(error_of(base_text() + "perception: {camera_params: {horizontal_fov_deg: 180}}\n"),
+              HasSubstr("perception.camera_params.horizontal_fov_deg must be in (0, 180), got 180"));
+  // stall_time_s moved to supervisor: (held once, in SupervisorParams).
+  EXPECT_THAT(error_of(base_text() + "simulation: {stall_time_s: 10}\n"), HasSubstr("unknown key 'stall_time_s' in 'scenario.simulation'"));
+}
+
+TEST(ScenarioIo, SetOverridesUseTheSameChecks) {
+  const auto s = sim::parse_scenario_yaml(base_text(), "t.yaml", ".",
+                                          {"planner.sampler.samples=123", "name=renamed", "planner.weights.agile.clear=1",
+                                           "map.backend=kdtree", "randomization.start_position_m=[0.1, 0, 0]"});
+  EXPECT_EQ(s.planner.sampler.samples, 123);
+  EXPECT_EQ(s.name, "renamed");
+  EXPECT_EQ(s.planner.agile.clear, 1.0);
+  EXPECT_EQ(s.local_map.backend, StaticBackend::KdTree);
+  EXPECT_EQ(s.randomization.start_position_m, Vec3(0.1, 0, 0));
+  try {
+    sim::parse_scenario_yaml(base_text(), "t.yaml", ".", {"planner.sampler.samples=0"});
+    FAIL();
+  } catch (const io::ConfigError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("--set planner.sampler.samples=0: planner.sampler.samples must be >= 1, got 0"));
+  }
+}
+
+TEST(ScenarioIo, EveryDescribedSettingIsAcceptedAtItsDefault) {
+  // Every key of the reference table (but the hand-read ones) set to its default via --set:
+  // the reader knows every described key, and the defaults are in range.
+  std::vector<std::string> sets;
+  for (const auto& r : config::schema_of<sim::ScenarioSpec>())
+    if (r.type != "mapping" && r.type != "file" && r.type != "pose" && r.key != "labels")
+      sets.push_back(r.key + "=" + (r.default_value == "\"\"" ? std::string("''") : r.default_value));
+  EXPECT_GT(sets.size(), 100u);
+  const auto s = sim::parse_scenario_yaml(base_text(), "t.yaml", ".", sets);
+  const auto d = sim::parse_scenario_yaml(base_text(), "t.yaml", ".");
+  EXPECT_EQ(s.planner.sampler.samples, d.planner.sampler.samples);
+  EXPECT_EQ(s.planner.path.goal_tolerance_rad, d.planner.path.goal_tolerance_rad);
+}
+
+TEST(ScenarioIo, OneVehicleReaderChecksTheSimulatorSections) {
+  const auto dir = test::temp_dir("vehicle_one_reader");
+  const std::string text = io::read_text_file(kVehicle) + "\nsimulation:\n  mass_kgg: 3\n";
+  {
+    std::ofstream f(dir / "v.yaml");
+    f << text;
+  }
+  sim::VehicleSimParams dyn = sim::VehicleSimParams::omnicopter_default();
+  sim::BodyGeometry body;
+  try {
+    sim::load_vehicle_file(dir / "v.yaml", dyn, body);
+    FAIL();
+  } catch (const io::ConfigError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("unknown key 'mass_kgg' in 'vehicle.simulation'"));
   }
 }
