@@ -65,6 +65,7 @@ planner:
   sampler: {kind: adaptive, samples: 300}
 simulation:
   timeout_s: 15
+supervisor:
   stall_time_s: 8
 randomization:
   start_position_m: [0.05, 0.05, 0.0]

@@ -145,7 +145,7 @@ TEST(ConfigYaml, RangeCheckIsTheValidatorOfTheSameDescription) {
 
 TEST(ConfigYaml, SchemaRowsComeFromTheDefaults) {
   const auto rows = config::schema_of<Demo>();
-  ASSERT_GE(rows.size(), 12u);
+  ASSERT_EQ(rows.size(), 11u);  // 9 settings, the inner mapping and inner.gain
   EXPECT_EQ(rows[0].key, "period_s");
   EXPECT_EQ(rows[0].default_value, "0.2");
   EXPECT_EQ(rows[0].unit, "s");

@@ -159,7 +159,7 @@ TEST(ScenarioIo, EveryDescribedSettingIsAcceptedAtItsDefault) {
   const auto s = sim::parse_scenario_yaml(base_text(), "t.yaml", ".", sets);
   const auto d = sim::parse_scenario_yaml(base_text(), "t.yaml", ".");
   EXPECT_EQ(s.planner.sampler.samples, d.planner.sampler.samples);
-  EXPECT_EQ(s.planner.path.goal_tolerance_rad, d.planner.path.goal_tolerance_rad);
+  EXPECT_NEAR(s.planner.path.goal_tolerance_rad, d.planner.path.goal_tolerance_rad, 1e-10);  // the table rounds degrees
 }
 
 TEST(ScenarioIo, OneVehicleReaderChecksTheSimulatorSections) {
@@ -177,4 +177,69 @@ TEST(ScenarioIo, OneVehicleReaderChecksTheSimulatorSections) {
   } catch (const io::ConfigError& e) {
     EXPECT_THAT(std::string(e.what()), HasSubstr("unknown key 'mass_kgg' in 'vehicle.simulation'"));
   }
+}
+
+namespace {
+
+// Sets each described number just outside its range (one at a time) and expects the whole
+// scenario's validate() to reject it: the descriptions and the validators agree, also where a
+// struct's validate() is still written by hand (camera, ground truth, static map).
+struct OutOfRangeProbe {
+  sim::ScenarioSpec* root;
+  std::string prefix;
+  int probed = 0;
+  std::string name(const char* k) const { return prefix.empty() ? k : prefix + "." + k; }
+  void expect_rejected(const char* k, const std::string& what) {
+    EXPECT_FALSE(root->validate().empty()) << name(k) << " = " << what << " is accepted";
+    ++probed;
+  }
+  template <class T>
+  void probe(const char* k, T& x, config::Range r, double scale) {
+    if (!r.checked) return;
+    const T old = x;
+    if (r.has_lo() && (!std::is_unsigned_v<T> || r.lo > 0)) {
+      x = static_cast<T>((r.lo_open ? r.lo : r.lo - 1) * scale);
+      expect_rejected(k, std::to_string(x));
+      x = old;
+    }
+    if (r.has_hi()) {
+      x = static_cast<T>((r.hi_open ? r.hi : r.hi + 1) * scale);
+      expect_rejected(k, std::to_string(x));
+      x = old;
+    }
+  }
+  void number(const char* k, double& x, config::Range r, const char*, const char*) { probe(k, x, r, 1.0); }
+  template <class I>
+  void integer(const char* k, I& x, config::Range r, const char*, const char*) {
+    probe(k, x, r, 1.0);
+  }
+  void angle_deg(const char* k, double& x, config::Range r, const char*) { probe(k, x, r, config::kDegToRad); }
+  void flag(const char*, bool&, const char*) {}
+  template <class E>
+  void choice(const char*, E&, std::initializer_list<config::Choice<E>>, const char*) {}
+  void vec3(const char*, Vec3&, const char*, const char*) {}
+  void text(const char*, std::string&, const char*) {}
+  void string_map(const char*, std::map<std::string, std::string>&, const char*) {}
+  void custom(const char*, const char*, const char*) {}
+  template <class F>
+  void section(const char* k, const char*, F&& body) {
+    OutOfRangeProbe sub{root, name(k)};
+    body(sub);
+    probed += sub.probed;
+  }
+  template <class T>
+  void group(const char* k, T& s, const char* doc) {
+    section(k, doc, [&](auto& sub) { describe(s, sub); });
+  }
+};
+
+}  // namespace
+
+TEST(ScenarioIo, ValidateRejectsEveryValueOutsideItsDescribedRange) {
+  auto s = sim::parse_scenario_yaml(base_text(), "t.yaml", ".");
+  ASSERT_TRUE(s.validate().empty());
+  OutOfRangeProbe p{&s, ""};
+  describe(s, p);
+  EXPECT_GT(p.probed, 60);
+  EXPECT_TRUE(s.validate().empty());  // every value restored
 }
