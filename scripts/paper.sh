@@ -24,11 +24,11 @@
 #                      E3  the 625-configuration grid x 1 trial
 #                      E4  20 trials
 #                      E5  10 trials per scenario (also per gap scenario)
-#                      E6  22 sets: 30 trials per shipped scenario, 20 per weight copy
+#                      E6  22 sets: 30 trials per shipped scenario, 20 per weight variant
 #                      E7  20 trials per e7 scenario, 10 of e8
 #   full             3 trials per E3 configuration (shard E3 across machines instead,
 #                    docs/experiments.md), 50 trials per E2 configuration and of E4, 30 per E5
-#                    scenario, 100 per shipped E6 scenario and 50 per weight copy, 50 per E7
+#                    scenario, 100 per shipped E6 scenario and 50 per weight variant, 50 per E7
 #                    scenario and 30 of e8, the bench with 10 repeats (about 3x the small size).
 # Environment: JOBS (parallel trials and build jobs, default 2), PAPER_OUT (default
 # results/paper; emptied first), BUILD_DIR (default build), PAPER_SKIP_BUILD=1 (use the
