@@ -86,8 +86,6 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   stack_cfg.planner = spec.planner;
   stack_cfg.evasion = spec.evasion;
   stack_cfg.supervisor = spec.supervisor;
-  stack_cfg.supervisor.stall_time_s = spec.sim.stall_time_s;
-  stack_cfg.supervisor.stall_progress_m = spec.sim.stall_progress_m;
   stack_cfg.unknown_obstacles = spec.perception.camera;
   stack_cfg.unknown = spec.perception.unknown;
   stack_cfg.threat_source = spec.threats.source == ThreatSpec::Artificial ? ThreatSource::Artificial
@@ -194,7 +192,7 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
       }
       if (out.state == SupervisorState::Stalled) {
         res.outcome = Outcome::Stalled;
-        res.events.push_back({t, "stalled: no progress for " + std::to_string(spec.sim.stall_time_s) + " s"});
+        res.events.push_back({t, "stalled: no progress for " + std::to_string(spec.supervisor.stall_time_s) + " s"});
         break;
       }
       if (out.planned && plan.status == PlanStatus::InvalidInput)
