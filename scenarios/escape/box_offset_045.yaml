@@ -14,5 +14,6 @@ planner:
   sampler: {kind: adaptive, samples: 5000}
   weights:
     standard: {goal: 40, path: 20, head: 30, look: 10, clear: 0, face: 0}
-simulation: {timeout_s: 60, stall_time_s: 10}
+simulation: {timeout_s: 60}
+supervisor: {stall_time_s: 10}
 randomization: {start_position_m: [0.2, 0.2, 0.1], start_yaw_deg: 5}

@@ -23,5 +23,6 @@ perception:
   camera_params: {width_px: 80, height_px: 60, max_range_m: 5.0, rate_hz: 15}
   unknown: {ttl_s: 2.0}
 threats: {source: artificial, latency_s: 0.1, position_noise_m: 0.02, velocity_noise_mps: 0.05}
-simulation: {timeout_s: 60, stall_time_s: 10}
+simulation: {timeout_s: 60}
+supervisor: {stall_time_s: 10}
 randomization: {start_position_m: [0.1, 0.1, 0.05], start_yaw_deg: 5, obstacle_position_m: [0.3, 0.1, 0.05]}

@@ -27,5 +27,6 @@ perception:
   camera_params: {width_px: 80, height_px: 60, horizontal_fov_deg: 87, max_range_m: 6.0, rate_hz: 15}
   unknown: {ttl_s: 0.5}
 threats: {source: tracker}
-simulation: {timeout_s: 60, stall_time_s: 10}
+simulation: {timeout_s: 60}
+supervisor: {stall_time_s: 10}
 randomization: {start_position_m: [0.1, 0.1, 0.05], start_yaw_deg: 5, obstacle_position_m: [0.3, 0.2, 0.05]}
