@@ -39,6 +39,7 @@ add_subdirectory(core)
 add_subdirectory(io)
 if(OMNIDWA_BUILD_SIM)
   add_subdirectory(sim)
+  add_subdirectory(experiments)  # needs omnidwa::sim
 endif()
 if(OMNIDWA_BUILD_APPS)
   add_subdirectory(apps/omnidwa)
@@ -51,7 +52,8 @@ if(OMNIDWA_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# ---- package export: find_package(omnidwa) -> omnidwa::core, omnidwa::io, ...
+# ---- package export: find_package(omnidwa) -> omnidwa::core, omnidwa::io, omnidwa::sim,
+# omnidwa::experiments
 include(CMakePackageConfigHelpers)
 install(EXPORT omnidwaTargets NAMESPACE omnidwa:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/omnidwa)
 configure_package_config_file(cmake/omnidwaConfig.cmake.in

@@ -1,9 +1,9 @@
 find_package(benchmark REQUIRED)
 # Google Benchmark executables (build/bin/omnidwa_bench_*). Speed is measured here and by
 # `omnidwa bench`, as ratios side by side in one run, never in tests.
-if(TARGET omnidwa::sim)
+if(TARGET omnidwa::experiments)
   add_executable(omnidwa_bench_planner bench_planner.cpp)
-  target_link_libraries(omnidwa_bench_planner PRIVATE omnidwa::core omnidwa::sim benchmark::benchmark)
+  target_link_libraries(omnidwa_bench_planner PRIVATE omnidwa::core omnidwa::experiments benchmark::benchmark)
   add_executable(omnidwa_bench_sim bench_sim.cpp)
   target_link_libraries(omnidwa_bench_sim PRIVATE omnidwa::core omnidwa::io omnidwa::sim benchmark::benchmark)
 endif()

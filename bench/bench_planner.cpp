@@ -7,25 +7,25 @@
 
 #include "omnidwa/distance_field.hpp"
 #include "omnidwa/planner.hpp"
-#include "omnidwa/sim/bench_scenes.hpp"
+#include "omnidwa/experiments/bench_scenes.hpp"
 
 using namespace omnidwa;
 
 namespace {
 
 struct Prepared {
-  sim::BenchScene scene;
+  experiments::BenchScene scene;
   std::unique_ptr<DistanceQuery> map;
   std::unique_ptr<KdTreeMap> unknown;
 };
 
 // Scenes are cached: building a distance field of 100k points takes a while.
-const Prepared& prepared(sim::SceneKind kind, std::size_t points, bool field) {
+const Prepared& prepared(experiments::SceneKind kind, std::size_t points, bool field) {
   static std::map<std::tuple<int, std::size_t, bool>, std::unique_ptr<Prepared>> cache;
   auto& slot = cache[{static_cast<int>(kind), points, field}];
   if (!slot) {
     slot = std::make_unique<Prepared>();
-    slot->scene = sim::make_bench_scene(kind, points);
+    slot->scene = experiments::make_bench_scene(kind, points);
     const Vec3 c = slot->scene.state.T_W_B.p_W;
     if (field) slot->map = std::make_unique<FieldBackedMap>(slot->scene.static_points_W, c, DistanceFieldParams{0.05, 4.0});
     else slot->map = std::make_unique<KdTreeMap>(slot->scene.static_points_W);
@@ -44,14 +44,14 @@ void run_cycles(benchmark::State& st, bool warm) {
   const int samples = static_cast<int>(st.range(0));
   const auto points = static_cast<std::size_t>(st.range(1));
   const bool field = st.range(2) == 1;
-  const auto kind = st.range(3) == 0 ? sim::SceneKind::Room : sim::SceneKind::Clutter;
+  const auto kind = st.range(3) == 0 ? experiments::SceneKind::Room : experiments::SceneKind::Clutter;
   const Prepared& p = prepared(kind, points, field);
   PlannerConfig c;
   c.sampler.samples = samples;
   c.threads = static_cast<int>(st.range(4));
   c.agile = {40, 20, 30, 10, 1, 10};  // all six terms on (O_u is non-empty: Agile mode)
   if (!field) c = c.paper_faithful();
-  Planner planner(sim::bench_vehicle(), c);
+  Planner planner(experiments::bench_vehicle(), c);
   Rng rng(1);
   PlanResult r;
   const Obstacles obstacles{p.map.get(), p.unknown.get()};
@@ -64,7 +64,7 @@ void run_cycles(benchmark::State& st, bool warm) {
   st.counters["feasible"] = static_cast<double>(r.counts.feasible);
   st.counters["rejected"] = static_cast<double>(r.counts.rejected_static + r.counts.rejected_unknown);
   st.counters["pruned"] = static_cast<double>(r.counts.pruned);
-  st.SetLabel(std::string(sim::to_string(kind)) + (field ? "/distance-field" : "/kdtree") + (warm ? "/warm" : ""));
+  st.SetLabel(std::string(experiments::to_string(kind)) + (field ? "/distance-field" : "/kdtree") + (warm ? "/warm" : ""));
 }
 
 void BM_PlanningCycle(benchmark::State& st) { run_cycles(st, false); }

@@ -24,7 +24,10 @@ omnidwa_test_exe(omnidwa_core_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/core/*.cpp 
 omnidwa_test_exe(omnidwa_io_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/io/*.cpp omnidwa::core omnidwa::io)
 if(OMNIDWA_BUILD_SIM)
   omnidwa_test_exe(omnidwa_sim_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/sim/*.cpp omnidwa::core omnidwa::io omnidwa::sim)
-  omnidwa_test_exe(omnidwa_integration_tests ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp omnidwa::core omnidwa::io omnidwa::sim)
+  omnidwa_test_exe(omnidwa_experiments_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/experiments/*.cpp
+    omnidwa::core omnidwa::io omnidwa::sim omnidwa::experiments)
+  omnidwa_test_exe(omnidwa_integration_tests ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp
+    omnidwa::core omnidwa::io omnidwa::sim omnidwa::experiments)
 endif()
 if(OMNIDWA_BUILD_APPS)
   file(GLOB app_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cmake)

@@ -15,8 +15,8 @@
 #include "omnidwa/distance_field.hpp"
 #include "omnidwa/io/json.hpp"
 #include "omnidwa/planner.hpp"
-#include "omnidwa/sim/bench_scenes.hpp"
-#include "omnidwa/sim/statistics.hpp"
+#include "omnidwa/experiments/bench_scenes.hpp"
+#include "omnidwa/experiments/statistics.hpp"
 
 namespace omnidwa::cli {
 namespace {
@@ -38,14 +38,14 @@ struct Record {
 };
 
 int bench(const BenchArgs& a) {
-  const auto kind = a.scene == "clutter" ? sim::SceneKind::Clutter : sim::SceneKind::Room;
+  const auto kind = a.scene == "clutter" ? experiments::SceneKind::Clutter : experiments::SceneKind::Room;
   for (const auto& b : a.backends)
     if (b != "kdtree" && b != "distance-field") throw std::invalid_argument("--backend: unknown backend '" + b + "' (kdtree, distance-field)");
   if (a.repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
   std::vector<Record> recs;
   for (int n_obs : a.obstacles) {
     if (n_obs < 0) throw std::invalid_argument("--obstacles: counts must be >= 0");
-    const sim::BenchScene scene = sim::make_bench_scene(kind, static_cast<std::size_t>(n_obs));
+    const experiments::BenchScene scene = experiments::make_bench_scene(kind, static_cast<std::size_t>(n_obs));
     const Vec3 c = scene.state.T_W_B.p_W;
     const KdTreeMap tree(scene.static_points_W);
     const FieldBackedMap field(scene.static_points_W, c, {0.05, 4.0});
@@ -57,7 +57,7 @@ int bench(const BenchArgs& a) {
           cfg.threads = threads;
           const bool fast = backend == "distance-field";
           if (!fast) cfg = cfg.paper_faithful();  // per-sphere KD-tree queries, every term in full
-          Planner planner(sim::bench_vehicle(), cfg);
+          Planner planner(experiments::bench_vehicle(), cfg);
           const DistanceQuery* map = fast ? static_cast<const DistanceQuery*>(&field) : &tree;
           Rng rng(1);
           PlanResult r;
@@ -69,7 +69,7 @@ int bench(const BenchArgs& a) {
             planner.plan(scene.state, scene.path, {map, nullptr}, rng, r);
             t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
           }
-          recs.push_back({backend, s, n_obs, threads, sim::median(t), sim::percentile(t, 99.0)});
+          recs.push_back({backend, s, n_obs, threads, experiments::median(t), experiments::percentile(t, 99.0)});
           if (!a.json)
             fmt::print(stderr, "  {:15s} S={:6d} N_o={:6d} threads={} median {:9.3f} ms\n", backend, s, n_obs, threads,
                        recs.back().median_ms);
@@ -95,7 +95,7 @@ int bench(const BenchArgs& a) {
   if (!a.json) fmt::print("\n{:15s} {:>7s} {:>8s} {:>14s} {:>12s} {:>18s}\n", "backend", "threads", "samples", "a [ms/point]", "b [ms]", "N_o at 0.2 s");
   for (const auto& [key, xy] : groups) {
     if (xy.first.size() < 2) continue;
-    const sim::LineFit f = sim::fit_line(xy.first, xy.second);
+    const experiments::LineFit f = experiments::fit_line(xy.first, xy.second);
     out.push(io::Json()
                  .set("fit", true)
                  .set("backend", std::get<0>(key))

@@ -8,7 +8,7 @@
 #include <iostream>
 
 #include "command.hpp"
-#include "omnidwa/sim/sweep.hpp"
+#include "omnidwa/experiments/sweep.hpp"
 #include "sweep_print.hpp"
 
 namespace omnidwa::cli {
@@ -23,11 +23,11 @@ struct MergeArgs {
 };
 
 int run(const MergeArgs& a) {
-  std::vector<sim::SweepResult> shards;
-  for (const auto& f : a.files) shards.push_back(sim::sweep_from_json(io::Json::load(f), f));
-  sim::SweepResult m = sim::merge_sweeps(std::move(shards), a.files, a.allow_partial);
-  if (!a.grading.empty()) sim::rank_sweep(m, gradings_with_primary(a.grading));
-  const io::Json j = sim::sweep_json(m);
+  std::vector<experiments::SweepResult> shards;
+  for (const auto& f : a.files) shards.push_back(experiments::sweep_from_json(io::Json::load(f), f));
+  experiments::SweepResult m = experiments::merge_sweeps(std::move(shards), a.files, a.allow_partial);
+  if (!a.grading.empty()) experiments::rank_sweep(m, gradings_with_primary(a.grading));
+  const io::Json j = experiments::sweep_json(m);
   const std::filesystem::path out(a.out);
   if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
   io::write_text_file(out, j.dump(1) + "\n");

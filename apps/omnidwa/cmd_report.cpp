@@ -22,7 +22,7 @@
 #include "command.hpp"
 #include "omnidwa/io/json.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
-#include "omnidwa/sim/trials.hpp"
+#include "omnidwa/experiments/trials.hpp"
 #include "paths.hpp"
 #include "tool_paths.hpp"
 
@@ -69,7 +69,7 @@ int infer_run_scenarios(const fs::path& dir, const std::vector<fs::path>& scenar
       const std::string name = io::Json::load(d / "summary.json").get_string("scenario");
       const auto it = by_name.find(name);
       if (it == by_name.end()) continue;
-      io::Json j = sim::scenario_geometry_json(sim::load_scenario(it->second));
+      io::Json j = experiments::scenario_geometry_json(sim::load_scenario(it->second));
       j.set("inferred", true);
       j.set("inferred_from", fs::absolute(it->second).lexically_normal().string());
       io::write_text_file(d / "scenario.json", j.dump(1) + "\n");

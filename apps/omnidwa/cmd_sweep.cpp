@@ -16,7 +16,7 @@
 #include "command.hpp"
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
-#include "omnidwa/sim/sweep.hpp"
+#include "omnidwa/experiments/sweep.hpp"
 #include "sweep_print.hpp"
 
 namespace omnidwa::cli {
@@ -39,12 +39,12 @@ struct SweepArgs {
 int run(const SweepArgs& a) {
   const std::filesystem::path file(a.scenario);
   const sim::ScenarioSpec spec = sim::load_scenario(file);
-  sim::SweepOptions o;
-  o.grid = sim::parse_weight_grid(a.grid);
+  experiments::SweepOptions o;
+  o.grid = experiments::parse_weight_grid(a.grid);
   o.trials_per_config = a.n;
   o.jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   o.base_seed = a.seed.value_or(spec.seed);
-  o.shard = sim::parse_shard(a.shard);
+  o.shard = experiments::parse_shard(a.shard);
   o.gradings = gradings_with_primary(a.grading);
   std::filesystem::path out = a.out;
   if (out.empty()) {
@@ -55,7 +55,7 @@ int run(const SweepArgs& a) {
   sim::TrialOptions opt;
   if (!a.no_cache) opt.cache_dir = a.cache_dir.empty() ? io::default_cache_dir() : std::filesystem::path(a.cache_dir);
 
-  const auto configs = sim::enumerate_grid(o.grid, spec.planner);
+  const auto configs = experiments::enumerate_grid(o.grid, spec.planner);
   int mine = 0;
   for (const auto& c : configs) mine += o.shard.contains(c.index);
   const bool live = !a.json && ::isatty(STDOUT_FILENO);
@@ -70,9 +70,9 @@ int run(const SweepArgs& a) {
       fmt::print("\r  {}/{} trials  {:.0f} s elapsed, ~{:.0f} s left ", done, n, el, done ? el * (n - done) / done : 0.0);
       std::fflush(stdout);
     };
-  const sim::SweepResult r = sim::run_sweep(spec, o, progress, opt);
+  const experiments::SweepResult r = experiments::run_sweep(spec, o, progress, opt);
   if (live) fmt::print("\n");
-  const io::Json j = sim::sweep_json(r);
+  const io::Json j = experiments::sweep_json(r);
   if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
   io::write_text_file(out, j.dump(1) + "\n");
   if (a.json) {

@@ -15,7 +15,7 @@
 #include "command.hpp"
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
-#include "omnidwa/sim/trials.hpp"
+#include "omnidwa/experiments/trials.hpp"
 
 namespace omnidwa::cli {
 namespace {
@@ -53,7 +53,7 @@ int run(const TrialsArgs& a) {
   if (!a.no_cache) opt.cache_dir = a.cache_dir.empty() ? io::default_cache_dir() : std::filesystem::path(a.cache_dir);
   if (!a.no_logs) opt.out_dir = out;
   std::filesystem::create_directories(out);
-  io::write_text_file(out / "scenario.json", sim::scenario_geometry_json(spec).dump(1) + "\n");
+  io::write_text_file(out / "scenario.json", experiments::scenario_geometry_json(spec).dump(1) + "\n");
 
   const bool live = !a.json && ::isatty(STDOUT_FILENO);
   if (!a.json)
@@ -69,10 +69,10 @@ int run(const TrialsArgs& a) {
     };
     progress(0, a.n);
   }
-  const sim::TrialsSummary s = sim::run_trials(spec, a.n, jobs, seed, progress, opt);
+  const experiments::TrialsSummary s = experiments::run_trials(spec, a.n, jobs, seed, progress, opt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (live) fmt::print("\n");
-  const io::Json j = sim::trials_json(s);
+  const io::Json j = experiments::trials_json(s);
   io::write_text_file(out / "trials.json", j.dump(2) + "\n");
   if (a.json) {
     std::cout << j.dump(2) << "\n";

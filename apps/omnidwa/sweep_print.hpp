@@ -5,14 +5,14 @@
 #include <string>
 #include <vector>
 
-#include "omnidwa/sim/sweep.hpp"
+#include "omnidwa/experiments/sweep.hpp"
 
 namespace omnidwa::cli {
 
 //! Primary grading first; every other preset after it.
-inline std::vector<sim::GradingWeights> gradings_with_primary(const std::string& primary) {
-  std::vector<sim::GradingWeights> g{sim::GradingWeights::by_name(primary)};
-  for (const auto& p : {sim::GradingWeights::baseline(), sim::GradingWeights::facing_focused()})
+inline std::vector<experiments::GradingWeights> gradings_with_primary(const std::string& primary) {
+  std::vector<experiments::GradingWeights> g{experiments::GradingWeights::by_name(primary)};
+  for (const auto& p : {experiments::GradingWeights::baseline(), experiments::GradingWeights::facing_focused()})
     if (p.name != g.front().name) g.push_back(p);
   return g;
 }
@@ -26,7 +26,7 @@ inline std::string relative_text(const std::array<double, kCostTermCount>& pct) 
   return s;
 }
 
-inline void print_sweep_summary(const sim::SweepResult& r, const std::string& file) {
+inline void print_sweep_summary(const experiments::SweepResult& r, const std::string& file) {
   fmt::print("\n  {:<24} {} of {} configurations, {} trial(s) each, base seed {}\n", "configurations", r.configs.size(),
              r.total_configs, r.trials_per_config, r.base_seed);
   if (!r.complete())

@@ -1,11 +1,12 @@
-#include "omnidwa/sim/bench_scenes.hpp"
+#include "omnidwa/experiments/bench_scenes.hpp"
 
 #include <cmath>
 #include <random>
 
 #include "omnidwa/path_generation.hpp"
+#include "omnidwa/sim/omnicopter.hpp"
 
-namespace omnidwa::sim {
+namespace omnidwa::experiments {
 
 const char* to_string(SceneKind k) { return k == SceneKind::Room ? "room" : "clutter"; }
 
@@ -29,13 +30,8 @@ Vec3 on_box_surface(const Vec3& lo, const Vec3& hi, std::mt19937_64& g) {
 VehicleModel bench_vehicle() {
   VehicleModel v;
   v.name = "omnicopter";
-  for (int k = 0; k < 8; ++k) {
-    const double a = (22.5 + 45.0 * k) * kPi / 180.0;
-    v.spheres.push_back({Vec3(0.43875 * std::cos(a), 0.43875 * std::sin(a), k % 2 ? -0.1 : 0.1), 0.12});
-  }
-  v.spheres.push_back({Vec3(0, 0.1175, 0), 0.291});
-  v.spheres.push_back({Vec3(0, -0.1175, 0), 0.291});
-  v.inflation_m = 0.05;
+  v.spheres = sim::omnicopter::planner_spheres();
+  v.inflation_m = sim::omnicopter::kInflation_m;
   return v;
 }
 
@@ -66,4 +62,4 @@ BenchScene make_bench_scene(SceneKind kind, std::size_t n, std::uint64_t seed) {
   return s;
 }
 
-}  // namespace omnidwa::sim
+}  // namespace omnidwa::experiments

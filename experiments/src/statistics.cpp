@@ -1,4 +1,4 @@
-#include "omnidwa/sim/statistics.hpp"
+#include "omnidwa/experiments/statistics.hpp"
 #include "omnidwa/validation.hpp"
 
 #include <algorithm>
@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace omnidwa::sim {
+namespace omnidwa::experiments {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -115,8 +115,8 @@ double grade_trial(const GradedTrial& t, const GradingWeights& w) {
   g += w.heading * t.heading_error_mean_deg / w.heading_ref_deg;
   g += w.distance * (1.0 - progress);
   g += w.lookahead * t.lookahead_error_mean_deg / w.lookahead_ref_deg;
-  if (t.outcome == Outcome::Collision) g += w.collision_penalty;
+  if (t.outcome == sim::Outcome::Collision) g += w.collision_penalty;
   return g;
 }
 
-}  // namespace omnidwa::sim
+}  // namespace omnidwa::experiments

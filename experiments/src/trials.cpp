@@ -1,4 +1,4 @@
-#include "omnidwa/sim/trials.hpp"
+#include "omnidwa/experiments/trials.hpp"
 #include "omnidwa/validation.hpp"
 
 #include <tbb/blocked_range.h>
@@ -13,7 +13,16 @@
 #include <random>
 #include <stdexcept>
 
-namespace omnidwa::sim {
+namespace omnidwa::experiments {
+
+using sim::MovingObstacleSpec;
+using sim::Outcome;
+using sim::RandomizationSpec;
+using sim::ScenarioSpec;
+using sim::TrialMetrics;
+using sim::TrialOptions;
+using sim::TrialProgress;
+
 namespace {
 
 constexpr double kDeg = kPi / 180.0;
@@ -172,7 +181,7 @@ std::vector<TrialRecord> run_trial_tasks(std::span<const TrialTask> tasks, int j
       rec.progress_m = p.progress_m;
       if (user) user(p);
     };
-    rec.result = run_trial(spec, task.seed, opt);
+    rec.result = sim::run_trial(spec, task.seed, opt);
     if (!task.out_dir.empty())
       io::write_text_file(task.out_dir / "scenario.json", scenario_geometry_json(spec).dump(1) + "\n");
     if (progress) {
@@ -312,4 +321,4 @@ io::Json scenario_geometry_json(const ScenarioSpec& spec) {
   return j;
 }
 
-}  // namespace omnidwa::sim
+}  // namespace omnidwa::experiments

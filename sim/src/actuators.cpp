@@ -1,4 +1,5 @@
 #include "omnidwa/sim/actuators.hpp"
+#include "omnidwa/sim/omnicopter.hpp"
 #include "omnidwa/validation.hpp"
 
 #include <Eigen/QR>
@@ -54,26 +55,15 @@ std::vector<std::string> RotorSpec::validate() const {
 }
 
 std::vector<RotorSpec> omnicopter_rotors() {
-  // Rotor centres: the planner's sphere model (vehicles/omnicopter.yaml), exactly.
-  const double r_xy = std::sqrt(0.45 * 0.45 - 0.10 * 0.10);
-  // Directions: 54.7356 deg (acos(1/sqrt 3)) from body z, horizontal part tangential.
-  //   up/down sign   u_k = + + - - + + - -
-  //   tangent sign   s_k = + - - + + - - +
-  //   d_k = (u_k e_z + sqrt(2) s_k t_k) / sqrt(3),  t_k = (-sin a_k, cos a_k, 0).
-  // Drag-torque sign alternates with the spin: k even -0.016 m, k odd +0.016 m.
-  constexpr int kUp[8] = {1, 1, -1, -1, 1, 1, -1, -1};
-  constexpr int kTan[8] = {1, -1, -1, 1, 1, -1, -1, 1};
-  std::vector<RotorSpec> rotors(8);
-  for (int k = 0; k < 8; ++k) {
-    const double a = (22.5 + 45.0 * k) * kPi / 180.0;
+  // The shared definition (omnicopter.hpp); rotor centres = the planner's rotor spheres.
+  std::vector<RotorSpec> rotors(omnicopter::kRotorCount);
+  for (int k = 0; k < omnicopter::kRotorCount; ++k) {
     RotorSpec& r = rotors[static_cast<std::size_t>(k)];
-    r.position_B = Vec3(r_xy * std::cos(a), r_xy * std::sin(a), k % 2 == 0 ? 0.10 : -0.10);
-    const Vec3 t(-std::sin(a), std::cos(a), 0.0);
-    r.thrust_dir_B = (kUp[k] * Vec3::UnitZ() + std::sqrt(2.0) * kTan[k] * t) / std::sqrt(3.0);
-    r.thrust_dir_B.normalize();
-    r.max_thrust_N = 37.0;
-    r.time_constant_s = 0.03;
-    r.torque_coeff_m = k % 2 == 0 ? -0.016 : 0.016;
+    r.position_B = omnicopter::rotor_position_B(k);
+    r.thrust_dir_B = omnicopter::rotor_thrust_dir_B(k);
+    r.max_thrust_N = omnicopter::kRotorMaxThrust_N;
+    r.time_constant_s = omnicopter::kRotorTimeConstant_s;
+    r.torque_coeff_m = omnicopter::rotor_torque_coeff_m(k);
   }
   return rotors;
 }

@@ -1,4 +1,5 @@
 #include "omnidwa/sim/ground_truth.hpp"
+#include "omnidwa/sim/omnicopter.hpp"
 #include "omnidwa/validation.hpp"
 
 #include <fcl/fcl.h>
@@ -70,18 +71,16 @@ std::vector<std::string> BodyPrimitive::validate() const {
 }
 
 std::vector<Vec3> BodyGeometry::omnicopter_rotor_centers_B() {
-  std::vector<Vec3> c(8);
-  for (int k = 0; k < 8; ++k) {
-    const double a = (22.5 + 45.0 * k) * kPi / 180.0;
-    c[k] = Vec3(0.45 * std::cos(a), 0.45 * std::sin(a), (k % 2 == 0) ? 0.10 : -0.10);
-  }
+  std::vector<Vec3> c(omnicopter::kRotorCount);
+  for (int k = 0; k < omnicopter::kRotorCount; ++k) c[k] = omnicopter::body_rotor_center_B(k);
   return c;
 }
 
 BodyGeometry BodyGeometry::omnicopter_default(const std::vector<Vec3>& rotor_axes_B) {
   std::vector<std::string> problems;
-  if (rotor_axes_B.size() != 8)
-    problems.push_back("rotor_axes_B must have 8 entries, got " + std::to_string(rotor_axes_B.size()));
+  if (rotor_axes_B.size() != static_cast<std::size_t>(omnicopter::kRotorCount))
+    problems.push_back("rotor_axes_B must have " + std::to_string(omnicopter::kRotorCount) + " entries, got " +
+                       std::to_string(rotor_axes_B.size()));
   for (std::size_t k = 0; k < rotor_axes_B.size(); ++k)
     if (!all_finite(rotor_axes_B[k]) || rotor_axes_B[k].norm() < 1e-9)
       problems.push_back("rotor_axes_B[" + std::to_string(k) + "] must be finite and non-zero, got (" +
@@ -92,25 +91,25 @@ BodyGeometry BodyGeometry::omnicopter_default(const std::vector<Vec3>& rotor_axe
   BodyGeometry g;
   BodyPrimitive body;
   body.kind = BodyPrimitive::Box;
-  body.size_m = Vec3(0.47, 0.47, 0.25);
+  body.size_m = omnicopter::body_box_size_m();
   body.name = "body";
   g.parts.push_back(body);
   const auto centers = omnicopter_rotor_centers_B();
-  for (int k = 0; k < 8; ++k) {
+  for (int k = 0; k < omnicopter::kRotorCount; ++k) {
     BodyPrimitive arm;
     arm.kind = BodyPrimitive::Box;
     const double len = centers[k].norm();
-    arm.size_m = Vec3(0.03, 0.03, len);
+    arm.size_m = Vec3(omnicopter::kArmWidth_m, omnicopter::kArmWidth_m, len);
     arm.T_B_P.p_W = 0.5 * centers[k];
     arm.T_B_P.q_W_B = Quat::FromTwoVectors(Vec3::UnitZ(), centers[k]).normalized();
     arm.name = "arm" + std::to_string(k);
     g.parts.push_back(arm);
   }
-  for (int k = 0; k < 8; ++k) {
+  for (int k = 0; k < omnicopter::kRotorCount; ++k) {
     BodyPrimitive rotor;
     rotor.kind = BodyPrimitive::Cylinder;
-    rotor.radius_m = 0.10;
-    rotor.length_m = 0.02;
+    rotor.radius_m = omnicopter::kRotorDiscRadius_m;
+    rotor.length_m = omnicopter::kRotorDiscThickness_m;
     rotor.T_B_P.p_W = centers[k];
     rotor.T_B_P.q_W_B = Quat::FromTwoVectors(Vec3::UnitZ(), rotor_axes_B[k].normalized()).normalized();
     rotor.name = "rotor" + std::to_string(k);

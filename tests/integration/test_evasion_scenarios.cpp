@@ -8,7 +8,7 @@
 #include "omnidwa/io/json.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
 #include "omnidwa/sim/scenario_runner.hpp"
-#include "omnidwa/sim/trials.hpp"
+#include "omnidwa/experiments/trials.hpp"
 #include "omnidwa_test_support.hpp"
 
 using namespace omnidwa;
@@ -23,8 +23,8 @@ struct Flown {
 };
 
 Flown fly(const sim::ScenarioSpec& base, int i) {
-  const std::uint64_t seed = sim::trial_seed(base.seed, i);
-  const sim::ScenarioSpec spec = sim::randomized(base, seed);
+  const std::uint64_t seed = experiments::trial_seed(base.seed, i);
+  const sim::ScenarioSpec spec = experiments::randomized(base, seed);
   sim::TrialOptions opt;
   opt.out_dir = test::temp_dir("evasion");
   return {sim::run_trial(spec, seed, opt), opt.out_dir};
@@ -92,7 +92,7 @@ TEST(AgileScenarios, OffCentreAndCentredSuccessRates) {
   for (const auto& [file, floor] : {std::pair{"scenarios/paper/e6_offcentre.yaml", 0.70}, std::pair{"scenarios/paper/e6_centred.yaml", 0.40}}) {
     const auto spec = load(file);
     ASSERT_TRUE(spec.perception.camera);
-    const sim::TrialsSummary s = sim::run_trials(spec, 20, 1, spec.seed, {}, {});
+    const experiments::TrialsSummary s = experiments::run_trials(spec, 20, 1, spec.seed, {}, {});
     RecordProperty(std::string(file) + ":success_rate", std::to_string(s.success_rate));
     EXPECT_GE(s.success_rate, floor) << file;
     EXPECT_EQ(s.trials, 20);

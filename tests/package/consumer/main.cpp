@@ -1,6 +1,10 @@
 // Uses the installed omnidwa::core: a body twist (v_B = 1 m/s forward, yaw rate pi/2 rad/s)
-// held for 1 s traces a quarter circle of radius 2/pi. Returns 0 iff integrate_twist agrees.
+// held for 1 s traces a quarter circle of radius 2/pi. Returns 0 iff integrate_twist agrees
+// (and, with omnidwa::experiments, iff the Wilson interval of 5 / 10 is the textbook one).
 #include <omnidwa/geometry.hpp>
+#ifdef OMNIDWA_CONSUMER_EXPERIMENTS
+#include <omnidwa/experiments/statistics.hpp>
+#endif
 
 #include <cmath>
 #include <cstdio>
@@ -18,5 +22,12 @@ int main() {
   const double q_err = omnidwa::rotation_angle(T.q_W_B, q_expected);
   std::printf("omnidwa consumer: p_W = (%.9f, %.9f, %.9f), position error %.3g m, "
               "rotation error %.3g rad\n", T.p_W.x(), T.p_W.y(), T.p_W.z(), p_err, q_err);
-  return (p_err < 1e-9 && q_err < 1e-9) ? 0 : 1;
+  bool ok = p_err < 1e-9 && q_err < 1e-9;
+#ifdef OMNIDWA_CONSUMER_EXPERIMENTS
+  // Wilson 95 % interval of 5 successes in 10: [0.2366, 0.7634] (symmetric about 0.5).
+  const omnidwa::experiments::Interval w = omnidwa::experiments::wilson_interval(5, 10);
+  std::printf("omnidwa consumer: experiments Wilson interval of 5 / 10 = [%.4f, %.4f]\n", w.low, w.high);
+  ok = ok && std::abs(w.low - 0.236593) < 1e-5 && std::abs(w.low + w.high - 1.0) < 1e-12;
+#endif
+  return ok ? 0 : 1;
 }

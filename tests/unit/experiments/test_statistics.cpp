@@ -1,13 +1,14 @@
-// Statistics of trials and experiments (sim/include/omnidwa/sim/statistics.hpp), against
+// Statistics of trials and experiments (omnidwa/experiments/statistics.hpp), against
 // hand-computed values.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "omnidwa/sim/statistics.hpp"
+#include "omnidwa/experiments/statistics.hpp"
 
 using namespace omnidwa::sim;
+using namespace omnidwa::experiments;
 
 TEST(Statistics, WilsonIntervalMatchesHandComputedValues) {
   // 8/10, z = 1.959964: centre (0.8 + z^2/20)/(1 + z^2/10) = 0.71674,

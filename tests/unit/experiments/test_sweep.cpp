@@ -1,13 +1,14 @@
-// Weight-tuning sweeps (sim/include/omnidwa/sim/sweep.hpp): grid parsing and its errors, the
+// Weight-tuning sweeps (omnidwa/experiments/sweep.hpp): grid parsing and its errors, the
 // enumeration order, shards, the ranking and top-2 % relative weights, and shard + merge
 // reproducing the unsharded run exactly.
 #include <gtest/gtest.h>
 
-#include "omnidwa/sim/sweep.hpp"
+#include "omnidwa/experiments/sweep.hpp"
 #include "small_scenario.hpp"
 
 using namespace omnidwa;
 using namespace omnidwa::sim;
+using namespace omnidwa::experiments;
 
 namespace {
 

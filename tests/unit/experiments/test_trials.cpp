@@ -1,16 +1,17 @@
-// Monte-Carlo trials (sim/include/omnidwa/sim/trials.hpp): seeds, randomisation, parallel
+// Monte-Carlo trials (omnidwa/experiments/trials.hpp): seeds, randomisation, parallel
 // runs identical for every thread count, the summary and its JSON.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
 
-#include "omnidwa/sim/trials.hpp"
+#include "omnidwa/experiments/trials.hpp"
 #include "omnidwa_test_support.hpp"
 #include "small_scenario.hpp"
 
 using namespace omnidwa;
 using namespace omnidwa::sim;
+using namespace omnidwa::experiments;
 
 TEST(Trials, SeedsAreSplitmix64OfBasePlusIndex) {
   EXPECT_EQ(splitmix64(0), 0xe220a8397b1dcdafULL);  // first output of splitmix64 from state 0

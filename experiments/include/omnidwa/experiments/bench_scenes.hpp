@@ -11,7 +11,7 @@
 #include "omnidwa/planner.hpp"
 #include "omnidwa/vehicle.hpp"
 
-namespace omnidwa::sim {
+namespace omnidwa::experiments {
 
 enum class SceneKind {
   Room,     //!< points on the walls, floor and ceiling of a 7 x 7 x 3.5 m room around the vehicle
@@ -26,12 +26,13 @@ struct BenchScene {
   VehicleState state;                 //!< mid-flight: on the path, moving along it
 };
 
-//! The default omnicopter's ten-sphere model (the numbers of vehicles/omnicopter.yaml), for
-//! benchmarks that must not read files.
+//! The default omnicopter's ten-sphere model and inflation (sim/omnicopter.hpp, the numbers
+//! of vehicles/omnicopter.yaml), for benchmarks that must not read files. The camera stays at
+//! CameraMount's default (body origin, looking along +x) and the limits at Limits' defaults.
 VehicleModel bench_vehicle();
 
 //! Deterministic for (kind, points, seed). Every obstacle point keeps at least 0.9 m from the
 //! vehicle, so part of the samples are feasible and part collide, as in flight.
 BenchScene make_bench_scene(SceneKind kind, std::size_t static_points, std::uint64_t seed = 1);
 
-}  // namespace omnidwa::sim
+}  // namespace omnidwa::experiments

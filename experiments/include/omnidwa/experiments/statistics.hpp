@@ -9,7 +9,7 @@
 
 #include "omnidwa/sim/metrics.hpp"
 
-namespace omnidwa::sim {
+namespace omnidwa::experiments {
 
 //! z of a two-sided 95 % normal interval.
 inline constexpr double kZ95 = 1.959964;
@@ -101,7 +101,7 @@ struct GradingWeights {
 
 //! What the grade of one trial reads.
 struct GradedTrial {
-  Outcome outcome = Outcome::Timeout;
+  sim::Outcome outcome = sim::Outcome::Timeout;
   double cross_track_mean_m = 0.0;
   double heading_error_mean_deg = 0.0;
   double lookahead_error_mean_deg = 0.0;
@@ -111,4 +111,4 @@ struct GradedTrial {
 //! The grade of one trial (formula above; lower is better).
 double grade_trial(const GradedTrial& t, const GradingWeights& w);
 
-}  // namespace omnidwa::sim
+}  // namespace omnidwa::experiments

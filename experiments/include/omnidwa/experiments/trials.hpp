@@ -16,9 +16,9 @@
 #include "omnidwa/io/json.hpp"
 #include "omnidwa/sim/scenario.hpp"
 #include "omnidwa/sim/scenario_runner.hpp"
-#include "omnidwa/sim/statistics.hpp"
+#include "omnidwa/experiments/statistics.hpp"
 
-namespace omnidwa::sim {
+namespace omnidwa::experiments {
 
 //! The splitmix64 output function (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
 std::uint64_t splitmix64(std::uint64_t x);
@@ -41,14 +41,14 @@ std::uint64_t trial_seed(std::uint64_t base_seed, int index);
 //! The start pose is `spec.start` when given, else the first waypoint; it is set (and
 //! jittered) only when a start jitter is non-zero. Known meshes are never moved (they are the
 //! planner's map). An all-zero RandomizationSpec returns the scenario unchanged.
-ScenarioSpec randomized(const ScenarioSpec& spec, std::uint64_t trial_seed);
+sim::ScenarioSpec randomized(const sim::ScenarioSpec& spec, std::uint64_t trial_seed);
 
 //! One finished trial, with the planner's progress along the path (for the grade's covered
 //! distance, statistics.hpp).
 struct TrialRecord {
   int index = 0;
   std::uint64_t seed = 0;
-  TrialResult result;          //!< trajectory only if TrialOptions::keep_trajectory
+  sim::TrialResult result;          //!< trajectory only if TrialOptions::keep_trajectory
   double progress_m = 0.0;     //!< the planner's (monotonic) progress at the last cycle
   double path_length_m = 0.0;
   //! progress_m / path_length_m clamped to [0, 1]; exactly 1 for a successful trial.
@@ -82,7 +82,7 @@ struct TrialsSummary {
   std::vector<std::pair<std::string, MetricStats>> metrics;
   std::vector<TrialRecord> per_trial;  //!< ordered by index
 
-  int outcome_count(Outcome o) const { return outcomes[static_cast<int>(o)]; }
+  int outcome_count(sim::Outcome o) const { return outcomes[static_cast<int>(o)]; }
   //! Throws std::out_of_range naming the metric when absent.
   const MetricStats& metric(std::string_view name) const;
 };
@@ -93,7 +93,7 @@ TrialsSummary summarize_trials(std::vector<TrialRecord> records, std::string sce
 
 //! One unit of parallel work: trial `index` of `spec` (randomised with `seed`).
 struct TrialTask {
-  const ScenarioSpec* spec = nullptr;
+  const sim::ScenarioSpec* spec = nullptr;
   int index = 0;
   std::uint64_t seed = 0;
   std::filesystem::path out_dir;  //!< this trial's log.jsonl, summary.json, scenario.json (empty: none)
@@ -109,14 +109,14 @@ struct TrialTask {
 //! is ignored (each task names its own). Rethrows the first trial's setup error.
 std::vector<TrialRecord> run_trial_tasks(std::span<const TrialTask> tasks, int jobs,
                                          const std::function<void(int done, int n)>& progress,
-                                         const TrialOptions& options = {});
+                                         const sim::TrialOptions& options = {});
 
 //! N trials of `spec`: trial i has seed trial_seed(base_seed, i) and the scenario randomised
 //! with it (randomized()). When per_trial_options_template.out_dir is set, trial i writes
 //! log.jsonl, summary.json and scenario.json to out_dir/trial_NNN (trial_dir_name).
-TrialsSummary run_trials(const ScenarioSpec& spec, int n, int jobs, std::uint64_t base_seed,
+TrialsSummary run_trials(const sim::ScenarioSpec& spec, int n, int jobs, std::uint64_t base_seed,
                          const std::function<void(int done, int n)>& progress = {},
-                         const TrialOptions& per_trial_options_template = {});
+                         const sim::TrialOptions& per_trial_options_template = {});
 
 //! "trial_000", "trial_001", ... (at least three digits).
 std::string trial_dir_name(int index);
@@ -131,13 +131,13 @@ io::Json trial_record_json(const TrialRecord& r);
 //! The inverse of trial_record_json (metrics it lacks stay 0; null reads as NaN). Throws
 //! std::runtime_error naming the missing or bad key.
 TrialRecord trial_record_from_json(const io::Json& j);
-//! Outcome from its name (to_string); std::invalid_argument naming the value otherwise.
-Outcome outcome_from_string(std::string_view name);
+//! sim::Outcome from its name (to_string); std::invalid_argument naming the value otherwise.
+sim::Outcome outcome_from_string(std::string_view name);
 
 //! What tools/report.py draws of a scenario: name, file, start pose, path waypoints
 //! {p: [x, y, z], q: [w, x, y, z]}, world {known_meshes: [absolute paths], unknown_meshes,
 //! unknown_boxes: [{center, size, q}], moving: [{kind, p0, v, radius_m, size, start_time_s}]},
 //! planner {weights {standard {goal..face}, agile {..}}, samples, sampler, horizon_s}.
-io::Json scenario_geometry_json(const ScenarioSpec& spec);
+io::Json scenario_geometry_json(const sim::ScenarioSpec& spec);
 
-}  // namespace omnidwa::sim
+}  // namespace omnidwa::experiments

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "omnidwa/sim/omnicopter.hpp"
 #include "omnidwa/sim/rigid_body.hpp"
 
 namespace omnidwa::sim {
@@ -27,17 +28,21 @@ using AllocationMatrix = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxRoto
 struct RotorSpec {
   Vec3 position_B = Vec3::Zero();      //!< rotor centre [m]
   Vec3 thrust_dir_B = Vec3::UnitZ();   //!< unit direction of the force on the body
-  double max_thrust_N = 37.0;          //!< thrust range is [0, max_thrust_N]
-  double time_constant_s = 0.03;       //!< first-order motor lag; 0 = instantaneous
-  double torque_coeff_m = 0.016;       //!< signed: drag torque = torque_coeff_m * thrust * d
+  //! Thrust range is [0, max_thrust_N].
+  double max_thrust_N = omnicopter::kRotorMaxThrust_N;
+  //! First-order motor lag; 0 = instantaneous.
+  double time_constant_s = omnicopter::kRotorTimeConstant_s;
+  //! Signed: drag torque = torque_coeff_m * thrust * d.
+  double torque_coeff_m = omnicopter::kRotorTorqueCoeff_m;
 
   std::vector<std::string> validate() const;
 };
 
-//! The default omnicopter: 8 rotors 0.45 m from the centre at azimuths 22.5 + 45 k deg,
-//! z = +0.10 m (k even) / -0.10 m (k odd); directions d_k = (u_k e_z + sqrt(2) s_k t_k) / sqrt(3)
-//! with t_k the tangent at azimuth k, u = (+ + - - + + - -), s = (+ - - + + - - +): 54.74 deg
-//! from body z. Table and measured margins: docs/simulator.md.
+//! The default omnicopter's rotors, from the shared definition (omnicopter.hpp): 8 rotors
+//! 0.45 m from the centre at azimuths 22.5 + 45 k deg, z = +0.10 m (k even) / -0.10 m (k odd);
+//! directions d_k = (u_k e_z + sqrt(2) s_k t_k) / sqrt(3) with t_k the tangent at azimuth k,
+//! u = (+ + - - + + - -), s = (+ - - + + - - +): 54.74 deg from body z; 37 N, 30 ms,
+//! drag-torque coefficient -+0.016 m. Table and measured margins: docs/simulator.md.
 std::vector<RotorSpec> omnicopter_rotors();
 
 //! Problems of a rotor set: count in [1, kMaxRotors], each spec valid, allocation matrix of

@@ -32,12 +32,13 @@ struct BodyPrimitive {
 struct BodyGeometry {
   std::vector<BodyPrimitive> parts;
 
-  //! Default omnicopter: central box 0.47 x 0.47 x 0.25 m at the origin; eight rotors whose
-  //! centres lie 0.45 m from the body z axis at azimuths 22.5 + 45 k deg (k = 0..7), at
-  //! z = +0.10 m for even k and -0.10 m for odd k; eight arms (boxes 0.03 x 0.03 x length, their
-  //! length along the segment from the origin to each rotor centre, length = |rotor centre|);
-  //! eight rotor discs (cylinders r = 0.10 m, height 0.02 m) centred on the rotor centres with
-  //! their axis along rotor_axes_B[k] (normalised; 8 entries; default body z for each).
+  //! Default omnicopter (the numbers of omnicopter.hpp): central box 0.47 x 0.47 x 0.25 m
+  //! at the origin; eight rotors whose centres lie 0.45 m from the body z axis at azimuths
+  //! 22.5 + 45 k deg (k = 0..7), at z = +0.10 m for even k and -0.10 m for odd k; eight arms
+  //! (boxes 0.03 x 0.03 x length, their length along the segment from the origin to each
+  //! rotor centre, length = |rotor centre|); eight rotor discs (cylinders r = 0.10 m, height
+  //! 0.02 m) centred on the rotor centres with their axis along rotor_axes_B[k] (normalised;
+  //! 8 entries; default body z for each).
   //! Parts order: body, arm0..arm7, rotor0..rotor7. Throws std::invalid_argument for a wrong
   //! count or a zero / non-finite axis.
   static BodyGeometry omnicopter_default(
