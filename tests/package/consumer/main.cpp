@@ -25,9 +25,9 @@ int main() {
   bool ok = p_err < 1e-9 && q_err < 1e-9;
 #ifdef OMNIDWA_CONSUMER_EXPERIMENTS
   // Wilson 95 % interval of 5 successes in 10: [0.2366, 0.7634] (symmetric about 0.5).
-  const omnidwa::experiments::Interval w = omnidwa::experiments::wilson_interval(5, 10);
-  std::printf("omnidwa consumer: experiments Wilson interval of 5 / 10 = [%.4f, %.4f]\n", w.low, w.high);
-  ok = ok && std::abs(w.low - 0.236593) < 1e-5 && std::abs(w.low + w.high - 1.0) < 1e-12;
+  const omnidwa::experiments::Interval wi = omnidwa::experiments::wilson_interval(5, 10);
+  std::printf("omnidwa consumer: experiments Wilson interval of 5 / 10 = [%.4f, %.4f]\n", wi.low, wi.high);
+  ok = ok && std::abs(wi.low - 0.236593) < 1e-5 && std::abs(wi.low + wi.high - 1.0) < 1e-12;
 #endif
   return ok ? 0 : 1;
 }

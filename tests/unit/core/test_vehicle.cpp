@@ -1,4 +1,5 @@
 #include "omnidwa/vehicle.hpp"
+#include "omnidwa/validation.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
