@@ -1,7 +1,7 @@
 // `omnidwa run [SCENARIO] [--seed N] [--set KEY=VALUE]... [--trial DIR/trial_NNN] [--out DIR] [--json]`:
 // one closed-loop trial. --trial replays one trial of `omnidwa trials` exactly: its scenario and
 // --set overrides (DIR/invocation.json), its seed (trial_NNN/summary.json) and the same
-// per-trial randomisation (sim::randomized) as the trials run.
+// per-trial randomisation (experiments::randomized) as the trials run.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <unistd.h>
@@ -16,7 +16,7 @@
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
 #include "omnidwa/sim/scenario_runner.hpp"
-#include "omnidwa/sim/trials.hpp"
+#include "omnidwa/experiments/trials.hpp"
 #include "paths.hpp"
 #include "scenario_options.hpp"
 
@@ -73,7 +73,7 @@ int run(const RunArgs& a) {
   sim::ScenarioSpec spec = sim::load_scenario(file, sets);
   const std::uint64_t seed = replay ? replay->seed : a.seed.value_or(spec.seed);
   if (replay) {  // exactly as trials runs each trial
-    spec = sim::randomized(spec, seed);
+    spec = experiments::randomized(spec, seed);
     spec.planner.threads = 1;
   }
   sim::TrialOptions opt;

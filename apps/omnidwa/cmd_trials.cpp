@@ -17,7 +17,7 @@
 #include "scenario_options.hpp"
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
-#include "omnidwa/sim/trials.hpp"
+#include "omnidwa/experiments/trials.hpp"
 
 namespace omnidwa::cli {
 namespace {
@@ -56,7 +56,7 @@ int run(const TrialsArgs& a) {
   if (!a.no_cache) opt.cache_dir = a.cache_dir.empty() ? io::default_cache_dir() : std::filesystem::path(a.cache_dir);
   if (!a.no_logs) opt.out_dir = out;
   std::filesystem::create_directories(out);
-  io::write_text_file(out / "scenario.json", sim::scenario_geometry_json(spec).dump(1) + "\n");
+  io::write_text_file(out / "scenario.json", experiments::scenario_geometry_json(spec).dump(1) + "\n");
   {  // what `omnidwa run --trial OUT/trial_NNN` needs to replay one trial
     io::Json sets = io::Json::array();
     for (const auto& s : a.sets) sets.push(std::string_view(s));
@@ -81,10 +81,10 @@ int run(const TrialsArgs& a) {
     };
     progress(0, a.n);
   }
-  const sim::TrialsSummary s = sim::run_trials(spec, a.n, jobs, seed, progress, opt);
+  const experiments::TrialsSummary s = experiments::run_trials(spec, a.n, jobs, seed, progress, opt);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (live) fmt::print("\n");
-  const io::Json j = sim::trials_json(s);
+  const io::Json j = experiments::trials_json(s);
   io::write_text_file(out / "trials.json", j.dump(2) + "\n");
   if (a.json) {
     std::cout << j.dump(2) << "\n";
