@@ -30,6 +30,8 @@ add_library(omnidwa_core
   src/supervisor.cpp
   src/autonomy_stack.cpp
   src/tracking.cpp
+  src/threat_memory.cpp
+  src/facing_rule.cpp
 )
 add_library(omnidwa::core ALIAS omnidwa_core)
 set_target_properties(omnidwa_core PROPERTIES EXPORT_NAME core OUTPUT_NAME omnidwa_core)

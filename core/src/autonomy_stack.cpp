@@ -22,7 +22,8 @@ AutonomyStack::AutonomyStack(AutonomyStackConfig config, LocalMap& static_map, s
       supervisor_(config_.vehicle, config_.planner, config_.evasion, config_.supervisor),
       unknown_(config_.unknown),
       tracker_(config_.tracker),
-      rng_(seed) {}
+      rng_(seed),
+      memory_(config_.supervisor.memory) {}
 
 AutonomyStack::AutonomyStack(AutonomyStackConfig config, std::vector<Vec3> static_points_W, LocalMapParams map_params,
                              std::uint64_t seed)
@@ -32,7 +33,8 @@ AutonomyStack::AutonomyStack(AutonomyStackConfig config, std::vector<Vec3> stati
       supervisor_(config_.vehicle, config_.planner, config_.evasion, config_.supervisor),
       unknown_(config_.unknown),
       tracker_(config_.tracker),
-      rng_(seed) {}
+      rng_(seed),
+      memory_(config_.supervisor.memory) {}
 
 AutonomyStack::~AutonomyStack() = default;
 
@@ -40,6 +42,7 @@ std::vector<std::string> AutonomyStack::problems() const {
   std::vector<std::string> p = supervisor_.problems();
   if (config_.unknown_obstacles)
     for (const auto& e : unknown_.problems()) p.push_back(e);
+  for (auto& e : config_.facing.validate()) p.push_back(std::move(e));
   if (config_.threat_source == ThreatSource::Tracker) {
     for (const auto& e : tracker_.problems()) p.push_back(e);
     if (!(config_.cluster_tolerance_m > 0.0))
@@ -55,6 +58,18 @@ void AutonomyStack::set_path(GlobalPath path) { path_ = std::move(path); }
 void AutonomyStack::on_depth_frame(double t_s, const std::vector<Vec3>& points_W, const Vec3& origin_W) {
   if (!config_.unknown_obstacles) return;
   unknown_.integrate(points_W, origin_W, t_s, &map_->global());
+  track_frame(t_s, points_W, origin_W);
+}
+
+void AutonomyStack::on_depth_frame(double t_s, const DepthFrame& frame) {
+  if (config_.unknown_obstacles) {
+    unknown_.integrate(frame, t_s, &map_->global());
+    track_frame(t_s, frame.points_W, frame.T_W_C.p_W);
+  }
+  if (config_.supervisor.threat_memory) memory_.observe(frame, t_s);
+}
+
+void AutonomyStack::track_frame(double t_s, const std::vector<Vec3>& points_W, const Vec3& origin_W) {
   if (config_.threat_source != ThreatSource::Tracker) return;
   frame_unknown_.clear();
   const double thr = config_.unknown.static_detection_threshold_m;
@@ -79,9 +94,46 @@ CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& odometry) {
     threats_ = external_threats_;
   else if (config_.threat_source == ThreatSource::Tracker)
     threats_ = tracker_.threats(t_s);
-  const Obstacles obstacles{&map_->local(), config_.unknown_obstacles ? &unknown_.query() : nullptr};
+  Obstacles obstacles{&map_->local(), config_.unknown_obstacles ? &unknown_.query() : nullptr};
+  Obstacles evasion_obstacles = obstacles;
+  const Vec3& p_W = odometry.T_W_B.p_W;
+  combined_.reset();
+  last_costs_ = nullptr;
+  if (config_.supervisor.threat_memory) {
+    reported_.swap(threats_);
+    memory_.update(t_s, reported_, p_W, threats_);
+    evasion_obstacles.static_map = &map_->global();
+    volume_.clear();
+    memory_.volume_points(t_s, config_.planner.horizon_s, volume_);
+    if (!volume_.empty()) {
+      if (obstacles.unknown) volume_.insert(volume_.begin(), obstacles.unknown->points().begin(), obstacles.unknown->points().end());
+      combined_ = std::make_unique<KdTreeMap>(volume_);
+      obstacles.unknown_costs = obstacles.unknown ? obstacles.unknown : &empty_;
+      obstacles.unknown = combined_.get();
+    }
+  }
+  if (config_.facing.rule == FacingRule::Relevant && config_.unknown_obstacles && unknown_.size() > 0) {
+    Vec3 d = Vec3::Zero();
+    if (!path_.empty()) {
+      if (path_.id() != facing_path_id_) {
+        facing_tracker_ = PathTracker(&path_, config_.planner.path);
+        facing_path_id_ = path_.id();
+      }
+      facing_tracker_.rebind(&path_);
+      facing_tracker_.update(p_W);
+      d = facing_tracker_.lookahead_point() - p_W;
+      if (d.norm() < 1e-6) d = facing_tracker_.local_goal().p_W - p_W;
+      d = d.norm() < 1e-6 ? Vec3::Zero() : Vec3(d.normalized());
+    }
+    const Vec3 v_W = odometry.T_W_B.q_W_B * odometry.twist_B.v_B;
+    const double reach = braking_reach_m(v_W, config_.vehicle.limits, config_.facing.braking_margin_m);
+    if (const DistanceQuery* sub = relevant_.update(unknown_.query(), p_W, d, reach)) {
+      obstacles.unknown_costs = sub;
+      last_costs_ = sub;
+    }
+  }
   const auto c0 = std::chrono::steady_clock::now();
-  supervisor_.step(t_s, odometry, path_, obstacles, threats_, rng_, record_.out);
+  supervisor_.step(t_s, odometry, path_, obstacles, evasion_obstacles, threats_, rng_, record_.out);
   record_.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   record_.t = t_s;
   record_.state = odometry;

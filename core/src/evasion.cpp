@@ -202,8 +202,14 @@ EvasionPlan EvasionPlanner::plan(const Pose& T_W_B, const Twist& twist_B, const 
   return out;
 }
 
-void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const ThreatMessage& threat, double now_s,
+void EvasionPlanner::plan(const Pose& T_W_B, const Twist& twist_B, const ThreatMessage& threat, double now_s,
                           const DistanceQuery* static_map, const DistanceQuery* unknown, EvasionPlan& out) const {
+  plan(T_W_B, twist_B, threat, now_s, static_map, unknown, EvasionConstraints{}, out);
+}
+
+void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const ThreatMessage& threat, double now_s,
+                          const DistanceQuery* static_map, const DistanceQuery* unknown,
+                          const EvasionConstraints& constraints, EvasionPlan& out) const {
   out.status = EvasionPlan::Status::InvalidInput;
   out.message.clear();
   out.cpa = {};
@@ -252,12 +258,22 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
   const bool check_static = static_map && static_map->size() > 0;
   const bool check_unknown = unknown && unknown->size() > 0;
   out.candidates.reserve(static_cast<std::size_t>(n));
+  const double keep_n = constraints.keep_along_W.norm();
+  const bool keep = keep_n > 0.0 && std::isfinite(keep_n);
+  const bool check_braking = params_.check_braking || constraints.check_braking;
+  int undoing = 0;
 
   for (int k = 0; k < n; ++k) {
     const double angle = candidate_angle(k, params_.candidate_step_rad);
     CandidateReport rep;
     rep.angle_rad = angle;
     rep.direction_W = (Eigen::AngleAxisd(angle, out.axis_W) * e_opt).normalized();
+    if (keep && rep.direction_W.dot(constraints.keep_along_W) < -1e-9 * keep_n) {
+      rep.undoes_previous = true;
+      ++undoing;
+      out.candidates.push_back(rep);
+      continue;
+    }
     const EvasionManoeuvre m = make_evasion_manoeuvre(T_W_B, v0_W, rep.direction_W, vehicle_.limits, params_);
     double min_d2 = squared_distance(T_W_B.transform(bounding_.center_B), out.cpa.p_obs_W);
     for (int j = 0; j < samples; ++j) {
@@ -272,7 +288,7 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
         rep.blocked_by_unknown = true;
       }
     }
-    if (params_.check_braking && rep.first_colliding_sample < 0) {
+    if (check_braking && rep.first_colliding_sample < 0) {
       // Braking tail: from p(T) with v = v_target, decelerate along -v at the largest rate the
       // body-frame limits allow, to rest.
       const Vec3 v_end = m.v_target_W;
@@ -310,6 +326,7 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
   }
   out.status = EvasionPlan::Status::Aborted;
   out.message = "all " + std::to_string(n) + " candidates blocked";
+  if (undoing > 0) out.message += " (" + std::to_string(undoing) + " would undo the previous evasion)";
 }
 
 Twist evasion_command(const EvasionPlan& plan, const Pose& T_W_B, double t_since_start_s) {

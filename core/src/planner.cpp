@@ -45,11 +45,17 @@ std::string input_problem(const std::vector<std::string>& problems, const Planne
 }
 
 // eq. 9: Agile when O_u is non-empty (and, with a trigger radius, a point of it is that close).
+// The O_u points the soft terms and eq. 9 see (Obstacles::unknown_costs, else unknown).
+const DistanceQuery* cost_set(const Obstacles& obstacles) {
+  return obstacles.unknown_costs ? obstacles.unknown_costs : obstacles.unknown;
+}
+
 PlannerMode select_mode(const PlannerConfig& config, const Obstacles& obstacles, const Vec3& p_W) {
-  const bool has_unknown = obstacles.unknown && obstacles.unknown->size() > 0;
+  const DistanceQuery* costs = cost_set(obstacles);
+  const bool has_unknown = costs && costs->size() > 0;
   bool agile = config.agile_mode_enabled && has_unknown;  // eq. 9: |O_u| > 0
   if (agile && config.agile_trigger_radius_m > 0.0)
-    agile = obstacles.unknown->any_closer_than(p_W, config.agile_trigger_radius_m);
+    agile = costs->any_closer_than(p_W, config.agile_trigger_radius_m);
   return agile ? PlannerMode::Agile : PlannerMode::Standard;
 }
 
@@ -134,7 +140,8 @@ struct Planner::Impl {
       ctx.path_blocks = &path_blocks;
     }
     ctx.camera_axis_B = vehicle.camera.optical_axis_B();
-    ctx.unknown = has_unknown ? obstacles.unknown : nullptr;
+    const DistanceQuery* costs = cost_set(obstacles);  // the set the UnknownSet bounds are built from too
+    ctx.unknown = costs && costs->size() > 0 ? costs : nullptr;
     ctx.field_radius_m = config.field_radius_m;
     ctx.clearance_min_distance_m = config.clearance_min_distance_m;
     c.w = weights.as_array();

@@ -75,7 +75,12 @@ std::vector<std::string> SupervisorParams::validate() const {
   check("stall_progress_m", stall_progress_m, true);
   check("evasion_min_duration_s", evasion_min_duration_s, true);
   check("evasion_lookahead_s", evasion_lookahead_s, true);
+  check_threat_memory(*this, p);
   return p;
+}
+
+void check_threat_memory(const SupervisorParams& params, std::vector<std::string>& p) {
+  for (auto& e : params.memory.validate("supervisor.memory.")) p.push_back(std::move(e));
 }
 
 Supervisor::Supervisor(VehicleModel vehicle, PlannerConfig planner_config, EvasionParams evasion_params,
@@ -93,6 +98,7 @@ void Supervisor::reset() {
   stall_ref_valid_ = false;
   path_id_ = 0;
   last_mode_ = PlannerMode::Standard;
+  last_evasion_valid_ = false;
 }
 
 Transition& Supervisor::transition(SupervisorOutput& out, SupervisorState to, TransitionReason reason,
@@ -121,6 +127,12 @@ SupervisorOutput Supervisor::step(double now_s, const VehicleState& state, const
 
 void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles,
                       const std::vector<ThreatMessage>& threats, Rng& rng, SupervisorOutput& out) {
+  step(now_s, state, path, obstacles, obstacles, threats, rng, out);
+}
+
+void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles,
+                      const Obstacles& evasion_obstacles, const std::vector<ThreatMessage>& threats, Rng& rng,
+                      SupervisorOutput& out) {
   out.command = Twist{};
   out.planned = false;
   out.evasion_evaluated = false;
@@ -169,11 +181,32 @@ void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath&
     if (threats[i].id != active_.threat_id && more_urgent(ii, urgent_other)) urgent_other = ii;
   }
 
+  // Threat memory: the last evasion's direction holds while its threat is in the set.
+  if (last_evasion_valid_) {
+    bool present = false;
+    for (const auto& th : threats) present = present || (th.id == last_evasion_threat_id_ && th.is_valid());
+    if (!present) last_evasion_valid_ = false;
+  }
   auto plan_evasion = [&](int i) {
-    evasion_.plan(state.T_W_B, state.twist_B, threats[static_cast<std::size_t>(i)], now_s, obstacles.static_map,
-                  obstacles.unknown, out.evasion);
+    const ThreatMessage& th = threats[static_cast<std::size_t>(i)];
+    if (params_.threat_memory) {
+      EvasionConstraints ec;
+      ec.check_braking = true;
+      if (last_evasion_valid_ && th.id == last_evasion_threat_id_) ec.keep_along_W = last_evasion_direction_W_;
+      evasion_.plan(state.T_W_B, state.twist_B, th, now_s, evasion_obstacles.static_map, evasion_obstacles.unknown, ec,
+                    out.evasion);
+    } else {
+      evasion_.plan(state.T_W_B, state.twist_B, th, now_s, evasion_obstacles.static_map, evasion_obstacles.unknown,
+                    out.evasion);
+    }
     out.evasion_evaluated = true;
     out.threat_index = i;
+  };
+  auto remember_evasion = [&] {
+    if (!params_.threat_memory) return;
+    last_evasion_valid_ = true;
+    last_evasion_threat_id_ = active_.threat_id;
+    last_evasion_direction_W_ = active_.direction_W;
   };
   auto aborted_text = [&](int i) {
     const auto& c = out.evasion.cpa;
@@ -197,6 +230,7 @@ void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath&
       if (out.evasion.status == EvasionPlan::Status::Evade) {
         active_ = out.evasion;
         evade_start_s_ = now_s;
+        remember_evasion();
         const int total = candidate_count(evasion_.params().candidate_step_rad);
         Transition& tr = transition(out, SupervisorState::Evade, TransitionReason::NewThreat,
                                     "new " + risk_text(threats[static_cast<std::size_t>(urgent_other)], out.evasion.cpa,
@@ -240,6 +274,7 @@ void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath&
     if (out.evasion.status == EvasionPlan::Status::Evade) {
       active_ = out.evasion;
       evade_start_s_ = now_s;
+      remember_evasion();
       const int total = candidate_count(evasion_.params().candidate_step_rad);
       Transition& tr = transition(out, SupervisorState::Evade, TransitionReason::ThreatAtRisk,
                                   risk_text(threats[static_cast<std::size_t>(urgent)], out.evasion.cpa, evasion_.params()) +

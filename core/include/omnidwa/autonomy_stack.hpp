@@ -26,6 +26,21 @@
 // The stack's random generator (the planner's sampling) is seeded at construction; a frame
 // or a threat message draws nothing from it.
 //
+// Options beyond the paper (issue 13; off by default, then the order above is exact):
+//   supervisor.threat_memory (threat_memory.hpp): in plan(), after step 3, ThreatMemory::
+//     update(t, threats, position) -> the supervisor gets the reported AND the remembered
+//     threats; the DWA's hard O_u set (Obstacles::unknown) becomes O_u plus the threats'
+//     avoidance volume over the planner's horizon (a KD-tree rebuilt per cycle while any
+//     threat is remembered; the soft terms keep seeing O_u alone through unknown_costs); the
+//     evasion planner gets the WHOLE static map (LocalMap::global(), floor and ceiling
+//     included) and O_u without the volume. on_depth_frame(t, DepthFrame) drops the
+//     remembered threats the frame sees through (ThreatMemory::observe).
+//   facing.rule Relevant (facing_rule.hpp): the soft terms and the Agile switch see only the
+//     relevant O_u points (ahead along the path, or within the braking distance), through
+//     Obstacles::unknown_costs; the direction comes from a PathTracker of the stack's own.
+//   on_depth_frame(t, DepthFrame): O_u.integrate(frame, t, static map) (Ttl: the same as the
+//     point overload), the tracker's clusters from frame.points_W, then the memory's check.
+//
 // Invalid input never throws from these calls: a frame with a non-finite origin or stamp is
 // ignored by O_u (non-finite points are dropped), non-finite odometry gives the supervisor's
 // zero twist with a message (CycleRecord::out.message), a planner InvalidInput is reported in
@@ -37,12 +52,15 @@
 #include <vector>
 
 #include "omnidwa/cycle_record.hpp"
+#include "omnidwa/depth_frame.hpp"
 #include "omnidwa/evasion.hpp"
+#include "omnidwa/facing_rule.hpp"
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/planner.hpp"
 #include "omnidwa/sampler.hpp"
 #include "omnidwa/supervisor.hpp"
+#include "omnidwa/threat_memory.hpp"
 #include "omnidwa/tracking.hpp"
 #include "omnidwa/unknown_obstacles.hpp"
 
@@ -70,6 +88,7 @@ struct AutonomyStackConfig {
   double cluster_tolerance_m = 0.0; //!< Tracker: euclidean_clusters tolerance (no default here)
   int cluster_min_points = 0;       //!< Tracker: euclidean_clusters min_points (no default here)
   ThreatTrackerParams tracker;
+  FacingParams facing;              //!< which O_u points the soft terms see (default: the paper)
 };
 
 class AutonomyStack {
@@ -90,6 +109,9 @@ class AutonomyStack {
   //! One depth frame: points in W, the camera's origin in W, stamp t_s [s]. Ignored unless
   //! config.unknown_obstacles.
   void on_depth_frame(double t_s, const std::vector<Vec3>& points_W, const Vec3& origin_W);
+  //! One depth frame with its camera model and image (see the file comment). O_u and the
+  //! tracker only when config.unknown_obstacles; the threat memory's check when it is on.
+  void on_depth_frame(double t_s, const DepthFrame& frame);
   //! The current set of external threat messages (used when threat_source is Artificial).
   void on_threats(const std::vector<ThreatMessage>& threats);
   //! One planning cycle at t_s from the odometry (T_W_B, twist in B). The record is valid
@@ -104,6 +126,11 @@ class AutonomyStack {
   const GlobalPath& path() const { return path_; }
   const AutonomyStackConfig& config() const { return config_; }
   const CycleRecord& last_cycle() const { return record_; }
+  const ThreatMemory& threat_memory() const { return memory_; }
+  //! The DWA's hard O_u set of the last cycle when the threat memory added a volume, else null.
+  const DistanceQuery* planner_unknown_with_threats() const { return combined_.get(); }
+  //! The relevant subset of the last cycle (facing Relevant), null when it was all of O_u.
+  const DistanceQuery* unknown_costs() const { return last_costs_; }
   //! Problems of every part's config (supervisor: vehicle, planner, evasion, supervisor params;
   //! O_u; tracker; the cluster parameters when threat_source is Tracker). Empty when valid.
   std::vector<std::string> problems() const;
@@ -121,6 +148,18 @@ class AutonomyStack {
   std::vector<ThreatMessage> threats_;  // the set of the current cycle
   std::vector<Vec3> frame_unknown_;     // scratch: a frame's non-static points
   CycleRecord record_;
+  void track_frame(double t_s, const std::vector<Vec3>& points_W, const Vec3& origin_W);
+  // threat memory
+  ThreatMemory memory_;
+  std::vector<ThreatMessage> reported_;  // scratch: the source's set before the memory
+  std::vector<Vec3> volume_;             // scratch: O_u + the threats' volume
+  std::unique_ptr<KdTreeMap> combined_;
+  BruteForceMap empty_{std::vector<Vec3>{}};  // the soft terms' set when O_u is off
+  // facing rule
+  RelevantObstacles relevant_;
+  PathTracker facing_tracker_;
+  std::uint64_t facing_path_id_ = 0;
+  const DistanceQuery* last_costs_ = nullptr;
 };
 
 }  // namespace omnidwa

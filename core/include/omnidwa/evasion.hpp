@@ -138,6 +138,9 @@ struct CandidateReport {
   bool collision_free = false;
   int first_colliding_sample = -1;  //!< sample index k (t = (k+1) dt), -1 if free
   bool blocked_by_unknown = false;  //!< the first hit was against O_u (else O_obs)
+  //! Not admissible: it would undo the previous evasion (EvasionConstraints::keep_along_W);
+  //! not simulated (collision_free false, first_colliding_sample -1).
+  bool undoes_previous = false;
   //! Diagnostic: smallest distance between the vehicle's bounding-sphere centre and the
   //! threat (propagated at constant velocity) over the sampled manoeuvre [m].
   double min_threat_distance_m = 0.0;
@@ -160,6 +163,15 @@ struct EvasionPlan {
 };
 const char* to_string(EvasionPlan::Status s);
 
+//! Extra rules for one plan() (threat memory, issue 13). The defaults change nothing.
+struct EvasionConstraints {
+  //! Non-zero: a candidate e with e . keep_along_W < -1e-9 |keep_along_W| is not admissible
+  //! (a second evasion of the same threat may not undo the first: pass the first's direction).
+  Vec3 keep_along_W = Vec3::Zero();
+  //! Check the braking after the manoeuvre even when EvasionParams::check_braking is off.
+  bool check_braking = false;
+};
+
 class EvasionPlanner {
  public:
   //! Invalid vehicle or params are listed by problems(); plan() then returns InvalidInput.
@@ -177,6 +189,11 @@ class EvasionPlanner {
   //! The same into `out`, reusing its buffers (no allocation once they have grown).
   void plan(const Pose& T_W_B, const Twist& twist_B, const ThreatMessage& threat, double now_s,
             const DistanceQuery* static_map, const DistanceQuery* unknown, EvasionPlan& out) const;
+  //! The same with constraints (inadmissible candidates are reported, undoes_previous, and
+  //! skipped; Aborted when no admissible candidate is free).
+  void plan(const Pose& T_W_B, const Twist& twist_B, const ThreatMessage& threat, double now_s,
+            const DistanceQuery* static_map, const DistanceQuery* unknown, const EvasionConstraints& constraints,
+            EvasionPlan& out) const;
 
   const VehicleModel& vehicle() const { return vehicle_; }
   const EvasionParams& params() const { return params_; }

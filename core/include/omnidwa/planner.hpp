@@ -28,7 +28,10 @@ struct VehicleState {
 //! What the planner sees of the world this cycle. Either pointer may be null.
 struct Obstacles {
   const DistanceQuery* static_map = nullptr;  //!< O_obs (the local map)
-  const DistanceQuery* unknown = nullptr;     //!< O_u
+  const DistanceQuery* unknown = nullptr;     //!< O_u (the hard constraint, eq. 1)
+  //! The O_u points the soft terms (eqs. 7, 8, their bounds) and the Agile switch (eq. 9)
+  //! see, when they differ from `unknown` (facing_rule.hpp; may be empty); null: `unknown`.
+  const DistanceQuery* unknown_costs = nullptr;
 };
 
 enum class PlanStatus { Ok, NoFeasibleTrajectory, GoalReached, InvalidInput };

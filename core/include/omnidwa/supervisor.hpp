@@ -57,6 +57,7 @@
 
 #include "omnidwa/evasion.hpp"
 #include "omnidwa/planner.hpp"
+#include "omnidwa/threat_memory.hpp"
 
 namespace omnidwa {
 
@@ -72,8 +73,17 @@ struct SupervisorParams {
   //! The Evade command at elapsed time t is the manoeuvre velocity at t + this (one control
   //! period ahead, like the dynamic window's command reached within dt).
   double evasion_lookahead_s = 0.2;
+  //! Threat memory (issue 13; threat_memory.hpp, docs/evasion.md "Threat memory"): the
+  //! AutonomyStack keeps lost threats (predicted at constant velocity) and plans the DWA
+  //! against their avoidance volume, evasion is checked against the whole static map with its
+  //! braking, and here a second evasion of a threat still in the threat set may not undo the
+  //! first (EvasionConstraints::keep_along_W). Off: the paper's supervisor, bit for bit.
+  bool threat_memory = false;
+  ThreatMemoryParams memory;  //!< used when threat_memory
   std::vector<std::string> validate() const;
 };
+//! The threat-memory fields' problems (validate() calls it), appended to p.
+void check_threat_memory(const SupervisorParams& params, std::vector<std::string>& p);
 
 //! Why a transition happened (the log writes the name, see to_string).
 enum class TransitionReason {
@@ -128,6 +138,11 @@ class Supervisor {
   //! The same into `out`, reusing its buffers.
   void step(double now_s, const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles,
             const std::vector<ThreatMessage>& threats, Rng& rng, SupervisorOutput& out);
+  //! The same with other maps for the evasion planner (its static_map and unknown; e.g. the
+  //! whole static map, and O_u without the threats' avoidance volume) than for the DWA.
+  void step(double now_s, const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles,
+            const Obstacles& evasion_obstacles, const std::vector<ThreatMessage>& threats, Rng& rng,
+            SupervisorOutput& out);
 
   //! Back to FollowPath with a fresh planner; forgets any evasion and the stall clock.
   void reset();
@@ -159,6 +174,11 @@ class Supervisor {
   std::uint64_t path_id_ = 0;
   PlannerMode last_mode_ = PlannerMode::Standard;
   std::vector<CpaResult> cpa_;  // scratch, per threat
+  // threat_memory: the last evasion entered (its threat and direction), while that threat is
+  // in the threat set.
+  bool last_evasion_valid_ = false;
+  int last_evasion_threat_id_ = -1;
+  Vec3 last_evasion_direction_W_ = Vec3::Zero();
 };
 
 }  // namespace omnidwa
