@@ -79,6 +79,7 @@ TEST(FacingRule, ObstacleBehindIsIgnoredByTheCostsButNotByEquationOne) {
     AutonomyStackConfig cfg;
     cfg.vehicle = test::omnicopter();
     cfg.planner.sampler.samples = 400;
+    cfg.planner.prune_by_cost_bound = false;  // every rollout's validity is decided (counted)
     cfg.unknown_obstacles = true;
     cfg.facing.rule = rule;
     auto s = std::make_unique<AutonomyStack>(cfg, std::vector<Vec3>{Vec3(50, 50, 0)}, LocalMapParams{}, 7);
@@ -112,6 +113,7 @@ TEST(FacingRule, ObstacleBehindIsIgnoredByTheCostsButNotByEquationOne) {
   // Paper: the same decisions as a planner given O_u alone (today's Obstacles), bit for bit.
   PlannerConfig pc;
   pc.sampler.samples = 400;
+  pc.prune_by_cost_bound = false;
   Planner direct(test::omnicopter(), pc);
   LocalMap map(std::vector<Vec3>{Vec3(50, 50, 0)}, LocalMapParams{});
   map.update(st.T_W_B.p_W);

@@ -176,18 +176,19 @@ TEST(ThreatMemory, InvalidParamsAreNamed) {
 }
 
 TEST(ThreatMemory, StackKeepsALostThreatAndTheReturnToThePathAvoidsIt) {
-  // The vehicle flies +x at 1 m/s; a threat 1.9 m ahead flies +x at 1 m/s as well (no risk:
+  // The vehicle flies +x at 1 m/s; a threat 1.7 m ahead flies +x at 1 m/s as well (no risk:
   // v_rel = 0). Then the source loses it.
   auto run = [](bool memory) {
     AutonomyStackConfig cfg;
     cfg.vehicle = test::omnicopter();
     cfg.planner.sampler.samples = 300;
+    cfg.planner.prune_by_cost_bound = false;  // every rollout's validity is decided (counted)
     cfg.threat_source = ThreatSource::Artificial;
     cfg.supervisor.threat_memory = memory;
     auto stack = std::make_unique<AutonomyStack>(cfg, std::vector<Vec3>{Vec3(50, 50, 0)}, LocalMapParams{}, 1);
     EXPECT_TRUE(stack->problems().empty());
     stack->set_path(straight(0, 10));
-    stack->on_threats({threat(Vec3(1.9, 0, 1.5), Vec3(1, 0, 0), 0.0, 5, 0.25)});
+    stack->on_threats({threat(Vec3(1.7, 0, 1.5), Vec3(1, 0, 0), 0.0, 5, 0.25)});
     stack->plan(0.0, at(Vec3(0, 0, 1.5), Vec3(1, 0, 0)));
     stack->on_threats({});  // lost (e.g. it left the camera's view)
     return stack;
