@@ -51,6 +51,13 @@
 //   5. Stalled: brake, until a new path arrives.
 //   6. The DWA: its command; GoalReached when it says so; Stalled on no progress.
 // Every transition carries a reason, a detail text and the time. Equal threat ids are the same threat.
+//
+// SupervisorParams::threat_memory (issue 13, off by default): every evasion is planned with
+// EvasionConstraints (the braking after the manoeuvre always checked; the maps of the step
+// overload's evasion_obstacles, which AutonomyStack sets to the whole static map and O_u), and
+// the direction of the last evasion entered is kept while its threat id is in the threat set:
+// an evasion planned for that threat again admits no candidate e with e . e_prev < -1e-9 (it
+// may not undo the first; Aborted -> brake when no admissible candidate is free).
 #include <cstdint>
 #include <string>
 #include <vector>
