@@ -257,7 +257,7 @@ io::Json trials_json(const TrialsSummary& s) {
   io::Json j;
   j.set("scenario", s.scenario);
   j.set("experiment", s.experiment);
-  j.set("labels", labels_json(s.labels));
+  j.set("labels", sim::labels_json(s.labels));
   j.set("base_seed", static_cast<std::int64_t>(s.base_seed));
   j.set("trials", s.trials);
   j.set("successes", s.successes);
@@ -285,7 +285,7 @@ io::Json scenario_geometry_json(const ScenarioSpec& spec) {
   io::Json j;
   j.set("name", spec.name);
   j.set("experiment", spec.experiment);
-  j.set("labels", labels_json(spec.labels));
+  j.set("labels", sim::labels_json(spec.labels));
   j.set("file", spec.file.empty() ? std::string() : std::filesystem::absolute(spec.file).lexically_normal().string());
   const Waypoint& w0 = spec.path.waypoints().front();
   j.set("start", pose_json(spec.start ? *spec.start : Pose{w0.p_W, w0.q_W_B}));

@@ -31,6 +31,7 @@ std::vector<std::string> ScenarioSpec::validate() const {
   add(threats.validate(), "");
   add(evasion.validate(), "");
   add(supervisor.validate(), "");
+  add(facing.validate(), "");
   if (threats.source == ThreatSpec::Tracker && !perception.camera)
     p.push_back("threats.source: tracker needs perception.camera: true");
   if (path.empty()) p.push_back("path: no waypoints");

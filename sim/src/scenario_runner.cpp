@@ -86,6 +86,7 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   stack_cfg.planner = spec.planner;
   stack_cfg.evasion = spec.evasion;
   stack_cfg.supervisor = spec.supervisor;
+  stack_cfg.facing = spec.facing;
   stack_cfg.unknown_obstacles = spec.perception.camera;
   stack_cfg.unknown = spec.perception.unknown;
   stack_cfg.threat_source = spec.threats.source == ThreatSpec::Artificial ? ThreatSource::Artificial

@@ -70,6 +70,29 @@ void describe(SupervisorParams& c, V& v) {
            "an evasion may end early once no threat is at risk, not before this");
   v.number("evasion_lookahead_s", c.evasion_lookahead_s, Range::non_negative(), "s",
            "the Evade command at t is the manoeuvre velocity at t + this");
+  v.flag("threat_memory", c.threat_memory,
+         "beyond the paper: keep reported threats (predicted) until seen gone or out of the local box; "
+         "a second evasion may not undo the first");
+  v.group("memory", c.memory, "threat memory (with threat_memory)");
+}
+
+template <class V>
+void describe(ThreatMemoryParams& c, V& v) {
+  using config::Range;
+  v.number("local_box_half_extent_m", c.local_box_half_extent_m, Range::positive(), "m",
+           "a threat predicted farther than this from the vehicle on any axis is dropped");
+  v.number("point_spacing_m", c.point_spacing_m, Range::positive(), "m", "spacing of the avoidance volume's points");
+  v.number("volume_margin_m", c.volume_margin_m, Range::non_negative(), "m", "added to the threat's radius");
+  v.number("gone_margin_m", c.gone_margin_m, Range::non_negative(), "m",
+           "a pixel must see this far past the threat's far side to call it gone");
+}
+
+template <class V>
+void describe(FacingParams& c, V& v) {
+  using config::Range;
+  v.choice("rule", c.rule, {{"paper", FacingRule::Paper}, {"relevant", FacingRule::Relevant}},
+           "paper: eqs. 7-9 over all of O_u; relevant: only O_u points ahead or within braking distance");
+  v.number("braking_margin_m", c.braking_margin_m, Range::non_negative(), "m", "relevant: added to the braking distance");
 }
 
 //! The local map's settings; keys as in a scenario's `map:` block (which also holds the static

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "omnidwa/evasion.hpp"
+#include "omnidwa/facing_rule.hpp"
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/local_map.hpp"
@@ -115,6 +116,7 @@ struct ScenarioSpec {
   ThreatSpec threats;
   EvasionParams evasion;
   SupervisorParams supervisor;  //!< incl. stall_time_s / stall_progress_m (-> Stalled)
+  FacingParams facing;          //!< which O_u points the soft terms and the Agile switch see
 
   //! Every problem of every part (vehicle, planner, map, simulation), naming the field.
   std::vector<std::string> validate() const;

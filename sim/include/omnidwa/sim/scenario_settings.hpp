@@ -92,6 +92,7 @@ void describe(ScenarioSpec& s, V& v) {
   v.group("threats", s.threats, "where the supervisor's threat messages come from (ThreatSpec)");
   v.group("evasion", s.evasion, "the evasion manoeuvre (EvasionParams, paper II-D)");
   v.group("supervisor", s.supervisor, "the supervisor state machine (SupervisorParams)");
+  v.group("facing", s.facing, "beyond the paper: which O_u points eqs. 7-9 see (FacingParams)");
   v.group("randomization", s.randomization, "per-trial jitter for `omnidwa trials` (RandomizationSpec)");
 }
 
