@@ -16,6 +16,7 @@ add_library(omnidwa_core
   src/cost_weights.cpp
   src/cost_terms.cpp
   src/planner_config.cpp
+  src/planner_safety_config.cpp
   src/planner.cpp
   src/planner/cycle_context.cpp
   src/planner/plain_evaluator.cpp
@@ -25,6 +26,7 @@ add_library(omnidwa_core
   src/distance_field.cpp
   src/path_distance.cpp
   src/depth_frame.cpp
+  src/observed_space.cpp
   src/unknown_obstacles.cpp
   src/evasion.cpp
   src/supervisor.cpp

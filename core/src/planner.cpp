@@ -157,7 +157,29 @@ struct Planner::Impl {
       c.unknown_bounds = &unknown_bounds;
     }
     c.prune_margin = prune_margin(c.w);
+    set_safety_constraints(config, vehicle, obstacles, state, out.mode, c);
     return c;
+  }
+
+  // Step 5's safety constraints (beyond the paper): this mode's tilt envelope and the braking rule.
+  void set_safety_constraints(const PlannerConfig& config, const VehicleModel& vehicle, const Obstacles& obstacles,
+                              const VehicleState& state, PlannerMode mode, CycleContext& c) const {
+    const double tilt_max = mode == PlannerMode::Agile ? config.tilt_max_agile_rad : config.tilt_max_standard_rad;
+    if (tilt_max > 0.0) {
+      const Quat& q = state.T_W_B.q_W_B;
+      const double z_max = std::cos(tilt_max);
+      c.tilt_on = true;
+      c.tilt_start_z = 1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y());
+      c.tilt_recover = c.tilt_start_z < z_max;
+      c.tilt_floor_z = std::min(z_max, c.tilt_start_z);
+    }
+    if (config.braking_rule && obstacles.observed) {
+      c.observed = obstacles.observed;
+      c.brake_margin_m = checker.reach_radius();
+      c.brake_spacing_m = std::max(0.01, 0.5 * c.brake_margin_m);
+      c.brake_latency_s = config.braking_latency_s;
+      for (std::size_t d = 0; d < 3; ++d) c.brake_accel[d] = vehicle.limits.acceleration_max[d];
+    }
   }
 
   // Step 5: the evaluation this configuration asks for.

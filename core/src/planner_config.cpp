@@ -29,6 +29,7 @@ std::vector<std::string> PlannerConfig::validate() const {
   for (auto& e : standard.validate("planner.weights.standard")) p.push_back(std::move(e));
   for (auto& e : agile.validate("planner.weights.agile")) p.push_back(std::move(e));
   for (auto& e : path.validate()) p.push_back(std::move(e));
+  for (auto& e : validate_safety()) p.push_back(std::move(e));
   return p;
 }
 

@@ -20,6 +20,8 @@
 
 namespace omnidwa {
 
+class ObservedSpace;  // observed_space.hpp
+
 struct VehicleState {
   Pose T_W_B;
   Twist twist_B;  //!< current body twist
@@ -29,6 +31,9 @@ struct VehicleState {
 struct Obstacles {
   const DistanceQuery* static_map = nullptr;  //!< O_obs (the local map)
   const DistanceQuery* unknown = nullptr;     //!< O_u
+  //! What the camera has observed to be free, for PlannerConfig::braking_rule (null = the
+  //! rule is off even if configured). Pass it whenever unknown obstacles are enabled.
+  const ObservedSpace* observed = nullptr;
 };
 
 enum class PlanStatus { Ok, NoFeasibleTrajectory, GoalReached, InvalidInput };
@@ -43,7 +48,10 @@ struct PlanCounts {
   std::size_t feasible = 0;          //!< shown valid (and scored)
   std::size_t pruned = 0;            //!< dropped by the cost bound before their validity was known
   std::size_t evaluated = 0;         //!< commands evaluated before the deadline (= sampled without one)
-                                     //!< = feasible + rejected_static + rejected_unknown + pruned
+                                     //!< = feasible + rejected_static + rejected_unknown
+                                     //!<   + rejected_tilt + rejected_unobserved + pruned
+  std::size_t rejected_tilt = 0;     //!< a pose beyond the tilt envelope (tested before eq. 1)
+  std::size_t rejected_unobserved = 0;  //!< valid (eq. 1) but its stopping segment leaves observed free space
 };
 
 struct PlanResult {

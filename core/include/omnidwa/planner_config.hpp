@@ -57,6 +57,21 @@ struct PlannerConfig {
   //! on the machine's speed (not deterministic).
   double deadline_s = 0.0;
   bool record_all_rollouts = false;  //!< keep every rollout's costs for visualisation
+  // Safety constraints beyond the paper (issue 13; docs/planner.md "Safety constraints").
+  // Each only removes samples (a hard constraint like eq. 1), so the pruning stays exact.
+  //! Tilt envelope [rad], per mode: the angle between the body z axis and world z must not
+  //! exceed this at any of a rollout's K poses (PlanCounts::rejected_tilt). 0 = unlimited (the
+  //! paper); else in (0, pi]. A start pose already beyond it: see docs/planner.md.
+  double tilt_max_standard_rad = 0.0;
+  double tilt_max_agile_rad = 0.0;
+  //! Braking rule: with an ObservedSpace in Obstacles::observed, a command whose stopping
+  //! segment (from the rollout's end pose and end velocity, at the acceleration limits, plus
+  //! braking_latency_s of travel) leaves observed free space is rejected
+  //! (PlanCounts::rejected_unobserved). Off = the paper.
+  bool braking_rule = false;
+  double braking_latency_s = 0.2;  //!< >= 0: travel at the end speed before braking starts
+  //! The problems of the safety-constraint fields above (validate() includes them).
+  std::vector<std::string> validate_safety() const;
   double max_quaternion_norm_error = kQuatNormTolerance;  //!< state quaternion must have |norm - 1| <= this
   std::vector<std::string> validate() const;
   //! This configuration with every speed-up that the paper does not have turned off (per-sphere

@@ -61,6 +61,8 @@ struct BestFirstEvaluator::Run {
     e.counts.pruned += s.pruned[i];
     e.counts.rejected_static += s.hit_static[i] >= 0;
     e.counts.rejected_unknown += s.hit_unknown[i] >= 0;
+    e.counts.rejected_tilt += s.constraint[i] == kTiltEnvelope;
+    e.counts.rejected_unobserved += s.constraint[i] == kBrakingRule;
     if (s.total[i] < e.best_J || (s.total[i] == e.best_J && s.total[i] < CycleContext::kInf && i < e.best))
       e.best_J = s.total[i], e.best = i;
     ++decided;
@@ -216,7 +218,8 @@ Evaluation BestFirstEvaluator::run(CycleContext& c) {
   r.e.deadline_hit = n_bound < c.n;
   r.pass2(done_chunks, n_bound);
   r.e.counts.evaluated = r.decided;
-  r.e.counts.feasible = r.decided - r.e.counts.rejected_static - r.e.counts.rejected_unknown - r.e.counts.pruned;
+  r.e.counts.feasible = r.decided - r.e.counts.rejected_static - r.e.counts.rejected_unknown -
+                       r.e.counts.rejected_tilt - r.e.counts.rejected_unobserved - r.e.counts.pruned;
   return r.e;
 }
 

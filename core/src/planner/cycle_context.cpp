@@ -49,6 +49,7 @@ void SampleBuffers::resize(std::size_t n, std::size_t k) {
   feasible_count.resize(chunk_count(n));
   pruned_count.resize(chunk_count(n));
   pruned.resize(n);
+  constraint.resize(n);
 }
 
 void CycleContext::sample_range(std::size_t first, std::size_t last) {
@@ -121,6 +122,7 @@ double CycleContext::finish_pruned(std::size_t i, double* cst, double bound, boo
   auto prune = [&] {
     was_pruned = true;
     s.hit_static[i] = s.hit_unknown[i] = -1;
+    s.constraint[i] = kNoConstraint;
     reject(i);
     return kInf;
   };
@@ -154,6 +156,39 @@ double CycleContext::finish_pruned(std::size_t i, double* cst, double bound, boo
   return J;
 }
 
+bool CycleContext::within_tilt(std::size_t i) const {
+  const std::size_t j0 = s.rollouts.index(i, 0);
+  const double* qx = s.rollouts.qx.data() + j0;
+  const double* qy = s.rollouts.qy.data() + j0;
+  for (std::size_t k = 0; k < K; ++k)
+    if (1.0 - 2.0 * (qx[k] * qx[k] + qy[k] * qy[k]) < tilt_floor_z) return false;
+  if (tilt_recover) {
+    const double z_end = 1.0 - 2.0 * (qx[K - 1] * qx[K - 1] + qy[K - 1] * qy[K - 1]);
+    if (!(z_end > tilt_start_z + kTiltRecoverEps)) return false;
+  }
+  return true;
+}
+
+bool CycleContext::stops_in_observed_space(std::size_t i) const {
+  const Vec3 v_B(s.twists.v[0][i], s.twists.v[1][i], s.twists.v[2][i]);
+  const double speed = v_B.norm();
+  if (speed <= kHoverSpeed) return true;  // hover: nothing to stop from
+  // Conservative deceleration: the smallest limit of the body axes the velocity has a
+  // component on (the box limits would allow min_d a_d / |u_d| >= that).
+  double a = kInf;
+  for (int d = 0; d < 3; ++d)
+    if (std::abs(v_B[d]) > 1e-9 * speed) a = std::min(a, brake_accel[static_cast<std::size_t>(d)]);
+  const double dist = speed * speed / (2.0 * a) + speed * brake_latency_s;
+  const Vec3 p_end = s.rollouts.position(i, K - 1);
+  const Vec3 u_W = s.rollouts.orientation(i, K - 1) * (v_B / speed);  // end velocity direction in W
+  const int m = std::clamp(static_cast<int>(std::ceil(dist / brake_spacing_m)), 1, kMaxBrakingPoints - 1);
+  for (int j = 0; j <= m; ++j) {
+    const Vec3 p = p_end + (dist * static_cast<double>(j) / static_cast<double>(m)) * u_W;
+    if (!observed->observed_free(p, brake_margin_m)) return false;
+  }
+  return true;
+}
+
 Evaluation CycleContext::reduce_chunks(std::size_t done_chunks) {
   Evaluation e;
   e.best = n;
@@ -161,6 +196,7 @@ Evaluation CycleContext::reduce_chunks(std::size_t done_chunks) {
   const std::size_t n_eval = std::min(n, done_chunks * kChunk);
   for (std::size_t i = n_eval; i < n; ++i) {  // not evaluated (deadline): neither valid nor rejected
     s.hit_static[i] = s.hit_unknown[i] = -1;
+    s.constraint[i] = kNoConstraint;
     s.pruned[i] = 0;
     for (auto& cc : s.costs) cc[i] = kNaN;
     s.total[i] = kInf;
@@ -175,9 +211,12 @@ Evaluation CycleContext::reduce_chunks(std::size_t done_chunks) {
   for (std::size_t i = 0; i < n_eval; ++i) {
     e.counts.rejected_static += s.hit_static[i] >= 0;
     e.counts.rejected_unknown += s.hit_unknown[i] >= 0;
+    e.counts.rejected_tilt += s.constraint[i] == kTiltEnvelope;
+    e.counts.rejected_unobserved += s.constraint[i] == kBrakingRule;
   }
   for (std::size_t c = 0; c < done_chunks; ++c) e.counts.pruned += s.pruned_count[c];
-  e.counts.feasible = n_eval - e.counts.rejected_static - e.counts.rejected_unknown - e.counts.pruned;
+  e.counts.feasible = n_eval - e.counts.rejected_static - e.counts.rejected_unknown - e.counts.rejected_tilt -
+                      e.counts.rejected_unobserved - e.counts.pruned;
   return e;
 }
 

@@ -20,6 +20,7 @@
 #include "omnidwa/collision.hpp"
 #include "omnidwa/cost_bounds.hpp"
 #include "omnidwa/cost_terms.hpp"
+#include "omnidwa/observed_space.hpp"
 #include "omnidwa/planner.hpp"
 
 namespace omnidwa::planner_detail {
@@ -68,9 +69,13 @@ struct SampleBuffers {
   std::vector<std::uint32_t> feasible_count;  // per chunk
   std::vector<std::uint32_t> pruned_count;    // per chunk
   std::vector<std::uint8_t> pruned;           // per sample
+  std::vector<std::uint8_t> constraint;       // per sample: the safety constraint that rejected it (Constraint)
 
   void resize(std::size_t n, std::size_t k);
 };
+
+//! Which safety constraint (PlannerConfig, beyond the paper) rejected a sample.
+enum Constraint : std::uint8_t { kNoConstraint = 0, kTiltEnvelope = 1, kBrakingRule = 2 };
 
 //! What an evaluation found: the arg-min of eq. 2 (ties to the lowest index) and the counts.
 struct Evaluation {
@@ -117,6 +122,17 @@ struct CycleContext {
   const UnknownCostBounds* unknown_bounds = nullptr;
   //! Pruning margin for the rounding of the terms a partial sum skips (sum w * rounding_below_zero).
   double prune_margin = 0.0;
+  // Safety constraints (beyond the paper), set by begin_cycle.
+  //! Tilt envelope: every pose's body-z world-z component 1 - 2(qx^2 + qy^2) must be >= tilt_floor_z
+  //! = min(cos(max tilt), start's); when the start is beyond the envelope (tilt_recover), the end
+  //! pose's must also exceed the start's (tilt_start_z) by kTiltRecoverEps.
+  bool tilt_on = false, tilt_recover = false;
+  double tilt_floor_z = -1.0, tilt_start_z = 1.0;
+  //! Braking rule: the observed space (null = off), margin (the vehicle's reach), sample spacing
+  //! along the stopping segment, latency, linear acceleration limits (body axes).
+  const ObservedSpace* observed = nullptr;
+  double brake_margin_m = 0.0, brake_spacing_m = 0.0, brake_latency_s = 0.0;
+  std::array<double, 3> brake_accel{};
 
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -133,11 +149,32 @@ struct CycleContext {
     if (checker.rollout_clear_by_bound(d0, speed(i), H)) return -1;
     return checker.first_collision(s.rollouts, i, *map);
   }
-  //! eq. 1 against O_obs, then O_u, into hit_static[i], hit_unknown[i]; true if valid.
+  //! The tilt envelope over rollout i's K poses (see tilt_floor_z).
+  bool within_tilt(std::size_t i) const;
+  //! The braking rule for rollout i (whose K poses are computed): its stopping segment lies in
+  //! observed free space, or its speed is at most kHoverSpeed.
+  bool stops_in_observed_space(std::size_t i) const;
+  static constexpr double kTiltRecoverEps = 1e-9;
+  static constexpr double kHoverSpeed = 0.01;       //!< [m/s] at most this: no stopping segment
+  static constexpr int kMaxBrakingPoints = 64;      //!< along one stopping segment (spacing grows past it)
+  //! The tilt envelope (before any map query), eq. 1 against O_obs, then O_u, into
+  //! hit_static[i], hit_unknown[i], then the braking rule; the safety constraint that rejected
+  //! it into constraint[i]. True if valid.
   bool check_validity(std::size_t i) {
+    s.constraint[i] = kNoConstraint;
+    if (tilt_on && !within_tilt(i)) {
+      s.hit_static[i] = s.hit_unknown[i] = -1;
+      s.constraint[i] = kTiltEnvelope;
+      return false;
+    }
     s.hit_static[i] = first_hit(i, stat, d0_static);                              // eq. 1, O_obs
     s.hit_unknown[i] = s.hit_static[i] < 0 ? first_hit(i, unk, d0_unknown) : -1;  // eq. 1, O_u
-    return s.hit_static[i] < 0 && s.hit_unknown[i] < 0;
+    const bool valid = s.hit_static[i] < 0 && s.hit_unknown[i] < 0;
+    if (valid && observed && !stops_in_observed_space(i)) {
+      s.constraint[i] = kBrakingRule;
+      return false;
+    }
+    return valid;
   }
   void reject(std::size_t i) {
     for (auto& cc : s.costs) cc[i] = kNaN;
