@@ -329,6 +329,7 @@ RolloutRecord Planner::last_rollouts() const {
   r.stages = m.stages;
   r.first_collision_static = m.hit_static;
   r.first_collision_unknown = m.hit_unknown;
+  r.rejected_constraint = m.constraint;
   for (int t = 0; t < kCostTermCount; ++t) r.costs[t] = m.costs[t];
   r.total = m.total;
   return r;

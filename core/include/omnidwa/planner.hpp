@@ -83,6 +83,9 @@ struct RolloutRecord {
   std::span<const SampleStage> stages;
   std::span<const int> first_collision_static;   //!< -1 valid, else first colliding pose
   std::span<const int> first_collision_unknown;
+  //! The safety constraint that rejected it: 0 none, 1 tilt envelope (tested before eq. 1, so
+  //! its first_collision_* are -1), 2 braking rule.
+  std::span<const std::uint8_t> rejected_constraint;
   std::span<const double> costs[kCostTermCount]; //!< raw; NaN for rejected rollouts
   std::span<const double> total;                 //!< J; +inf for rejected rollouts
 };

@@ -75,6 +75,7 @@ struct SampleBuffers {
 };
 
 //! Which safety constraint (PlannerConfig, beyond the paper) rejected a sample.
+//! (The values of RolloutRecord::rejected_constraint.)
 enum Constraint : std::uint8_t { kNoConstraint = 0, kTiltEnvelope = 1, kBrakingRule = 2 };
 
 //! What an evaluation found: the arg-min of eq. 2 (ties to the lowest index) and the counts.

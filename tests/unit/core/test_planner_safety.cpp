@@ -245,6 +245,9 @@ TEST(PlannerSafety, BrakingRuleRejectsCommandsThatCannotStopInObservedSpace) {
     const Pose end = rec.rollouts->end_pose(i);
     const Vec3 stop = end.p_W + end.q_W_B * (t.v_B / speed) * d;
     const bool free = seen.observed_free(end.p_W, reach) && seen.observed_free(stop, reach);
+    EXPECT_EQ(rec.rejected_constraint[i] == 2,
+              !std::isfinite(rec.total[i]) && rec.first_collision_static[i] < 0 && rec.first_collision_unknown[i] < 0)
+        << i;  // no obstacles here: every rejection is the braking rule's
     if (std::isfinite(rec.total[i])) {
       EXPECT_TRUE(free) << i;
       fastest_ok = std::max(fastest_ok, speed);
