@@ -62,7 +62,8 @@ void run_cycles(benchmark::State& st, bool warm) {
     benchmark::DoNotOptimize(r.command);
   }
   st.counters["feasible"] = static_cast<double>(r.counts.feasible);
-  st.counters["rejected"] = static_cast<double>(r.counts.rejected_static + r.counts.rejected_unknown);
+  st.counters["rejected"] = static_cast<double>(r.counts.rejected_static + r.counts.rejected_unknown +
+                                                r.counts.rejected_tilt + r.counts.rejected_unobserved);
   st.counters["pruned"] = static_cast<double>(r.counts.pruned);
   st.SetLabel(std::string(sim::to_string(kind)) + (field ? "/distance-field" : "/kdtree") + (warm ? "/warm" : ""));
 }
