@@ -25,6 +25,7 @@ add_library(omnidwa_core
   src/distance_field.cpp
   src/path_distance.cpp
   src/depth_frame.cpp
+  src/observed_space.cpp
   src/unknown_obstacles.cpp
   src/evasion.cpp
   src/supervisor.cpp

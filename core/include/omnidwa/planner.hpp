@@ -20,6 +20,8 @@
 
 namespace omnidwa {
 
+class ObservedSpace;  // observed_space.hpp
+
 struct VehicleState {
   Pose T_W_B;
   Twist twist_B;  //!< current body twist
@@ -32,6 +34,9 @@ struct Obstacles {
   //! The O_u points the soft terms (eqs. 7, 8, their bounds) and the Agile switch (eq. 9)
   //! see, when they differ from `unknown` (facing_rule.hpp; may be empty); null: `unknown`.
   const DistanceQuery* unknown_costs = nullptr;
+  //! What the camera has observed to be free, for PlannerConfig::braking_rule (null = the
+  //! rule is off even if configured). Pass it whenever unknown obstacles are enabled.
+  const ObservedSpace* observed = nullptr;
 };
 
 enum class PlanStatus { Ok, NoFeasibleTrajectory, GoalReached, InvalidInput };
@@ -46,7 +51,10 @@ struct PlanCounts {
   std::size_t feasible = 0;          //!< shown valid (and scored)
   std::size_t pruned = 0;            //!< dropped by the cost bound before their validity was known
   std::size_t evaluated = 0;         //!< commands evaluated before the deadline (= sampled without one)
-                                     //!< = feasible + rejected_static + rejected_unknown + pruned
+                                     //!< = feasible + rejected_static + rejected_unknown
+                                     //!<   + rejected_tilt + rejected_unobserved + pruned
+  std::size_t rejected_tilt = 0;     //!< a pose beyond the tilt envelope (tested before eq. 1)
+  std::size_t rejected_unobserved = 0;  //!< valid (eq. 1) but its stopping segment leaves observed free space
 };
 
 struct PlanResult {
@@ -78,6 +86,9 @@ struct RolloutRecord {
   std::span<const SampleStage> stages;
   std::span<const int> first_collision_static;   //!< -1 valid, else first colliding pose
   std::span<const int> first_collision_unknown;
+  //! The safety constraint that rejected it: 0 none, 1 tilt envelope (tested before eq. 1, so
+  //! its first_collision_* are -1), 2 braking rule.
+  std::span<const std::uint8_t> rejected_constraint;
   std::span<const double> costs[kCostTermCount]; //!< raw; NaN for rejected rollouts
   std::span<const double> total;                 //!< J; +inf for rejected rollouts
 };

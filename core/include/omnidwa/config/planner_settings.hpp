@@ -60,6 +60,13 @@ void describe(PlannerConfig& c, V& v) {
   v.flag("record_all_rollouts", c.record_all_rollouts, "keep every rollout's costs for visualisation (turns pruning off)");
   v.number("max_quaternion_norm_error", c.max_quaternion_norm_error, Range::positive(), "",
            "the state quaternion must have |norm - 1| <= this");
+  v.angle_deg("tilt_max_standard_deg", c.tilt_max_standard_rad, Range::in(0.0, 180.0),
+              "beyond the paper: Standard mode's largest tilt of body z from world z on a rollout pose; 0 = unlimited");
+  v.angle_deg("tilt_max_agile_deg", c.tilt_max_agile_rad, Range::in(0.0, 180.0), "... the same in Agile mode");
+  v.flag("braking_rule", c.braking_rule,
+         "beyond the paper: reject a command whose stopping segment leaves the space the camera saw free");
+  v.number("braking_latency_s", c.braking_latency_s, Range::non_negative(), "s",
+           "braking rule: travel at the end speed before braking starts");
   v.group("sampler", c.sampler, "the sampler (SamplerConfig)");
   v.section("weights", "the weights of eq. 2 (one key per cost term)", [&](auto& w) {
     w.group("standard", c.standard, "Standard mode weights");
