@@ -3,6 +3,7 @@
 // (O_u), the threat tracker, evasion and the supervisor, and the local static map.
 #include "omnidwa/config/setting.hpp"
 #include "omnidwa/evasion.hpp"
+#include "omnidwa/facing_rule.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/supervisor.hpp"
 #include "omnidwa/tracking.hpp"
