@@ -87,8 +87,8 @@ TEST(PlannerSafety, DefaultsAreOffAndInvalidValuesAreNamed) {
   auto has = [&](const char* what) {
     return std::any_of(p.begin(), p.end(), [&](const std::string& e) { return e.find(what) != std::string::npos; });
   };
-  EXPECT_TRUE(has("planner.tilt_max_standard_rad")) << ::testing::PrintToString(p);
-  EXPECT_TRUE(has("planner.tilt_max_agile_rad"));
+  EXPECT_TRUE(has("planner.tilt_max_standard_deg")) << ::testing::PrintToString(p);
+  EXPECT_TRUE(has("planner.tilt_max_agile_deg"));
   EXPECT_TRUE(has("planner.braking_latency_s"));
   c = PlannerConfig{};
   c.tilt_max_agile_rad = INFINITY;
