@@ -1,4 +1,5 @@
 #include "omnidwa/io/map_cache.hpp"
+#include "omnidwa/io/map_settings.hpp"
 
 #include <unistd.h>
 
@@ -235,25 +236,7 @@ std::string env(const char* name) {
 
 }  // namespace
 
-std::vector<std::string> StaticMapParams::validate() const {
-  std::vector<std::string> problems;
-  const auto positive = [&](const char* name, double v) {
-    if (!(std::isfinite(v) && v > 0.0)) {
-      std::ostringstream ss;
-      ss << name << " = " << v << " must be finite and > 0";
-      problems.push_back(ss.str());
-    }
-  };
-  positive("spacing_m", spacing_m);
-  positive("voxel_size_m", voxel_size_m);
-  if (!all_finite(voxel_origin_W)) {
-    std::ostringstream ss;
-    ss << "voxel_origin_W = (" << voxel_origin_W.x() << ", " << voxel_origin_W.y() << ", " << voxel_origin_W.z()
-       << ") must be finite";
-    problems.push_back(ss.str());
-  }
-  return problems;
-}
+std::vector<std::string> StaticMapParams::validate() const { return config::range_problems(*this, ""); }
 
 std::uint64_t static_map_cache_key(const std::vector<std::filesystem::path>& stl_files, const StaticMapParams& p) {
   check_inputs(stl_files, p);

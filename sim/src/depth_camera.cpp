@@ -1,4 +1,5 @@
 #include "omnidwa/sim/depth_camera.hpp"
+#include "omnidwa/sim/scenario_settings.hpp"
 #include "omnidwa/validation.hpp"
 
 #include <embree3/rtcore.h>
@@ -78,25 +79,11 @@ double DepthCameraParams::vertical_fov_deg() const {
 }
 
 std::vector<std::string> DepthCameraParams::validate() const {
-  std::vector<std::string> p;
-  if (width_px < 1 || width_px > 16384)
-    p.push_back("width_px must be in [1, 16384], got " + std::to_string(width_px));
-  if (height_px < 1 || height_px > 16384)
-    p.push_back("height_px must be in [1, 16384], got " + std::to_string(height_px));
-  if (!std::isfinite(horizontal_fov_deg) || horizontal_fov_deg <= 0.0 || horizontal_fov_deg >= 180.0)
-    p.push_back("horizontal_fov_deg must be in (0, 180), got " + format_number(horizontal_fov_deg));
-  if (!std::isfinite(min_range_m) || min_range_m <= 0.0)
-    p.push_back("min_range_m must be finite and > 0, got " + format_number(min_range_m));
-  if (!std::isfinite(max_range_m) || !(max_range_m > min_range_m))
+  // The ranges from the description (scenario_settings.hpp); the one cross-field check by hand.
+  std::vector<std::string> p = config::range_problems(*this, "");
+  if (std::isfinite(max_range_m) && !(max_range_m > min_range_m))  // non-finite: the range check above
     p.push_back("max_range_m must be finite and > min_range_m (" + format_number(min_range_m) + "), got " +
                 format_number(max_range_m));
-  if (!std::isfinite(rate_hz) || rate_hz <= 0.0)
-    p.push_back("rate_hz must be finite and > 0, got " + format_number(rate_hz));
-  if (!std::isfinite(noise_stddev_m) || noise_stddev_m < 0.0)
-    p.push_back("noise_stddev_m must be finite and >= 0, got " + format_number(noise_stddev_m));
-  if (!std::isfinite(noise_per_m2) || noise_per_m2 < 0.0)
-    p.push_back("noise_per_m2 must be finite and >= 0, got " + format_number(noise_per_m2));
-  if (pixel_stride < 1) p.push_back("pixel_stride must be >= 1, got " + std::to_string(pixel_stride));
   return p;
 }
 
