@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "omnidwa/geometry.hpp"
+#include "omnidwa/global_path.hpp"
 
 namespace omnidwa::test {
 
@@ -23,6 +24,14 @@ inline Quat random_quat(std::mt19937_64& rng) {
   Quat q(n(rng), n(rng), n(rng), n(rng));
   q.normalize();
   return q;
+}
+
+//! A straight path along +x at z = 1.5 from x0 to x1, waypoints every 0.1 m, level orientation.
+inline GlobalPath straight_path(double x0, double x1) {
+  std::vector<Waypoint> w;
+  const int n = static_cast<int>(std::lround((x1 - x0) / 0.1));
+  for (int i = 0; i <= n; ++i) w.push_back({Vec3(x0 + 0.1 * i, 0, 1.5), Quat::Identity()});
+  return GlobalPath(w);
 }
 
 //! A draw from U(lo, hi).

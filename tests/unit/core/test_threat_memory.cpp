@@ -4,18 +4,14 @@
 
 #include "omnidwa/autonomy_stack.hpp"
 #include "omnidwa/threat_memory.hpp"
+#include "omnidwa_test_support.hpp"
 #include "omnidwa_test_vehicle.hpp"
 
 using namespace omnidwa;
 
 namespace {
 
-GlobalPath straight(double x0, double x1) {
-  std::vector<Waypoint> w;
-  const int n = static_cast<int>(std::lround((x1 - x0) / 0.1));
-  for (int i = 0; i <= n; ++i) w.push_back({Vec3(x0 + 0.1 * i, 0, 1.5), Quat::Identity()});
-  return GlobalPath(w);
-}
+GlobalPath straight(double x0, double x1) { return test::straight_path(x0, x1); }
 
 ThreatMessage threat(const Vec3& p, const Vec3& v, double stamp, int id, double radius = 0.1) {
   ThreatMessage m;
