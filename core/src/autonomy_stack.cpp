@@ -23,7 +23,8 @@ AutonomyStack::AutonomyStack(AutonomyStackConfig config, LocalMap& static_map, s
       unknown_(config_.unknown),
       tracker_(config_.tracker),
       rng_(seed),
-      memory_(config_.supervisor.memory) {}
+      memory_(config_.supervisor.memory),
+      observed_(config_.observed) {}
 
 AutonomyStack::AutonomyStack(AutonomyStackConfig config, std::vector<Vec3> static_points_W, LocalMapParams map_params,
                              std::uint64_t seed)
@@ -34,7 +35,8 @@ AutonomyStack::AutonomyStack(AutonomyStackConfig config, std::vector<Vec3> stati
       unknown_(config_.unknown),
       tracker_(config_.tracker),
       rng_(seed),
-      memory_(config_.supervisor.memory) {}
+      memory_(config_.supervisor.memory),
+      observed_(config_.observed) {}
 
 AutonomyStack::~AutonomyStack() = default;
 
@@ -43,6 +45,8 @@ std::vector<std::string> AutonomyStack::problems() const {
   if (config_.unknown_obstacles)
     for (const auto& e : unknown_.problems()) p.push_back(e);
   for (auto& e : config_.facing.validate()) p.push_back(std::move(e));
+  if (config_.planner.braking_rule)
+    for (const auto& e : observed_.problems()) p.push_back(e);
   if (config_.threat_source == ThreatSource::Tracker) {
     for (const auto& e : tracker_.problems()) p.push_back(e);
     if (!(config_.cluster_tolerance_m > 0.0))
@@ -67,6 +71,7 @@ void AutonomyStack::on_depth_frame(double t_s, const DepthFrame& frame) {
     track_frame(t_s, frame.points_W, frame.T_W_C.p_W);
   }
   if (config_.supervisor.threat_memory) memory_.observe(frame, t_s);
+  if (config_.planner.braking_rule && config_.unknown_obstacles) observed_.add(frame, t_s);
 }
 
 void AutonomyStack::track_frame(double t_s, const std::vector<Vec3>& points_W, const Vec3& origin_W) {
@@ -87,7 +92,10 @@ void AutonomyStack::track_frame(double t_s, const std::vector<Vec3>& points_W, c
 void AutonomyStack::on_threats(const std::vector<ThreatMessage>& threats) { external_threats_ = threats; }
 
 CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& odometry) {
-  if (config_.unknown_obstacles) unknown_.expire(t_s);
+  if (config_.unknown_obstacles) {
+    unknown_.expire(t_s);                         // memory: ttl (the paper)
+    unknown_.forget_outside(odometry.T_W_B.p_W);  // memory: raycast (no-op for ttl)
+  }
   map_->update(odometry.T_W_B.p_W);
   threats_.clear();
   if (config_.threat_source == ThreatSource::Artificial)
@@ -95,6 +103,10 @@ CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& odometry) {
   else if (config_.threat_source == ThreatSource::Tracker)
     threats_ = tracker_.threats(t_s);
   Obstacles obstacles{&map_->local(), config_.unknown_obstacles ? &unknown_.query() : nullptr};
+  if (config_.planner.braking_rule && config_.unknown_obstacles) {
+    observed_.expire(t_s);
+    obstacles.observed = &observed_;
+  }
   Obstacles evasion_obstacles = obstacles;
   const Vec3& p_W = odometry.T_W_B.p_W;
   combined_.reset();

@@ -1,4 +1,5 @@
 #include "omnidwa/observed_space.hpp"
+#include "omnidwa/config/reactive_settings.hpp"
 
 #include <cmath>
 
@@ -6,14 +7,7 @@
 
 namespace omnidwa {
 
-std::vector<std::string> ObservedSpaceParams::validate() const {
-  std::vector<std::string> p;
-  if (max_frames < 1 || max_frames > 1000)
-    p.push_back("observed_space.max_frames must be in [1, 1000], got " + std::to_string(max_frames));
-  if (!std::isfinite(max_age_s) || max_age_s <= 0.0)
-    p.push_back("observed_space.max_age_s must be finite and > 0, got " + format_number(max_age_s));
-  return p;
-}
+std::vector<std::string> ObservedSpaceParams::validate() const { return config::range_problems(*this, "observed_space"); }
 
 ObservedSpace::ObservedSpace(ObservedSpaceParams params) : params_(params), problems_(params_.validate()) {
   if (problems_.empty()) ring_.resize(params_.max_frames);

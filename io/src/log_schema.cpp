@@ -64,6 +64,9 @@ Json cycle_json(const CycleRecord& c) {
     r.set("counts.sampled", plan.counts.sampled);
     r.set("counts.rejected_static", plan.counts.rejected_static);
     r.set("counts.rejected_unknown", plan.counts.rejected_unknown);
+    r.set("counts.rejected_tilt", plan.counts.rejected_tilt);
+    r.set("counts.rejected_unobserved", plan.counts.rejected_unobserved);
+    r.set("counts.pruned", plan.counts.pruned);
     r.set("counts.feasible", plan.counts.feasible);
     r.set("progress_m", plan.progress_m);
     r.set("local_goal", vec3(plan.local_goal.p_W));

@@ -28,6 +28,7 @@ std::vector<std::string> ScenarioSpec::validate() const {
   add(sim.validate(), "");
   add(perception.camera_params.validate(), "perception.camera_params.");
   config::append_rebased(p, perception.unknown.validate(), "unknown_obstacles", "perception.unknown");
+  config::append_rebased(p, perception.observed.validate(), "observed_space", "perception.observed");
   add(threats.validate(), "");
   add(evasion.validate(), "");
   add(supervisor.validate(), "");

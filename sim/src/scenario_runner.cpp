@@ -87,6 +87,7 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   stack_cfg.evasion = spec.evasion;
   stack_cfg.supervisor = spec.supervisor;
   stack_cfg.facing = spec.facing;
+  stack_cfg.observed = spec.perception.observed;
   stack_cfg.unknown_obstacles = spec.perception.camera;
   stack_cfg.unknown = spec.perception.unknown;
   stack_cfg.threat_source = spec.threats.source == ThreatSpec::Artificial ? ThreatSource::Artificial
@@ -109,8 +110,11 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   vehicle.reset(s0);
 
   // Perception: the depth camera's frames go to the stack (O_u, and clusters for the tracker).
+  // A frame is the depth image (for O_u's raycast memory, the threat memory's "seen gone" test
+  // and the braking rule's observed space) and its points (bit for bit those of capture()).
   std::unique_ptr<DepthCamera> camera;
-  std::vector<Vec3> cloud;
+  DepthImage image;
+  DepthFrame frame;
   if (spec.perception.camera) camera = std::make_unique<DepthCamera>(spec.perception.camera_params, world);
 
   std::unique_ptr<io::JsonLinesWriter> log;
@@ -138,8 +142,10 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
     const double t = step * dt;
     const RigidBodyState& st = vehicle.state();
     if (camera && step % frame_every == 0) {
-      camera->capture(st.T_W_B.compose(spec.vehicle.camera.T_B_C), sensor_rng, cloud);
-      stack.on_depth_frame(t, cloud, st.T_W_B.transform(spec.vehicle.camera.T_B_C.p_W));
+      const Pose T_W_C = st.T_W_B.compose(spec.vehicle.camera.T_B_C);
+      camera->capture_depth_image(T_W_C, sensor_rng, image);
+      to_depth_frame(spec.perception.camera_params, image, T_W_C, frame);
+      stack.on_depth_frame(t, frame);
     }
     if (step % plan_every == 0) {
       const VehicleState vs{st.T_W_B, Twist{st.v_B, st.omega_B}};

@@ -57,6 +57,7 @@
 #include "omnidwa/facing_rule.hpp"
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/local_map.hpp"
+#include "omnidwa/observed_space.hpp"
 #include "omnidwa/planner.hpp"
 #include "omnidwa/sampler.hpp"
 #include "omnidwa/supervisor.hpp"
@@ -89,6 +90,9 @@ struct AutonomyStackConfig {
   int cluster_min_points = 0;       //!< Tracker: euclidean_clusters min_points (no default here)
   ThreatTrackerParams tracker;
   FacingParams facing;              //!< which O_u points the soft terms see (default: the paper)
+  //! The recent depth frames the braking rule (planner.braking_rule) checks stopping points
+  //! against; filled by on_depth_frame(t, DepthFrame) while the rule and O_u are on.
+  ObservedSpaceParams observed;
 };
 
 class AutonomyStack {
@@ -127,6 +131,7 @@ class AutonomyStack {
   const AutonomyStackConfig& config() const { return config_; }
   const CycleRecord& last_cycle() const { return record_; }
   const ThreatMemory& threat_memory() const { return memory_; }
+  const ObservedSpace& observed_space() const { return observed_; }
   //! The DWA's hard O_u set of the last cycle when the threat memory added a volume, else null.
   const DistanceQuery* planner_unknown_with_threats() const { return combined_.get(); }
   //! The relevant subset of the last cycle (facing Relevant), null when it was all of O_u.
@@ -155,6 +160,8 @@ class AutonomyStack {
   std::vector<Vec3> volume_;             // scratch: O_u + the threats' volume
   std::unique_ptr<KdTreeMap> combined_;
   BruteForceMap empty_{std::vector<Vec3>{}};  // the soft terms' set when O_u is off
+  // braking rule
+  ObservedSpace observed_;
   // facing rule
   RelevantObstacles relevant_;
   PathTracker facing_tracker_;

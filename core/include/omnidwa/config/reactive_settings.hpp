@@ -5,6 +5,7 @@
 #include "omnidwa/evasion.hpp"
 #include "omnidwa/facing_rule.hpp"
 #include "omnidwa/local_map.hpp"
+#include "omnidwa/observed_space.hpp"
 #include "omnidwa/supervisor.hpp"
 #include "omnidwa/tracking.hpp"
 #include "omnidwa/unknown_obstacles.hpp"
@@ -86,6 +87,13 @@ void describe(ThreatMemoryParams& c, V& v) {
   v.number("volume_margin_m", c.volume_margin_m, Range::non_negative(), "m", "added to the threat's radius");
   v.number("gone_margin_m", c.gone_margin_m, Range::non_negative(), "m",
            "a pixel must see this far past the threat's far side to call it gone");
+}
+
+template <class V>
+void describe(ObservedSpaceParams& c, V& v) {
+  using config::Range;
+  v.integer("max_frames", c.max_frames, Range::in(1, 1000), "", "braking rule: depth frames kept");
+  v.number("max_age_s", c.max_age_s, Range::positive(), "s", "braking rule: a frame older than this is dropped");
 }
 
 template <class V>

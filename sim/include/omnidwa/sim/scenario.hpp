@@ -14,6 +14,7 @@
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/local_map.hpp"
+#include "omnidwa/observed_space.hpp"
 #include "omnidwa/planner.hpp"
 #include "omnidwa/supervisor.hpp"
 #include "omnidwa/tracking.hpp"
@@ -69,6 +70,7 @@ struct PerceptionSpec {
   bool camera = false;             //!< simulate the depth camera and build O_u from it
   DepthCameraParams camera_params;
   UnknownObstacleParams unknown;
+  ObservedSpaceParams observed;    //!< recent frames for the braking rule (planner.braking_rule)
 };
 
 //! Where the supervisor's threat messages come from (paper II-D).

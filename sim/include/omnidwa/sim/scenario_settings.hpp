@@ -48,6 +48,7 @@ void describe(PerceptionSpec& p, V& v) {
   v.flag("camera", p.camera, "simulate the depth camera and build O_u from it");
   v.group("camera_params", p.camera_params, "the depth camera (DepthCameraParams)");
   v.group("unknown", p.unknown, "the unknown-obstacle set O_u (UnknownObstacleParams)");
+  v.group("observed", p.observed, "recent depth frames for planner.braking_rule (ObservedSpaceParams)");
 }
 
 template <class V>
