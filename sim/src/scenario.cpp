@@ -14,6 +14,41 @@ std::vector<std::string> ThreatSpec::validate() const {
   return p;
 }
 
+namespace {
+
+//! "world.KEY[0]" or "world.KEY[0] (and N more)": names the first entry (its line in the file).
+std::string first_entry(const char* key, std::size_t n) {
+  std::string s = std::string("world.") + key + "[0]";
+  if (n > 1) s += " (and " + std::to_string(n - 1) + " more)";
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> ScenarioSpec::perception_problems() const {
+  std::vector<std::string> p;
+  if (perception.blind && perception.camera)
+    p.push_back("perception.blind: true contradicts perception.camera: true (blind = no camera); remove one of them");
+  if (perception.blind || perception.camera) return p;
+  const std::string or_blind = ", or perception.blind: true to fly blind on purpose";
+  auto unseen = [&](const char* key, std::size_t n, const char* what) {
+    if (n == 0) return;
+    p.push_back(first_entry(key, n) + ": " + what +
+                " not in the planner's map, and perception.camera is false: the planner cannot see " + (n > 1 ? "them" : "it") +
+                " and flies into " + (n > 1 ? "them" : "it") + "; set perception.camera: true (the depth camera builds O_u)" +
+                or_blind);
+  };
+  unseen("unknown_boxes", world.unknown_boxes.size(), world.unknown_boxes.size() > 1 ? "unknown boxes" : "an unknown box");
+  unseen("unknown_meshes", world.unknown_meshes.size(), world.unknown_meshes.size() > 1 ? "unknown meshes" : "an unknown mesh");
+  if (!world.moving.empty() && threats.source == ThreatSpec::None)
+    p.push_back(first_entry("moving_obstacles", world.moving.size()) +
+                ": moving obstacle(s), and threats.source is none and perception.camera is false: nothing reports or sees "
+                "them; set threats.source: artificial (ground-truth threat messages, the paper's) or tracker (with "
+                "perception.camera: true), or perception.camera: true" +
+                or_blind);
+  return p;
+}
+
 std::vector<std::string> ScenarioSpec::validate() const {
   std::vector<std::string> p;
   auto add = [&](std::vector<std::string> v, const std::string& prefix) {
@@ -34,6 +69,7 @@ std::vector<std::string> ScenarioSpec::validate() const {
   add(facing.validate(), "");
   if (threats.source == ThreatSpec::Tracker && !perception.camera)
     p.push_back("threats.source: tracker needs perception.camera: true");
+  add(perception_problems(), "");
   if (path.empty()) p.push_back("path: no waypoints");
   if (start && (!all_finite(*start) || std::abs(start->q_W_B.norm() - 1.0) > kQuatNormTolerance))
     p.push_back("start: pose must be finite with a unit quaternion");

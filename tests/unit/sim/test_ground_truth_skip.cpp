@@ -243,6 +243,7 @@ TEST(GroundTruthSkip, ClosedLoopSameOutcomeAndClearance) {
   for (const double pillar_y : {0.8, 0.2}) {
     ScenarioSpec spec = test::small_scenario(1.5, 150);
     spec.world.unknown_boxes.push_back({Vec3(0.75, pillar_y, 1.5), Vec3(0.3, 0.3, 3.0), Quat::Identity()});
+    spec.perception.blind = true;  // no camera on purpose
     spec.sim.ground_truth.enabled = false;
     const TrialResult every = run_trial(spec, 3);
     spec.sim.ground_truth.enabled = true;

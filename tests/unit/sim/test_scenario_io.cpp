@@ -100,6 +100,66 @@ TEST(ScenarioIo, ShippedScenariosLoad) {
     EXPECT_FALSE(s.path.empty()) << f;
     EXPECT_TRUE(s.validate().empty()) << f;
   }
+  // Every shipped scenario (scenarios/**/*.yaml) loads, incl. the perception checks.
+  int n = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(std::filesystem::path(OMNIDWA_SOURCE_DIR) / "scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW(sim::load_scenario(e.path()));
+    ++n;
+  }
+  EXPECT_GE(n, 30);
+}
+
+namespace {
+
+const std::string kBox = "    - {center: [1, 0, 1.5], size: [0.5, 0.5, 0.5]}\n";
+const std::string kSphere = "    - {kind: sphere, position: [3, 0, 1.5], velocity: [-1, 0, 0]}\n";
+
+}  // namespace
+
+TEST(ScenarioIo, UnknownObstaclesWithoutCameraAreAnErrorNamingTheEntryAndTheFix) {
+  // 'world' is on line 7, its list on 8, the first entry on 9.
+  const std::string boxes = base_text() + "world:\n  unknown_boxes:\n" + kBox;
+  EXPECT_THAT(error_of(boxes), AllOf(HasSubstr("bad.yaml:9: world.unknown_boxes[0]: an unknown box"), HasSubstr("cannot see it"),
+                                     HasSubstr("set perception.camera: true"), HasSubstr("perception.blind: true to fly blind on purpose")));
+  EXPECT_THAT(error_of(base_text() + "world:\n  unknown_boxes:\n" + kBox + kBox),
+              HasSubstr("bad.yaml:9: world.unknown_boxes[0] (and 1 more): unknown boxes"));
+  const std::string meshes = base_text() + "world:\n  unknown_meshes:\n    - worlds/pillar.stl\n";
+  EXPECT_THAT(error_of(meshes), AllOf(HasSubstr("bad.yaml:9: world.unknown_meshes[0]: an unknown mesh"),
+                                      HasSubstr("set perception.camera: true"), HasSubstr("perception.blind: true")));
+  // The same checks on a scenario built in code (validate(); the runner calls it).
+  sim::ScenarioSpec code = sim::parse_scenario_yaml(base_text(), "t.yaml", ".");
+  code.world.unknown_boxes.push_back({});
+  ASSERT_EQ(code.validate().size(), 1u);
+  EXPECT_THAT(code.validate()[0], HasSubstr("world.unknown_boxes[0]: an unknown box"));
+}
+
+TEST(ScenarioIo, MovingObstaclesWithNeitherThreatSourceNorCameraAreAnError) {
+  const std::string moving = base_text() + "world:\n  moving_obstacles:\n" + kSphere;
+  EXPECT_THAT(error_of(moving), AllOf(HasSubstr("bad.yaml:9: world.moving_obstacles[0]: moving obstacle"),
+                                      HasSubstr("threats.source is none"), HasSubstr("set threats.source: artificial"),
+                                      HasSubstr("perception.camera: true"), HasSubstr("perception.blind: true to fly blind on purpose")));
+  // Either a threat source or the camera suffices.
+  EXPECT_EQ(error_of(moving + "threats: {source: artificial}\n"), "");
+  EXPECT_EQ(error_of(moving + "perception: {camera: true}\n"), "");
+  EXPECT_EQ(error_of(moving + "perception: {camera: true}\nthreats: {source: tracker}\n"), "");
+}
+
+TEST(ScenarioIo, BlindOnPurposeOrCameraOnAllowsUnknownObstacles) {
+  const std::string world = base_text() + "world:\n  unknown_boxes:\n" + kBox + "  unknown_meshes:\n    - worlds/pillar.stl\n" +
+                            "  moving_obstacles:\n" + kSphere;
+  const auto blind = sim::parse_scenario_yaml(world + "perception: {blind: true}\n", "t.yaml", ".");
+  EXPECT_TRUE(blind.perception.blind);
+  EXPECT_FALSE(blind.perception.camera);
+  EXPECT_EQ(blind.world.unknown_boxes.size(), 1u);
+  EXPECT_EQ(blind.world.moving.size(), 1u);
+  EXPECT_EQ(error_of(world + "perception: {camera: true}\n"), "");
+  EXPECT_FALSE(sim::parse_scenario_yaml(base_text(), "t.yaml", ".").perception.blind);  // off by default
+  // --set works too, and blind contradicts the camera.
+  EXPECT_NO_THROW(sim::parse_scenario_yaml(world, "t.yaml", ".", {"perception.blind=true"}));
+  EXPECT_THAT(error_of(world + "perception:\n  camera: true\n  blind: true\n"),
+              HasSubstr("perception.blind: true contradicts perception.camera: true"));
 }
 
 TEST(ScenarioIo, SupervisorExperimentAndLabelsAreRead) {

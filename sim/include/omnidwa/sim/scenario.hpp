@@ -67,6 +67,11 @@ struct SimulationSpec {
 //! The depth camera and the unknown-obstacle pipeline (O_u, paper II-B last paragraph).
 struct PerceptionSpec {
   bool camera = false;             //!< simulate the depth camera and build O_u from it
+  //! Fly blind on purpose: allows unknown obstacles (world.unknown_boxes / unknown_meshes)
+  //! without the camera, and moving obstacles without the camera and a threat source, which
+  //! ScenarioSpec::validate() otherwise rejects (the planner would fly into what it cannot
+  //! see). Contradicts `camera`.
+  bool blind = false;
   DepthCameraParams camera_params;
   UnknownObstacleParams unknown;
 };
@@ -120,6 +125,11 @@ struct ScenarioSpec {
 
   //! Every problem of every part (vehicle, planner, map, simulation), naming the field.
   std::vector<std::string> validate() const;
+  //! The part of validate() about what the vehicle can perceive: unknown obstacles need
+  //! perception.camera, moving obstacles the camera or a threat source, unless
+  //! perception.blind says it flies blind on purpose. Names the first offending world entry
+  //! ("world.unknown_boxes[0]: ...", so the reader gives its line) and the fix.
+  std::vector<std::string> perception_problems() const;
 };
 
 }  // namespace omnidwa::sim

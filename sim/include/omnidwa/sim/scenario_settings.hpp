@@ -46,6 +46,9 @@ void describe(SimulationSpec& s, V& v) {
 template <class V>
 void describe(PerceptionSpec& p, V& v) {
   v.flag("camera", p.camera, "simulate the depth camera and build O_u from it");
+  v.flag("blind", p.blind,
+         "fly blind on purpose: allow unknown obstacles without the camera, and moving obstacles without the camera and a "
+         "threat source (else an error); not with camera");
   v.group("camera_params", p.camera_params, "the depth camera (DepthCameraParams)");
   v.group("unknown", p.unknown, "the unknown-obstacle set O_u (UnknownObstacleParams)");
 }
