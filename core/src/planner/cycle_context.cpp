@@ -184,6 +184,9 @@ bool CycleContext::stops_in_observed_space(std::size_t i) const {
   const int m = std::clamp(static_cast<int>(std::ceil(dist / brake_spacing_m)), 1, kMaxBrakingPoints - 1);
   for (int j = 0; j <= m; ++j) {
     const Vec3 p = p_end + (dist * static_cast<double>(j) / static_cast<double>(m)) * u_W;
+    // Within the vehicle's own reach of where it is now: space the body occupies (no obstacle
+    // is there, and no camera on the body can observe it).
+    if ((p - T0.p_W).squaredNorm() <= brake_margin_m * brake_margin_m) continue;
     if (!observed->observed_free(p, brake_margin_m)) return false;
   }
   return true;

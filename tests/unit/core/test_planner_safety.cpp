@@ -270,7 +270,9 @@ TEST(PlannerSafety, BrakingRuleRejectsCommandsThatCannotStopInObservedSpace) {
 }
 
 // Nothing observed at all: hovering (a command of speed ~0, here the current twist in slot 0)
-// is still admissible; moving at speed, nothing is, and the planner brakes.
+// is still admissible, and so is a slow command whose rollout end and stopping segment stay
+// within the vehicle's own reach of where it is (space the body occupies now); moving at
+// speed, nothing is, and the planner brakes.
 TEST(PlannerSafety, HoverIsAlwaysAdmissible) {
   const VehicleModel v = test::omnicopter();
   const GlobalPath path = rolled_path(0.0);
@@ -287,7 +289,8 @@ TEST(PlannerSafety, HoverIsAlwaysAdmissible) {
     Rng r(2);
     const PlanResult h = p.plan(s, path, {nullptr, nullptr, nullptr, &nothing}, r);
     ASSERT_EQ(h.status, PlanStatus::Ok) << mode;
-    EXPECT_LE(h.command.v_B.norm(), 0.01) << mode;
+    const double reach = CollisionChecker(v, c.collision).reach_radius();
+    EXPECT_LE(h.command.v_B.norm() * c.horizon_s, reach + 1e-9) << mode;  // its end stays within reach
     EXPECT_GT(h.counts.rejected_unobserved, 0u) << mode;
     expect_counts_add_up(h.counts);
     s.twist_B.v_B = Vec3(1.0, 0, 0);
