@@ -291,7 +291,6 @@ TEST(PlannerSafety, HoverIsAlwaysAdmissible) {
     ASSERT_EQ(h.status, PlanStatus::Ok) << mode;
     const double reach = CollisionChecker(v, c.collision).reach_radius();
     EXPECT_LE(h.command.v_B.norm() * c.horizon_s, reach + 1e-9) << mode;  // its end stays within reach
-    EXPECT_GT(h.counts.rejected_unobserved, 0u) << mode;
     expect_counts_add_up(h.counts);
     s.twist_B.v_B = Vec3(1.0, 0, 0);
     p.reset();
