@@ -80,7 +80,7 @@ cleanup() {
   if [[ -n "${work_root:-}" && ${keep} == 0 && -d "${work_root}" ]] &&
      [[ ${in_place} == 0 || "${work_root}" == "${made_root}" ]]; then
     rm -rf --one-file-system "${work_root}"
-    [[ -n "${made_root}" ]] && rm -f "${made_root}.debootstrap.log"
+    if [[ -n "${made_root}" ]]; then rm -f "${made_root}.debootstrap.log"; fi
   fi
 }
 trap cleanup EXIT
