@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "omnidwa/collision.hpp"
+#include "omnidwa_test_planner.hpp"
 #include "omnidwa/distance_field.hpp"
 #include "omnidwa/planner.hpp"
 #include "omnidwa_test_support.hpp"
@@ -30,14 +31,7 @@ int cases(int fallback) {
   return fallback;
 }
 
-void expect_same_decision(const PlanResult& a, const PlanResult& b, int n) {
-  ASSERT_EQ(a.status, b.status) << "case " << n;
-  ASSERT_EQ(a.best_index, b.best_index) << "case " << n;
-  const auto xa = a.command.to_array(), xb = b.command.to_array();
-  for (int d = 0; d < 6; ++d) ASSERT_EQ(xa[d], xb[d]) << "case " << n << " axis " << d;  // bit for bit
-  ASSERT_EQ(a.best_total, b.best_total) << "case " << n;
-  for (int t = 0; t < kCostTermCount; ++t) ASSERT_EQ(a.best_costs[t], b.best_costs[t]) << "case " << n << " term " << t;
-}
+using test::expect_same_decision;
 
 }  // namespace
 

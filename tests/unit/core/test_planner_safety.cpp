@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "omnidwa/collision.hpp"
+#include "omnidwa_test_planner.hpp"
 #include "omnidwa/observed_space.hpp"
 #include "omnidwa/planner.hpp"
 #include "omnidwa_test_support.hpp"
@@ -52,14 +53,7 @@ DepthFrame camera_frame(const VehicleModel& v, const Pose& T_W_B, double depth) 
   return f;
 }
 
-void expect_same_decision(const PlanResult& a, const PlanResult& b, int n) {
-  ASSERT_EQ(a.status, b.status) << "case " << n;
-  ASSERT_EQ(a.best_index, b.best_index) << "case " << n;
-  const auto xa = a.command.to_array(), xb = b.command.to_array();
-  for (int d = 0; d < 6; ++d) ASSERT_EQ(xa[d], xb[d]) << "case " << n << " axis " << d;  // bit for bit
-  ASSERT_EQ(a.best_total, b.best_total) << "case " << n;
-  for (int t = 0; t < kCostTermCount; ++t) ASSERT_EQ(a.best_costs[t], b.best_costs[t]) << "case " << n << " term " << t;
-}
+using test::expect_same_decision;
 
 void expect_counts_add_up(const PlanCounts& c) {
   EXPECT_EQ(c.evaluated,
