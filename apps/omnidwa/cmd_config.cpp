@@ -2,6 +2,7 @@
 // default, unit, allowed values, meaning), generated from the descriptions the YAML reader and
 // validate() use; docs/scenarios.md holds its Markdown output (a ctest keeps them equal).
 // `omnidwa config SCENARIO [--set KEY=VALUE]...`: the settings a scenario resolves to.
+// `omnidwa config --profiles`: the settings profiles (sim/profiles.hpp) and what each sets.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
@@ -10,6 +11,7 @@
 #include "command.hpp"
 #include "omnidwa/config/schema.hpp"
 #include "omnidwa/io/json.hpp"
+#include "omnidwa/sim/profiles.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
 #include "omnidwa/sim/scenario_settings.hpp"
 #include "scenario_options.hpp"
@@ -22,6 +24,7 @@ struct ConfigArgs {
   std::vector<std::string> sets;
   bool schema = false;
   bool json = false;
+  bool profiles = false;
 };
 
 io::Json rows_json(const std::vector<config::SettingRow>& rows, bool values_only) {
@@ -42,6 +45,14 @@ io::Json rows_json(const std::vector<config::SettingRow>& rows, bool values_only
 }
 
 int run(const ConfigArgs& a) {
+  if (a.profiles) {
+    if (!a.scenario.empty() || !a.sets.empty() || a.schema) throw std::runtime_error("config --profiles takes nothing else");
+    for (const auto& p : sim::scenario_profiles()) {
+      fmt::print("{}: {}\n", p.name, p.description);
+      for (auto kv : p.settings) fmt::print("  {}\n", kv);
+    }
+    return 0;
+  }
   if (a.schema) {
     if (!a.scenario.empty() || !a.sets.empty()) throw std::runtime_error("config --schema takes no scenario and no --set");
     const auto rows = config::schema_of<sim::ScenarioSpec>();
@@ -70,6 +81,7 @@ Registrar reg{{"config", "Print the scenario settings' reference table (--schema
                  add_set_option(sub, a->sets);
                  sub.add_flag("--schema", a->schema, "Print every setting: key, type, default, unit, allowed values, meaning");
                  sub.add_flag("--json", a->json, "JSON instead of Markdown / KEY = VALUE lines");
+                 sub.add_flag("--profiles", a->profiles, "List the settings profiles (--profile NAME) and what each sets");
                  return [a] { return run(*a); };
                }}};
 

@@ -19,6 +19,10 @@ inline void add_set_option(CLI::App& sub, std::vector<std::string>& sets) {
       ->take_all()
       ->expected(1)
       ->allow_extra_args(false);
+  sub.add_option_function<std::string>(
+      "--profile", [&sets](const std::string& name) { sets.push_back("profile=" + name); },
+      "Apply a settings profile below the file's own settings (same as --set profile=NAME): faithful = the paper's "
+      "mechanisms where round 2 added safety options; `omnidwa config --profiles`");
 }
 
 //! Where a trials run keeps its invocation: DIR/invocation.json.

@@ -133,13 +133,21 @@ CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& odometry) {
       }
       facing_tracker_.rebind(&path_);
       facing_tracker_.update(p_W);
-      d = facing_tracker_.lookahead_point() - p_W;
-      if (d.norm() < 1e-6) d = facing_tracker_.local_goal().p_W - p_W;
+      if (config_.facing.axis == FacingAxis::Path) {
+        d = facing_tracker_.reference().q_W_B * Vec3::UnitX();
+      } else {
+        d = facing_tracker_.lookahead_point() - p_W;
+        if (d.norm() < 1e-6) d = facing_tracker_.local_goal().p_W - p_W;
+      }
       d = d.norm() < 1e-6 ? Vec3::Zero() : Vec3(d.normalized());
     }
     const Vec3 v_W = odometry.T_W_B.q_W_B * odometry.twist_B.v_B;
     const double reach = braking_reach_m(v_W, config_.vehicle.limits, config_.facing.braking_margin_m);
-    if (const DistanceQuery* sub = relevant_.update(unknown_.query(), p_W, d, reach)) {
+    RelevanceTest test{p_W, d, reach, 0.0, Vec3::Zero()};
+    const double cone = config_.facing.cone_half_angle_rad;
+    test.cos_cone = cone >= kPi / 2 - 1e-12 ? 0.0 : std::cos(cone);
+    if (config_.facing.braking_along_motion && v_W.norm() > 0.05) test.v_unit_W = v_W.normalized();
+    if (const DistanceQuery* sub = relevant_.update(unknown_.query(), test)) {
       obstacles.unknown_costs = sub;
       last_costs_ = sub;
     }

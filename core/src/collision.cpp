@@ -1,6 +1,8 @@
 #include "omnidwa/collision.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace omnidwa {
 
@@ -8,12 +10,32 @@ CollisionChecker::CollisionChecker(const VehicleModel& vehicle, CollisionOptions
     : options_(options) {
   for (std::size_t i = 0; i < vehicle.spheres.size(); ++i) {
     centers_B_.push_back(vehicle.spheres[i].center_B);
+    r_bare_.push_back(vehicle.spheres[i].radius_m);
     r_inf_.push_back(vehicle.inflated_radius(i));
-    reach_ = std::max(reach_, vehicle.spheres[i].center_B.norm() + r_inf_.back());
   }
   const Sphere b = vehicle.bounding_sphere();
   bound_center_B_ = b.center_B;
-  bound_r_inf_ = b.radius_m + vehicle.inflation_m;
+  bound_r_bare_ = b.radius_m;
+  set_inflation(vehicle.inflation_m);
+}
+
+void CollisionChecker::set_inflation(double inflation_m) {
+  inflation_ = inflation_m;
+  reach_ = 0.0;
+  for (std::size_t i = 0; i < centers_B_.size(); ++i) {
+    r_inf_[i] = r_bare_[i] + inflation_m;
+    reach_ = std::max(reach_, centers_B_[i].norm() + r_inf_[i]);
+  }
+  bound_r_inf_ = bound_r_bare_ + inflation_m;
+}
+
+double CollisionChecker::bare_clearance(const Pose& T, const DistanceQuery& map) const {
+  if (map.size() == 0) return std::numeric_limits<double>::infinity();
+  const Mat3 R = T.q_W_B.toRotationMatrix();
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < centers_B_.size(); ++s)
+    d = std::min(d, std::sqrt(map.nearest_squared(T.p_W + R * centers_B_[s])) - r_bare_[s]);
+  return d;
 }
 
 bool CollisionChecker::pose_collides(const Pose& T, const DistanceQuery& map) const {

@@ -208,6 +208,7 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
   out.candidates.clear();
   out.direction_W = Vec3::Zero();
   out.duration_s = 0.0;
+  out.partial = false;
   out.trajectory.clear();
   out.manoeuvre = {};
 
@@ -250,6 +251,7 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
   const bool keep = keep_n > 0.0 && std::isfinite(keep_n);
   const bool check_braking = params_.check_braking || constraints.check_braking;
   int undoing = 0;
+  bool any_free = false;
 
   for (int k = 0; k < n; ++k) {
     const double angle = candidate_angle(k, params_.candidate_step_rad);
@@ -277,30 +279,16 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
       }
     }
     if (check_braking && rep.first_colliding_sample < 0) {
-      // Braking tail: from p(T) with v = v_target, decelerate along -v at the largest rate the
-      // body-frame limits allow, to rest.
-      const Vec3 v_end = m.v_target_W;
-      const double speed = v_end.norm();
-      if (speed > kTiny) {
-        const Vec3 d_B = T_W_B.q_W_B.conjugate() * (v_end / speed);
-        double acc = std::numeric_limits<double>::infinity();
-        for (int a = 0; a < 3; ++a)
-          if (std::abs(d_B[a]) > kTiny) acc = std::min(acc, vehicle_.limits.acceleration_max[static_cast<std::size_t>(a)] / std::abs(d_B[a]));
-        const double t_b = speed / acc;
-        const Pose P_end = m.pose(T);
-        const int nb = std::max(1, static_cast<int>(std::ceil(t_b / dt - 1e-9)));
-        for (int j = 0; j < nb && rep.first_colliding_sample < 0; ++j) {
-          const double tau = std::min((j + 1) * dt, t_b);
-          Pose P = P_end;
-          P.p_W += v_end * tau - 0.5 * acc * (v_end / speed) * tau * tau;
-          if ((check_static && checker_.pose_collides(P, *static_map)) || (check_unknown && checker_.pose_collides(P, *unknown)))
-            rep.first_colliding_sample = samples + j;
-        }
-      }
+      const BrakingTail tail = braking_tail(T_W_B, m.pose(T), m.v_target_W, static_map, unknown, check_static, check_unknown);
+      if (tail.first_colliding_sample >= 0) rep.first_colliding_sample = samples + tail.first_colliding_sample;
     }
     rep.min_threat_distance_m = std::sqrt(min_d2);
     rep.collision_free = rep.first_colliding_sample < 0;
     out.candidates.push_back(rep);
+    if (rep.collision_free && params_.choice == EvasionChoice::Farthest) {
+      any_free = true;
+      continue;  // every candidate is simulated; choose_by_miss picks below
+    }
     if (rep.collision_free) {
       out.status = EvasionPlan::Status::Evade;
       out.chosen = k;
@@ -312,9 +300,132 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
       return;
     }
   }
+  if (any_free && choose_by_miss(T_W_B, twist_B, threat, static_map, unknown, false, out)) return;
+  if (params_.partial_fallback && choose_by_miss(T_W_B, twist_B, threat, static_map, unknown, true, out)) return;
   out.status = EvasionPlan::Status::Aborted;
   out.message = "all " + std::to_string(n) + " candidates blocked";
   if (undoing > 0) out.message += " (" + std::to_string(undoing) + " would undo the previous evasion)";
+}
+
+EvasionPlanner::BrakingTail EvasionPlanner::braking_tail(const Pose& T_W_B, const Pose& P_end, const Vec3& v_end,
+                                                       const DistanceQuery* static_map, const DistanceQuery* unknown,
+                                                       bool check_static, bool check_unknown) const {
+  // From P_end with world velocity v_end: braking_latency_s at v_end, then decelerate along -v
+  // at the largest rate the body-frame limits allow, to rest; sampled every sample_dt_s.
+  BrakingTail tail;
+  tail.p_stop_W = P_end.p_W;
+  const double speed = v_end.norm();
+  if (!(speed > kTiny)) return tail;
+  const double dt = params_.sample_dt_s;
+  const Vec3 d_B = T_W_B.q_W_B.conjugate() * (v_end / speed);
+  double acc = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a)
+    if (std::abs(d_B[a]) > kTiny) acc = std::min(acc, vehicle_.limits.acceleration_max[static_cast<std::size_t>(a)] / std::abs(d_B[a]));
+  const double t_b = speed / acc;
+  const double t_l = params_.braking_latency_s;  // at v_end first, then braking
+  tail.duration_s = t_l + t_b;
+  tail.p_stop_W = P_end.p_W + v_end * tail.duration_s - 0.5 * acc * (v_end / speed) * t_b * t_b;
+  const int nb = std::max(1, static_cast<int>(std::ceil((t_l + t_b) / dt - 1e-9)));
+  for (int j = 0; j < nb; ++j) {
+    const double tau = std::min((j + 1) * dt, t_l + t_b);
+    const double tb = std::max(0.0, tau - t_l);
+    Pose P = P_end;
+    P.p_W += v_end * tau - 0.5 * acc * (v_end / speed) * tb * tb;
+    tail.positions_W[static_cast<std::size_t>(std::min(j, kMaxTailSamples - 1))] = P.p_W;
+    tail.samples = std::min(j + 1, kMaxTailSamples);
+    if ((check_static && checker_.pose_collides(P, *static_map)) || (check_unknown && checker_.pose_collides(P, *unknown))) {
+      tail.first_colliding_sample = j;
+      return tail;
+    }
+  }
+  return tail;
+}
+
+bool EvasionPlanner::choose_by_miss(const Pose& T_W_B, const Twist& twist_B, const ThreatMessage& threat,
+                                    const DistanceQuery* static_map, const DistanceQuery* unknown, bool partial,
+                                    EvasionPlan& out) const {
+  // Miss distance of a manoeuvre: the smallest distance between the bounding-sphere centre and
+  // the threat (propagated at constant velocity) over the manoeuvre's samples and its braking,
+  // and after the stop the threat's closest approach to the stopping point.
+  // partial = false (EvasionChoice::Farthest): among the candidates free in full, the one with
+  // the largest miss distance. partial = true (partial_fallback; every admissible candidate is
+  // blocked in full): for each candidate the longest prefix T' = j dt whose poses and braking
+  // (from the prefix's end velocity) are free; the largest miss distance wins, if it beats
+  // braking where the vehicle is.
+  const double dt = params_.sample_dt_s;
+  const double T = params_.evasion_duration_s;
+  const int samples = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
+  const bool check_static = static_map && static_map->size() > 0;
+  const bool check_unknown = unknown && unknown->size() > 0;
+  const Vec3 v0_W = T_W_B.q_W_B * twist_B.v_B;
+  const Vec3 c_B = bounding_.center_B;
+  const Vec3 p_obs = out.cpa.p_obs_W;
+  // Smallest distance from the threat (at p_obs + v t) to a vehicle that is at q from time t0 on.
+  auto after_stop = [&](const Vec3& q, double t0) {
+    const Vec3 r0 = p_obs + threat.v_W * t0 - q;
+    const double vv = threat.v_W.squaredNorm();
+    const double t = vv > kTiny ? std::max(0.0, -r0.dot(threat.v_W) / vv) : 0.0;
+    return (r0 + threat.v_W * t).norm();
+  };
+  // Miss distance of "manoeuvre up to T', then brake": samples of both phases, then the stop.
+  auto miss = [&](const EvasionManoeuvre& m, int j, const BrakingTail& tail) {
+    double d = (T_W_B.transform(c_B) - p_obs).norm();
+    for (int i = 0; i < j; ++i) {
+      const double t = (i + 1) * dt;
+      d = std::min(d, (m.pose(t).transform(c_B) - (p_obs + threat.v_W * t)).norm());
+    }
+    const double t_end = j * dt;
+    const Vec3 offset = T_W_B.q_W_B * c_B;
+    for (int i = 0; i < tail.samples; ++i) {
+      const double t = t_end + std::min((i + 1) * dt, tail.duration_s);
+      d = std::min(d, (tail.positions_W[static_cast<std::size_t>(i)] + offset - (p_obs + threat.v_W * t)).norm());
+    }
+    return std::min(d, after_stop(tail.p_stop_W + offset, t_end + tail.duration_s));
+  };
+  // Braking where the vehicle is (j = 0): the reference a partial evasion must beat.
+  const EvasionManoeuvre still = make_evasion_manoeuvre(T_W_B, v0_W, Vec3::UnitX(), vehicle_.limits, params_);
+  const BrakingTail stop_now = braking_tail(T_W_B, T_W_B, v0_W, static_map, unknown, check_static, check_unknown);
+  const double d_stop = miss(still, 0, stop_now);
+  int best_k = -1, best_j = 0;
+  double best_d = partial ? d_stop : -1.0;
+  for (std::size_t k = 0; k < out.candidates.size(); ++k) {
+    const CandidateReport& rep = out.candidates[k];
+    if (rep.undoes_previous) continue;
+    if (!partial && !rep.collision_free) continue;
+    const EvasionManoeuvre m = make_evasion_manoeuvre(T_W_B, v0_W, rep.direction_W, vehicle_.limits, params_);
+    const int free_poses = rep.first_colliding_sample < 0 ? samples : std::min(samples, rep.first_colliding_sample);
+    for (int j = free_poses; j >= (partial ? 1 : samples); --j) {
+      const double Tp = std::min(j * dt, T);
+      const BrakingTail tail = braking_tail(T_W_B, m.pose(Tp), m.velocity_W(Tp), static_map, unknown, check_static, check_unknown);
+      if (partial && tail.first_colliding_sample >= 0) continue;  // (in full, free was checked with braking if asked)
+      const double d = miss(m, j, tail);
+      if (d > best_d + 1e-9) {
+        best_d = d;
+        best_k = static_cast<int>(k);
+        best_j = j;
+      }
+      break;  // the longest free prefix of this candidate
+    }
+  }
+  if (best_k < 0) return false;
+  const CandidateReport& rep = out.candidates[static_cast<std::size_t>(best_k)];
+  out.status = EvasionPlan::Status::Evade;
+  out.partial = partial;
+  out.chosen = best_k;
+  out.direction_W = rep.direction_W;
+  out.manoeuvre = make_evasion_manoeuvre(T_W_B, v0_W, rep.direction_W, vehicle_.limits, params_);
+  out.manoeuvre.duration_s = std::min(best_j * dt, T);
+  out.duration_s = out.manoeuvre.duration_s;
+  out.trajectory.resize(static_cast<std::size_t>(best_j));
+  for (int j = 0; j < best_j; ++j) out.trajectory[static_cast<std::size_t>(j)] = out.manoeuvre.pose(std::min((j + 1) * dt, T));
+  if (!partial) {
+    out.message = "farthest of the free candidates: " + format_number(best_d) + " m from the threat";
+    return true;
+  }
+  out.message = "partial evasion: every candidate blocked in full; " + format_number(out.duration_s) +
+                " s along candidate " + std::to_string(best_k) + " then braking keeps " + format_number(best_d) +
+                " m from the threat (braking here: " + format_number(d_stop) + " m)";
+  return true;
 }
 
 Twist evasion_command(const EvasionPlan& plan, const Pose& T_W_B, double t_since_start_s) {

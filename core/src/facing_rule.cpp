@@ -23,11 +23,10 @@ double braking_reach_m(const Vec3& v, const Limits& limits, double margin_m) {
   return (a > 0.0 ? v.squaredNorm() / (2.0 * a) : 0.0) + margin_m;
 }
 
-const DistanceQuery* RelevantObstacles::update(const DistanceQuery& all, const Vec3& p_W, const Vec3& d_unit_W,
-                                               double reach_m) {
+const DistanceQuery* RelevantObstacles::update(const DistanceQuery& all, const RelevanceTest& test) {
   scratch_.clear();
   for (const Vec3& o : all.points())
-    if (is_relevant(o, p_W, d_unit_W, reach_m)) scratch_.push_back(o);
+    if (is_relevant(o, test)) scratch_.push_back(o);
   if (scratch_.size() == all.size()) return nullptr;
   if (!query_ || query_->points() != scratch_) {
     query_ = std::make_unique<KdTreeMap>(scratch_);

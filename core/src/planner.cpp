@@ -71,6 +71,7 @@ double prune_margin(const std::array<double, kCostTermCount>& w) {
 
 struct Planner::Impl {
   CollisionChecker checker;
+  CollisionChecker recovery_checker;  // margin_recovery: the checker with this cycle's inflation
   std::vector<std::unique_ptr<CostTerm>> terms;
   ParallelArena arena;
   SampleBuffers s;
@@ -84,7 +85,28 @@ struct Planner::Impl {
   bool recorded = false;
 
   Impl(const VehicleModel& v, const PlannerConfig& c)
-      : checker(v, c.collision), terms(make_cost_terms()), arena(c.threads) {}
+      : checker(v, c.collision), recovery_checker(v, c.collision), terms(make_cost_terms()), arena(c.threads) {}
+
+  // PlannerConfig::margin_recovery: the checker this cycle's eq. 1 test uses. Inside the
+  // inflation margin (bare clearance d < inflation_m) it is the recovery checker with the
+  // inflation max(0, d - kMarginRecoveryEps), so the start pose itself passes and a command
+  // passes only if no pose comes closer than that.
+  const CollisionChecker& cycle_checker(const PlannerConfig& config, const Obstacles& obstacles, const VehicleState& state,
+                                        PlanResult& out) {
+    out.margin_recovery = false;
+    out.effective_inflation_m = checker.inflation();
+    if (!config.margin_recovery) return checker;
+    double d = std::numeric_limits<double>::infinity();
+    if (obstacles.static_map) d = std::min(d, checker.bare_clearance(state.T_W_B, *obstacles.static_map));
+    if (obstacles.unknown && config.unknown_as_hard_constraint)
+      d = std::min(d, checker.bare_clearance(state.T_W_B, *obstacles.unknown));
+    if (!(d < checker.inflation())) return checker;
+    constexpr double kMarginRecoveryEps = 1e-3;
+    recovery_checker.set_inflation(std::max(0.0, d - kMarginRecoveryEps));
+    out.margin_recovery = true;
+    out.effective_inflation_m = recovery_checker.inflation();
+    return recovery_checker;
+  }
 
   void resize(std::size_t n, std::size_t k) {
     s.resize(n, k);
@@ -109,8 +131,8 @@ struct Planner::Impl {
   // the C_path accelerators and the O_u bounds for pruning.
   CycleContext begin_cycle(const PlannerConfig& config, const VehicleModel& vehicle, const PathTracker& tracker,
                            const GlobalPath& path, const Obstacles& obstacles, const VehicleState& state,
-                           const PlanResult& out, std::chrono::steady_clock::time_point t0) {
-    CycleContext c(config, checker, terms, arena, s, path_grid);
+                           PlanResult& out, std::chrono::steady_clock::time_point t0) {
+    CycleContext c(config, cycle_checker(config, obstacles, state, out), terms, arena, s, path_grid);
     c.t0 = t0;
     c.window = out.window;
     c.twist_B = state.twist_B;
@@ -171,7 +193,9 @@ struct Planner::Impl {
   // Step 5's safety constraints (beyond the paper): this mode's tilt envelope and the braking rule.
   void set_safety_constraints(const PlannerConfig& config, const VehicleModel& vehicle, const Obstacles& obstacles,
                               const VehicleState& state, PlannerMode mode, CycleContext& c) const {
-    const double tilt_max = mode == PlannerMode::Agile ? config.tilt_max_agile_rad : config.tilt_max_standard_rad;
+    double tilt_max = mode == PlannerMode::Agile ? config.tilt_max_agile_rad : config.tilt_max_standard_rad;
+    if (vehicle.limits.tilt_max_rad > 0.0 && (tilt_max <= 0.0 || vehicle.limits.tilt_max_rad < tilt_max))
+      tilt_max = vehicle.limits.tilt_max_rad;  // the airframe's bound (vehicle file), when tighter
     if (tilt_max > 0.0) {
       const Quat& q = state.T_W_B.q_W_B;
       const double z_max = std::cos(tilt_max);
@@ -182,7 +206,7 @@ struct Planner::Impl {
     }
     if (config.braking_rule && obstacles.observed) {
       c.observed = obstacles.observed;
-      c.brake_margin_m = checker.reach_radius();
+      c.brake_margin_m = c.checker.reach_radius();
       c.brake_spacing_m = std::max(0.01, 0.5 * c.brake_margin_m);
       c.brake_latency_s = config.braking_latency_s;
       for (std::size_t d = 0; d < 3; ++d) c.brake_accel[d] = vehicle.limits.acceleration_max[d];
@@ -204,7 +228,7 @@ struct Planner::Impl {
       out.status = PlanStatus::NoFeasibleTrajectory;
       out.message = out.deadline_hit ? "deadline hit before a collision-free command was found; braking"
                                      : "no sampled command is collision-free; braking";
-      out.command = c.window.closest_to_zero();
+      out.command = emergency_brake_command(c.config, c.window);
       return;
     }
     const std::size_t best = e.best;
@@ -238,6 +262,10 @@ Planner::Planner(VehicleModel vehicle, PlannerConfig config)
 
 Planner::~Planner() = default;
 
+Twist emergency_brake_command(const PlannerConfig& config, const DynamicWindow& window) {
+  return config.emergency_brake == EmergencyBrake::Stop ? Twist{} : window.closest_to_zero();
+}
+
 void Planner::reserve() {
   if (!problems_.empty()) return;
   impl_->resize(static_cast<std::size_t>(config_.sampler.samples) + 2,
@@ -269,6 +297,8 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   out.best_rollout.clear();
   out.command = Twist{};
   out.deadline_hit = false;
+  out.margin_recovery = false;
+  out.effective_inflation_m = vehicle_.inflation_m;
   Impl& m = *impl_;
   m.recorded = false;
 

@@ -5,6 +5,14 @@
 
 namespace omnidwa {
 
+const char* to_string(EmergencyBrake b) {
+  switch (b) {
+    case EmergencyBrake::Window: return "window";
+    case EmergencyBrake::Stop: return "stop";
+  }
+  return "?";
+}
+
 std::vector<std::string> PlannerConfig::validate() const {
   std::vector<std::string> p = config::range_problems(*this, "planner");
   config::append_rebased(p, sampler.validate(), "sampler", "planner.sampler");

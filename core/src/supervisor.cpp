@@ -27,7 +27,7 @@ std::string risk_text(const ThreatMessage& th, const CpaResult& c, const Evasion
 std::string candidate_text(const EvasionPlan& p, int total) {
   const auto& c = p.candidates[static_cast<std::size_t>(p.chosen)];
   return "candidate " + std::to_string(p.chosen) + " of " + std::to_string(total) + " (" +
-         fmt("%+.0f", c.angle_rad * 180.0 / kPi) + " deg)";
+         fmt("%+.0f", c.angle_rad * 180.0 / kPi) + " deg)" + (p.partial ? "; " + p.message : "");
 }
 
 // The flown candidate's numbers, as fields of the transition.
@@ -104,7 +104,8 @@ Transition& Supervisor::transition(SupervisorOutput& out, SupervisorState to, Tr
 }
 
 Twist Supervisor::brake(const VehicleState& s) const {
-  return compute_dynamic_window(s.twist_B, planner_.vehicle().limits, planner_.config().period_s).closest_to_zero();
+  return emergency_brake_command(planner_.config(),
+                                 compute_dynamic_window(s.twist_B, planner_.vehicle().limits, planner_.config().period_s));
 }
 
 SupervisorOutput Supervisor::step(double now_s, const VehicleState& state, const GlobalPath& path,

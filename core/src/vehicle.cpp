@@ -21,6 +21,8 @@ std::vector<std::string> Limits::validate() const {
       p.push_back("limits.acceleration_max." + std::string(kAxis[i]) +
                   " must be finite and > 0, got " + format_number(acceleration_max[i]));
   }
+  if (!std::isfinite(tilt_max_rad) || tilt_max_rad < 0.0 || tilt_max_rad > kPi)
+    p.push_back("limits.tilt_max_deg must be in [0, 180] (0 = none), got " + format_number(tilt_max_rad * 180.0 / kPi));
   return p;
 }
 

@@ -43,6 +43,7 @@ VehicleModel parse_vehicle_yaml(std::string_view text, std::string_view source_n
     StrictMap l = top.required("limits").as_map();
     model.limits.velocity_max = l.required("velocity_max").as_array6();
     model.limits.acceleration_max = l.required("acceleration_max").as_array6();
+    if (auto t = l.optional("tilt_max_deg")) model.limits.tilt_max_rad = t->as_double() * kPi / 180.0;
     l.finish();
   }
 

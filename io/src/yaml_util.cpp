@@ -390,44 +390,60 @@ Override Override::parse(std::string_view text) {
   return {std::string(text.substr(0, eq)), std::string(text.substr(eq + 1))};
 }
 
+namespace {
+
+// Sets o.key in the tree `top` (the document's root mapping, path `root`), creating mappings on
+// its way; with if_absent, leaves a key the tree already holds alone.
+void apply_override(Value& v, const std::string& root, const Override& o, bool if_absent) {
+  YAML::Node top = v.node();  // shares the tree with v
+  const std::string origin = o.origin();
+  std::vector<std::string> keys;
+  for (std::size_t b = 0;;) {
+    const std::size_t e = o.key.find('.', b);
+    keys.push_back(o.key.substr(b, e == std::string::npos ? std::string::npos : e - b));
+    if (e == std::string::npos) break;
+    b = e + 1;
+  }
+  for (const auto& k : keys)
+    if (k.empty()) throw ConfigError(origin, 0, "empty key in the dotted path '" + o.key + "'");
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin, 0, "YAML syntax error in the value: " + e.msg);
+  }
+  YAML::Node node = top;
+  std::string path = root;
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    path += "." + keys[i];
+    YAML::Node child = node[keys[i]];
+    if (!child.IsDefined() || child.IsNull()) {
+      node[keys[i]] = YAML::Node(YAML::NodeType::Map);
+      child = node[keys[i]];
+    } else if (!child.IsMap()) {
+      throw ConfigError(origin, 0, "'" + path + "' is not a mapping, cannot set a key below it");
+    }
+    node.reset(child);
+  }
+  if (if_absent) {
+    const YAML::Node existing = node[keys.back()];
+    if (existing.IsDefined() && !existing.IsNull()) return;
+  }
+  node[keys.back()] = value;
+  v.document()->record_override(root + "." + o.key, origin);
+}
+
+}  // namespace
+
 Value parse_document(std::string_view text, std::string_view source, std::string root,
                      const std::vector<Override>& overrides) {
   Value v = parse_document(text, source, root);
-  YAML::Node top = v.node();  // shares the tree with v
-  for (const auto& o : overrides) {
-    const std::string origin = o.origin();
-    std::vector<std::string> keys;
-    for (std::size_t b = 0;;) {
-      const std::size_t e = o.key.find('.', b);
-      keys.push_back(o.key.substr(b, e == std::string::npos ? std::string::npos : e - b));
-      if (e == std::string::npos) break;
-      b = e + 1;
-    }
-    for (const auto& k : keys)
-      if (k.empty()) throw ConfigError(origin, 0, "empty key in the dotted path '" + o.key + "'");
-    YAML::Node value;
-    try {
-      value = YAML::Load(o.value);
-    } catch (const YAML::Exception& e) {
-      throw ConfigError(origin, 0, "YAML syntax error in the value: " + e.msg);
-    }
-    YAML::Node node = top;
-    std::string path = root;
-    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
-      path += "." + keys[i];
-      YAML::Node child = node[keys[i]];
-      if (!child.IsDefined() || child.IsNull()) {
-        node[keys[i]] = YAML::Node(YAML::NodeType::Map);
-        child = node[keys[i]];
-      } else if (!child.IsMap()) {
-        throw ConfigError(origin, 0, "'" + path + "' is not a mapping, cannot set a key below it");
-      }
-      node.reset(child);
-    }
-    node[keys.back()] = value;
-    v.document()->record_override(root + "." + o.key, origin);
-  }
+  for (const auto& o : overrides) apply_override(v, root, o, false);
   return v;
+}
+
+void fill_absent(Value& document, const std::vector<Override>& settings) {
+  for (const auto& o : settings) apply_override(document, document.path(), o, true);
 }
 
 void throw_if_problems(const Value& root, std::string_view what,

@@ -9,6 +9,7 @@
 #include "omnidwa/io/yaml_strict.hpp"
 #include "omnidwa/io/yaml_util.hpp"
 #include "omnidwa/path_generation.hpp"
+#include "omnidwa/sim/profiles.hpp"
 #include "omnidwa/sim/scenario_settings.hpp"
 
 namespace omnidwa::sim {
@@ -201,12 +202,28 @@ ScenarioSpec parse_scenario_yaml(std::string_view text, std::string_view source,
                                  const std::vector<std::string>& overrides) {
   std::vector<io::yaml::Override> sets;
   for (const auto& o : overrides) sets.push_back(io::yaml::Override::parse(o));
-  const Value root = io::yaml::parse_document(text, source, "scenario", sets);
+  Value root = io::yaml::parse_document(text, source, "scenario", sets);
   ScenarioSpec s;
+  // `profile:` (file or --set profile=NAME): its settings fill in what the file does not set.
+  if (const YAML::Node pn = root.node()["profile"]; pn.IsDefined() && !pn.IsNull()) {
+    const Value pv = StrictMap(root).required("profile");
+    const std::string name = pv.as_string();
+    const ScenarioProfile* profile = find_profile(name);
+    if (!profile) pv.fail("unknown profile '" + name + "' (profiles: " + profile_names() + ")");
+    std::vector<io::yaml::Override> settings;
+    for (std::string_view kv : profile->settings) {
+      io::yaml::Override o = io::yaml::Override::parse(kv);
+      o.source = "profile " + name;
+      settings.push_back(std::move(o));
+    }
+    io::yaml::fill_absent(root, settings);
+    s.profile = name;
+  }
   s.file = std::filesystem::path(std::string(source));
   ConfigReader r(root, "");
   describe(s, r);  // every described setting (scenario_settings.hpp); the custom keys below
   StrictMap& m = r.map();
+  (void)m.optional("profile");  // applied above
   const std::filesystem::path vehicle_file = resolve(base, m.required("vehicle"));
   s.vehicle = load_vehicle_file(vehicle_file, s.dynamics, s.body);
   if (auto x = m.optional("world")) read_world(*x, base, s.world);

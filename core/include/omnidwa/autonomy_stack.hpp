@@ -26,7 +26,8 @@
 // The stack's random generator (the planner's sampling) is seeded at construction; a frame
 // or a threat message draws nothing from it.
 //
-// Options beyond the paper (issue 13; off by default, then the order above is exact):
+// Options beyond the paper (issue 13; on by default, off in the `faithful` profile, and then
+// the order above is exact):
 //   supervisor.threat_memory (threat_memory.hpp): in plan(), after step 3, ThreatMemory::
 //     update(t, threats, position) -> the supervisor gets the reported AND the remembered
 //     threats; the DWA's hard O_u set (Obstacles::unknown) becomes O_u plus the threats'

@@ -54,11 +54,23 @@ class CollisionChecker {
   }
   const CollisionOptions& options() const { return options_; }
 
+  //! The inflation margin in use [m] (the vehicle's unless set_inflation changed it).
+  double inflation() const { return inflation_; }
+  //! Checks with every sphere's radius + `inflation_m` (>= 0) from now on, instead of the
+  //! vehicle's margin (PlannerConfig::margin_recovery). No allocation.
+  void set_inflation(double inflation_m);
+  //! The smallest clearance of the UN-inflated spheres at pose T to `map`: min over spheres of
+  //! |c_i - nearest| - r_i [m] (negative when a sphere holds a point; +inf for an empty map).
+  double bare_clearance(const Pose& T_W_B, const DistanceQuery& map) const;
+
  private:
   std::vector<Vec3> centers_B_;
+  std::vector<double> r_bare_;
   std::vector<double> r_inf_;
   Vec3 bound_center_B_;
+  double bound_r_bare_ = 0.0;
   double bound_r_inf_;
+  double inflation_ = 0.0;
   double reach_ = 0.0;
   CollisionOptions options_;
 };

@@ -65,6 +65,11 @@ struct ThreatMessage {
   bool is_valid() const;
 };
 
+//! Which of the collision-free candidates is flown. First: the first in the order 0, +step,
+//! -step, ... (the paper: e_opt unless blocked). Farthest: the one whose manoeuvre, braking and
+//! stop keep the vehicle farthest from the threat's predicted motion (ties: the first).
+enum class EvasionChoice { First, Farthest };
+
 struct EvasionParams {
   double t_cpa_threshold_s = 2.0;        //!< risk only if 0 <= t_cpa <= this
   double safety_margin_m = 0.0;          //!< added to r_bounding + r_obstacle
@@ -76,6 +81,16 @@ struct EvasionParams {
   //! from its final velocity to rest at the acceleration limits), so that a chosen direction
   //! never ends with the vehicle unable to stop before a wall.
   bool check_braking = true;
+  //! Beyond the paper: the braking check first travels this long at the manoeuvre's final
+  //! velocity (the planning cycle and command latency before the brake takes effect; 0 = brake
+  //! at once, round 1's check).
+  double braking_latency_s = 0.0;
+  //! Beyond the paper: when every candidate is blocked in full, evade along the candidate
+  //! whose longest collision-free prefix (manoeuvre cut short, then its braking) keeps the
+  //! vehicle farthest from the threat, if that beats braking in place (EvasionPlan::partial);
+  //! false = abort and brake (the paper's "no evasion").
+  bool partial_fallback = true;
+  EvasionChoice choice = EvasionChoice::Farthest;  //!< beyond the paper: Farthest; the paper: First
   double min_relative_speed_mps = 1e-6;  //!< below: t_cpa = 0
   double min_speed_mps = 1e-6;           //!< |v_msg| below: the threat counts as not moving
   double parallel_sin_tolerance = 1e-6;  //!< sin(angle(axis, r)) below: head-on fallback
@@ -158,6 +173,9 @@ struct EvasionPlan {
   std::vector<CandidateReport> candidates;  //!< every candidate evaluated (all when Aborted)
   Vec3 direction_W = Vec3::Zero();  //!< the chosen direction
   double duration_s = 0.0;
+  //! Evade with a manoeuvre cut short (EvasionParams::partial_fallback): every candidate was
+  //! blocked in full; `message` says how long and why.
+  bool partial = false;
   std::vector<Pose> trajectory;     //!< chosen manoeuvre at t_k = (k+1) dt, k = 0..
   EvasionManoeuvre manoeuvre;       //!< chosen manoeuvre (evasion_command reads it)
 };
@@ -197,6 +215,22 @@ class EvasionPlanner {
 
   const VehicleModel& vehicle() const { return vehicle_; }
   const EvasionParams& params() const { return params_; }
+
+ private:
+  static constexpr int kMaxTailSamples = 256;
+  struct BrakingTail {
+    int first_colliding_sample = -1;  //!< -1: free
+    Vec3 p_stop_W = Vec3::Zero();     //!< body origin at rest
+    double duration_s = 0.0;          //!< latency + braking time
+    int samples = 0;                  //!< positions_W filled (the first min(count, kMax))
+    std::array<Vec3, kMaxTailSamples> positions_W{};
+  };
+  BrakingTail braking_tail(const Pose& T_W_B, const Pose& P_end, const Vec3& v_end, const DistanceQuery* static_map,
+                           const DistanceQuery* unknown, bool check_static, bool check_unknown) const;
+  bool choose_by_miss(const Pose& T_W_B, const Twist& twist_B, const ThreatMessage& threat, const DistanceQuery* static_map,
+                      const DistanceQuery* unknown, bool partial, EvasionPlan& out) const;
+
+ public:
   const std::vector<std::string>& problems() const { return problems_; }
   double bounding_radius_m() const { return bounding_.radius_m; }
 

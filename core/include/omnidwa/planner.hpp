@@ -76,6 +76,10 @@ struct PlanResult {
   double cross_track_m = 0.0;
   double compute_time_s = 0.0;    //!< wall time of the cycle (diagnostic only)
   bool deadline_hit = false;      //!< the anytime budget ran out (config.deadline_s)
+  //! PlannerConfig::margin_recovery acted this cycle: the start pose was inside the inflation
+  //! margin, and eq. 1 used effective_inflation_m instead of the vehicle's inflation_m.
+  bool margin_recovery = false;
+  double effective_inflation_m = 0.0;  //!< the inflation eq. 1 used this cycle
 };
 
 //! Every rollout of the last cycle, when PlannerConfig::record_all_rollouts is on. Views
@@ -92,6 +96,9 @@ struct RolloutRecord {
   std::span<const double> costs[kCostTermCount]; //!< raw; NaN for rejected rollouts
   std::span<const double> total;                 //!< J; +inf for rejected rollouts
 };
+
+//! The braking command of PlannerConfig::emergency_brake for this cycle's dynamic window.
+Twist emergency_brake_command(const PlannerConfig& config, const DynamicWindow& window);
 
 class Planner {
  public:

@@ -11,6 +11,14 @@
 
 namespace omnidwa {
 
+//! What the planner commands when no sampled command is collision-free (and what the
+//! supervisor commands to brake). Window: the dynamic window's twist closest to zero (slows by
+//! at most a * dt per cycle, the paper's dynamic window; the vehicle's own response lag makes
+//! the real deceleration lower). Stop: the zero twist (hover), which the vehicle's controller
+//! reaches at its own acceleration limits: the emergency brake a pilot expects.
+enum class EmergencyBrake { Window, Stop };
+const char* to_string(EmergencyBrake b);
+
 struct PlannerConfig {
   double period_s = 0.2;       //!< planning period = dynamic-window dt (5 Hz, paper)
   double horizon_s = 1.0;      //!< rollout horizon H
@@ -62,14 +70,21 @@ struct PlannerConfig {
   //! Tilt envelope [rad], per mode: the angle between the body z axis and world z must not
   //! exceed this at any of a rollout's K poses (PlanCounts::rejected_tilt). 0 = unlimited (the
   //! paper); else in (0, pi]. A start pose already beyond it: see docs/planner.md.
-  double tilt_max_standard_rad = 0.0;
-  double tilt_max_agile_rad = 0.0;
+  double tilt_max_standard_rad = 35.0 * kPi / 180.0;
+  double tilt_max_agile_rad = 35.0 * kPi / 180.0;
   //! Braking rule: with an ObservedSpace in Obstacles::observed, a command whose stopping
   //! segment (from the rollout's end pose and end velocity, at the acceleration limits, plus
   //! braking_latency_s of travel) leaves observed free space is rejected
   //! (PlanCounts::rejected_unobserved). Off = the paper.
-  bool braking_rule = false;
+  bool braking_rule = true;
   double braking_latency_s = 0.2;  //!< >= 0: travel at the end speed before braking starts
+  //! Margin recovery: when the start pose is inside the inflation margin of O_obs or O_u (its
+  //! bare spheres' clearance d < inflation_m, e.g. after braking short of a wall), this cycle's
+  //! eq. 1 test uses the inflation max(0, d - 1 mm) instead, so commands that keep or increase
+  //! the clearance stay feasible and the vehicle can back out; without it every rollout is
+  //! rejected and the vehicle stays stuck. Off = the paper (PlanResult::margin_recovery).
+  bool margin_recovery = true;
+  EmergencyBrake emergency_brake = EmergencyBrake::Stop;
   //! The problems of the safety-constraint fields above (validate() includes them).
   double max_quaternion_norm_error = kQuatNormTolerance;  //!< state quaternion must have |norm - 1| <= this
   std::vector<std::string> validate() const;

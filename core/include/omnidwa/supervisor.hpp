@@ -52,7 +52,7 @@
 //   6. The DWA: its command; GoalReached when it says so; Stalled on no progress.
 // Every transition carries a reason, a detail text and the time. Equal threat ids are the same threat.
 //
-// SupervisorParams::threat_memory (issue 13, off by default): every evasion is planned with
+// SupervisorParams::threat_memory (issue 13, on by default; off = the paper): every evasion is planned with
 // EvasionConstraints (the braking after the manoeuvre always checked; the maps of the step
 // overload's evasion_obstacles, which AutonomyStack sets to the whole static map and O_u), and
 // the direction of the last evasion entered is kept while its threat id is in the threat set:
@@ -85,7 +85,7 @@ struct SupervisorParams {
   //! against their avoidance volume, evasion is checked against the whole static map with its
   //! braking, and here a second evasion of a threat still in the threat set may not undo the
   //! first (EvasionConstraints::keep_along_W). Off: the paper's supervisor, bit for bit.
-  bool threat_memory = false;
+  bool threat_memory = true;
   ThreatMemoryParams memory;  //!< used when threat_memory
   std::vector<std::string> validate() const;
 };

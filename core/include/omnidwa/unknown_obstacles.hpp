@@ -76,7 +76,7 @@ struct UnknownObstacleParams {
   double static_detection_threshold_m = 0.25; //!< closer than this to O_obs = known, dropped
   double ttl_s = 2.0;                         //!< a voxel not re-observed this long is removed
   std::size_t max_voxels = 20000;
-  ObstacleMemory memory = ObstacleMemory::Ttl;  //!< Ttl: the paper (ttl_s); Raycast: the fields below
+  ObstacleMemory memory = ObstacleMemory::Raycast;  //!< Ttl: the paper (ttl_s); Raycast: the fields below
   //! Raycast: forget_outside(c) keeps voxels within c +- this on every world axis. Keep it
   //! >= range_max_m, or points just seen can fall outside the box at once.
   double local_box_half_extent_m = 5.0;

@@ -20,6 +20,9 @@ struct Sphere {
 struct Limits {
   std::array<double, 6> velocity_max{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
   std::array<double, 6> acceleration_max{1.0, 1.0, 1.0, 1.5, 1.5, 1.5};
+  //! The airframe's largest tilt of body z from world z [rad] (0 = none): a bound on every
+  //! rollout pose in both modes, on top of PlannerConfig's per-mode envelope (the tighter wins).
+  double tilt_max_rad = 0.0;
   std::vector<std::string> validate() const;
 };
 

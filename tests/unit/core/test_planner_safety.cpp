@@ -375,3 +375,34 @@ TEST(PlannerSafety, EvaluationsAndThreadCountsAgreeWithTheConstraintsOn) {
   EXPECT_GT(unobserved, static_cast<std::size_t>(n_cases) * 10);
   EXPECT_GT(ok, static_cast<std::size_t>(n_cases) / 2);
 }
+
+// The vehicle file's airframe limit (Limits::tilt_max_rad) bounds both modes when it is tighter
+// than the planner's envelope, and when the planner's is unlimited.
+TEST(PlannerSafety, VehicleTiltLimitBoundsBothModesWhenTighter) {
+  VehicleModel v = test::omnicopter();
+  const GlobalPath path = rolled_path(60.0 * kPi / 180.0);
+  VehicleState s;
+  s.T_W_B.p_W = Vec3(0, 0, 1.5);
+  PlannerConfig c;
+  c.sampler.samples = 600;
+  c.tilt_max_standard_rad = 0.0;  // unlimited by the planner
+  c.tilt_max_agile_rad = 0.5;
+  v.limits.tilt_max_rad = 0.1;
+  Planner p(v, c);
+  Rng r(3);
+  const PlanResult a = p.plan(s, path, {}, r);
+  ASSERT_EQ(a.status, PlanStatus::Ok);
+  EXPECT_GT(a.counts.rejected_tilt, 0u);
+  EXPECT_LE(max_tilt(a.best_rollout), 0.1 + 1e-12);
+  BruteForceMap unknown({Vec3(-3, 3, 1.5)});  // Agile
+  Rng r2(3);
+  const PlanResult g = p.plan(s, path, {nullptr, &unknown}, r2);
+  ASSERT_EQ(g.mode, PlannerMode::Agile);
+  EXPECT_LE(max_tilt(g.best_rollout), 0.1 + 1e-12);
+  // A looser airframe limit changes nothing against a tighter planner envelope.
+  v.limits.tilt_max_rad = 1.0;
+  c.tilt_max_standard_rad = 0.1;
+  Planner q(v, c), q_ref(test::omnicopter(), c);
+  Rng r3(3), r4(3);
+  expect_same_decision(q.plan(s, path, {}, r3), q_ref.plan(s, path, {}, r4), 0);
+}

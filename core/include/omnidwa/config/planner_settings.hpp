@@ -67,6 +67,11 @@ void describe(PlannerConfig& c, V& v) {
          "beyond the paper: reject a command whose stopping segment leaves the space the camera saw free");
   v.number("braking_latency_s", c.braking_latency_s, Range::non_negative(), "s",
            "braking rule: travel at the end speed before braking starts");
+  v.flag("margin_recovery", c.margin_recovery,
+         "beyond the paper: inside the inflation margin, test eq. 1 with the start's own clearance so the vehicle can back out");
+  v.choice("emergency_brake", c.emergency_brake, {{"window", EmergencyBrake::Window}, {"stop", EmergencyBrake::Stop}},
+           "no collision-free command (and supervisor braking): window = the dynamic window's twist closest to zero "
+           "(the paper's window), stop = the zero twist (hover at the controller's limits)");
   v.group("sampler", c.sampler, "the sampler (SamplerConfig)");
   v.section("weights", "the weights of eq. 2 (one key per cost term)", [&](auto& w) {
     w.group("standard", c.standard, "Standard mode weights");

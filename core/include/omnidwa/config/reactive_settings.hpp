@@ -58,6 +58,12 @@ void describe(EvasionParams& c, V& v) {
   v.number("evasion_duration_s", c.evasion_duration_s, Range::positive(), "s", "duration of the manoeuvre");
   v.number("sample_dt_s", c.sample_dt_s, Range::positive(), "s", "collision-check sampling of the manoeuvre");
   v.flag("check_braking", c.check_braking, "also check the braking that must follow the manoeuvre");
+  v.number("braking_latency_s", c.braking_latency_s, Range::in(0.0, 10.0), "s",
+           "the braking check first travels this long at the final velocity (cycle + command latency)");
+  v.choice("choice", c.choice, {{"first", EvasionChoice::First}, {"farthest", EvasionChoice::Farthest}},
+           "which free candidate is flown: first in order (the paper) or farthest from the threat's predicted motion");
+  v.flag("partial_fallback", c.partial_fallback,
+         "beyond the paper: all candidates blocked -> the cut-short manoeuvre that keeps farthest from the threat");
   v.number("min_relative_speed_mps", c.min_relative_speed_mps, Range::positive(), "m/s", "below: t_cpa = 0");
   v.number("min_speed_mps", c.min_speed_mps, Range::positive(), "m/s", "|v_msg| below: the threat counts as not moving");
   v.number("parallel_sin_tolerance", c.parallel_sin_tolerance, Range::positive(), "", "sin(angle(axis, r)) below: head-on fallback");
@@ -102,6 +108,12 @@ void describe(FacingParams& c, V& v) {
   v.choice("rule", c.rule, {{"paper", FacingRule::Paper}, {"relevant", FacingRule::Relevant}},
            "paper: eqs. 7-9 over all of O_u; relevant: only O_u points ahead or within braking distance");
   v.number("braking_margin_m", c.braking_margin_m, Range::non_negative(), "m", "relevant: added to the braking distance");
+  v.angle_deg("cone_half_angle_deg", c.cone_half_angle_rad, Range{0.0, 90.0, true, false},
+              "relevant: half-angle of the cone around the look-ahead direction that counts as ahead (90 = the half-space)");
+  v.choice("axis", c.axis, {{"lookahead", FacingAxis::Lookahead}, {"path", FacingAxis::Path}},
+           "relevant: the ahead cone's axis: towards the look-ahead point, or the path orientation's forward axis");
+  v.flag("braking_along_motion", c.braking_along_motion,
+         "relevant: the braking-distance test only counts points within the cone around the direction of motion");
 }
 
 //! The local map's settings; keys as in a scenario's `map:` block (which also holds the static

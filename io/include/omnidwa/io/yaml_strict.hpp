@@ -183,7 +183,10 @@ struct Override {
   //! Splits "KEY=VALUE" at the first '='; throws ConfigError naming the text when there is
   //! none or KEY is empty.
   static Override parse(std::string_view key_equals_value);
-  std::string origin() const { return "--set " + key + "=" + value; }
+  //! Where it came from, for errors: "--set KEY=VALUE", or "SOURCE: KEY=VALUE" when `source`
+  //! is set (e.g. "profile faithful").
+  std::string origin() const { return (source.empty() ? "--set " : source + ": ") + key + "=" + value; }
+  std::string source;
 };
 
 //! parse_document, then each override replaces (or adds) its key in the tree, creating the
@@ -191,6 +194,11 @@ struct Override {
 //! override ("--set KEY=VALUE: ...") instead of FILE:LINE.
 Value parse_document(std::string_view text, std::string_view source, std::string root,
                      const std::vector<Override>& overrides);
+
+//! Each setting whose key the document (after its overrides) does not hold yet is added, as
+//! parse_document's overrides are: a profile's settings, below the file and --set. Errors about
+//! them name the setting's origin().
+void fill_absent(Value& document, const std::vector<Override>& settings);
 
 //! Throws ConfigError "FILE: invalid WHAT, N problem(s):" followed by one "FILE:LINE: problem"
 //! line per problem (LINE from the field each problem names, when it was read from `root`'s

@@ -104,6 +104,7 @@ struct RandomizationSpec {
 struct ScenarioSpec {
   std::string name = "scenario";
   std::string experiment;                     //!< the experiment it belongs to ("e6"), for reports
+  std::string profile;                        //!< the profile applied (sim/profiles.hpp), "" = none
   std::map<std::string, std::string> labels;  //!< free-form labels for reports ("geometry": "centred")
   std::filesystem::path file;  //!< where it was loaded from (empty if built in code)
   std::uint64_t seed = 1;

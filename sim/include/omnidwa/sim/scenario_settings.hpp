@@ -81,6 +81,7 @@ void describe(ScenarioSpec& s, V& v) {
   v.text("experiment", s.experiment, "the experiment this scenario belongs to (reports group by it), e.g. e6");
   v.string_map("labels", s.labels, "free-form labels for reports, e.g. {geometry: centred}");
   v.integer("seed", s.seed, Range::any(), "", "default seed (run/trials --seed override it)");
+  v.custom("profile", "name", "settings applied below the file's own (sim/profiles.hpp): faithful = the paper's mechanisms where issue 13 added safety options; `omnidwa config --profiles`");
   v.custom("vehicle", "file", "required: the vehicle file (planner model, `simulation:`, `body:`; docs/vehicle.md)");
   v.custom("world", "mapping", "known_meshes, unknown_meshes, unknown_boxes, moving_obstacles (see the example)");
   v.custom("path", "mapping", "required: exactly one of waypoints, file or spline (see the example)");

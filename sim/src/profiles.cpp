@@ -1,0 +1,38 @@
+#include "omnidwa/sim/profiles.hpp"
+
+namespace omnidwa::sim {
+
+const std::vector<ScenarioProfile>& scenario_profiles() {
+  static const std::vector<ScenarioProfile> profiles = {
+      {"faithful",
+       "the paper's mechanisms wherever issue 13 added a safety option (the configuration of scripts/paper.sh's "
+       "reproduction)",
+       {
+           "perception.unknown.memory=ttl",      // paper II-C: a voxel lives ttl_s
+           "planner.tilt_max_standard_deg=0",    // no tilt envelope
+           "planner.tilt_max_agile_deg=0",
+           "planner.braking_rule=false",         // no safe-flight rule
+           "planner.margin_recovery=false",      // eq. 1 with the full inflation, always
+           "planner.emergency_brake=window",     // the dynamic window's braking
+           "supervisor.threat_memory=false",     // a threat lives as long as its messages
+           "facing.rule=paper",                  // eqs. 7-9 over all of O_u
+           "evasion.partial_fallback=false",     // all candidates blocked: brake
+           "evasion.choice=first",               // e_opt first, then the rotations in order
+       }},
+  };
+  return profiles;
+}
+
+const ScenarioProfile* find_profile(std::string_view name) {
+  for (const auto& p : scenario_profiles())
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+std::string profile_names() {
+  std::string s;
+  for (const auto& p : scenario_profiles()) s += (s.empty() ? "" : ", ") + std::string(p.name);
+  return s;
+}
+
+}  // namespace omnidwa::sim
