@@ -21,6 +21,7 @@ add_library(omnidwa_core
   src/planner/plain_evaluator.cpp
   src/planner/one_pass_evaluator.cpp
   src/planner/best_first_evaluator.cpp
+  src/planner/rollout_log.cpp
   src/path_generation.cpp
   src/distance_field.cpp
   src/path_distance.cpp

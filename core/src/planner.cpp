@@ -82,6 +82,11 @@ struct Planner::Impl {
   OnePassEvaluator one_pass;
   BestFirstEvaluator best_first;
   bool recorded = false;
+  // What log_rollouts reads of the last cycle: which evaluation ran (none: not evaluated), its
+  // weights and its arg-min.
+  enum class Ran { None, Chunked, BestFirst } ran = Ran::None;
+  std::array<double, kCostTermCount> last_w{};
+  std::size_t last_best = 0;
 
   Impl(const VehicleModel& v, const PlannerConfig& c)
       : checker(v, c.collision), terms(make_cost_terms()), arena(c.threads) {}
@@ -193,6 +198,8 @@ struct Planner::Impl {
   Evaluation evaluate(CycleContext& c) {
     const PlannerConfig& config = c.config;
     const bool prune = config.prune_by_cost_bound && !config.record_all_rollouts;
+    ran = prune && config.best_first ? Ran::BestFirst : Ran::Chunked;
+    last_w = c.w;
     if (prune && config.best_first) return best_first.run(c);
     if (prune) return one_pass.run(c);
     return plain.run(c);
@@ -271,6 +278,7 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   out.deadline_hit = false;
   Impl& m = *impl_;
   m.recorded = false;
+  m.ran = Impl::Ran::None;
 
   // 1. Input checks.
   if (std::string why = input_problem(problems_, config_, state_in, path); !why.empty()) {
@@ -320,11 +328,30 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   out.counts.sampled = n;
   out.deadline_hit = e.deadline_hit;
   m.recorded = config_.record_all_rollouts;
+  m.last_best = e.best;
 
   // 6. Arg-min and result.
   m.write_result(c, e, out);
   previous_best_ = out.command;
   finish();
+}
+
+void Planner::log_rollouts(std::size_t k, RolloutLog& out) const {
+  const Impl& m = *impl_;
+  if (m.ran == Impl::Ran::None) {
+    out.clear();
+    return;
+  }
+  planner_detail::LogSelectionInput in;
+  in.n = static_cast<std::size_t>(config_.sampler.samples) + 2;
+  in.all_samples = m.ran == Impl::Ran::Chunked;
+  if (!in.all_samples) in.evaluated = m.best_first.fully_evaluated();
+  in.best = m.last_best;
+  in.w = m.last_w;
+  in.all_terms_scored = config_.record_all_rollouts;
+  in.poses = static_cast<std::size_t>(config_.poses_per_rollout);
+  in.horizon_s = config_.horizon_s;
+  planner_detail::select_logged_rollouts(m.s, in, k, out);
 }
 
 RolloutRecord Planner::last_rollouts() const {

@@ -1,5 +1,6 @@
 #include "omnidwa/io/log_schema.hpp"
 
+#include <cmath>
 #include <vector>
 
 #include "omnidwa/cost_weights.hpp"
@@ -20,6 +21,51 @@ std::vector<double> twist_vec(const Twist& t) {
 }
 
 std::vector<double> vec3(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+// The optional geometry (rollout poses, the O_u sample) is rounded: positions to 1 mm,
+// quaternion components to 1e-4 (a third of the size; docs/log.md).
+// (x * per) / per: the double nearest a multiple of 1/per, so its shortest text is short.
+double round_to(double x, double per) { return std::round(x * per) / per; }
+constexpr double kPositionUnit = 1e3, kQuatUnit = 1e4;  // per metre, per unit
+
+Json cost_terms_json(const std::array<double, kCostTermCount>& a) {
+  Json j;
+  for (int k = 0; k < kCostTermCount; ++k) j.set(to_string(static_cast<CostTermId>(k)), a[k]);
+  return j;
+}
+
+Json rollouts_json(const RolloutLog& log) {
+  Json a = Json::array();
+  const std::size_t P = log.poses_per_rollout;
+  std::vector<double> p, q;
+  for (std::size_t j = 0; j < log.rollouts.size(); ++j) {
+    const LoggedRollout& r = log.rollouts[j];
+    Json e;
+    e.set("kind", to_string(r.kind));
+    e.set("sample", static_cast<std::size_t>(r.sample));
+    e.set("stage", to_string(r.stage));
+    e.set("twist", twist_vec(r.twist_B));
+    if (r.kind == LoggedRolloutKind::Rejected) {
+      e.set("reason", to_string(r.rejection));
+      if (r.first_collision_pose >= 0) e.set("first_collision_pose", r.first_collision_pose);
+    } else {
+      e.set("total_cost", r.total);
+      e.set("costs", cost_terms_json(r.costs));
+      e.set("weighted", cost_terms_json(r.weighted));
+    }
+    p.clear();
+    q.clear();
+    for (std::size_t k = 0; k < P; ++k) {
+      const Pose& T = log.poses[j * P + k];
+      for (int d = 0; d < 3; ++d) p.push_back(round_to(T.p_W[d], kPositionUnit));
+      for (double c : {T.q_W_B.w(), T.q_W_B.x(), T.q_W_B.y(), T.q_W_B.z()}) q.push_back(round_to(c, kQuatUnit));
+    }
+    e.set("p", p);
+    e.set("q", q);
+    a.push(e);
+  }
+  return a;
+}
 
 }  // namespace
 
@@ -92,6 +138,19 @@ Json cycle_json(const CycleRecord& c) {
   if (c.cross_track_m) r.set("cross_track_m", *c.cross_track_m);
   if (c.clearance_m) r.set("clearance_m", *c.clearance_m);
   r.set("local_map_points", c.local_map_points);
+  if (!c.rollouts.rollouts.empty()) {
+    r.set("lookahead", vec3(plan.lookahead_point));
+    r.set("rollouts_horizon_s", c.rollouts.horizon_s);
+    r.set("rollouts", rollouts_json(c.rollouts));
+  }
+  if (c.unknown_sample_stride > 0) {
+    std::vector<double> u;
+    u.reserve(3 * c.unknown_sample_W.size());
+    for (const Vec3& x : c.unknown_sample_W)
+      for (int d = 0; d < 3; ++d) u.push_back(round_to(x[d], kPositionUnit));
+    r.set("unknown_sample_stride", c.unknown_sample_stride);
+    r.set("unknown_sample", u);
+  }
   return r;
 }
 

@@ -14,6 +14,8 @@ std::vector<std::string> ThreatSpec::validate() const {
   return p;
 }
 
+std::vector<std::string> LogSpec::validate() const { return config::range_problems(*this, "log"); }
+
 namespace {
 
 //! "world.KEY[0]" or "world.KEY[0] (and N more)": names the first entry (its line in the file).
@@ -68,6 +70,7 @@ std::vector<std::string> ScenarioSpec::validate() const {
   add(evasion.validate(), "");
   add(supervisor.validate(), "");
   add(facing.validate(), "");
+  add(log.validate(), "");
   if (threats.source == ThreatSpec::Tracker && !perception.camera)
     p.push_back("threats.source: tracker needs perception.camera: true");
   add(perception_problems(), "");

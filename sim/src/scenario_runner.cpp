@@ -1,6 +1,7 @@
 #include "omnidwa/sim/scenario_runner.hpp"
 #include "omnidwa/validation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -53,6 +54,17 @@ io::Json summary_json(const TrialResult& r) {
   j.set("events", ev);
   return j;
 }
+
+namespace {
+// log.unknown_sample: every ceil(|O_u| / max)-th voxel centre of O_u (at most `max`).
+void sample_unknown(const std::vector<Vec3>& points, int max, CycleRecord& cycle) {
+  const std::size_t m = static_cast<std::size_t>(max);
+  const std::size_t stride = std::max<std::size_t>(1, (points.size() + m - 1) / m);
+  cycle.unknown_sample_stride = stride;
+  cycle.unknown_sample_W.clear();
+  for (std::size_t i = 0; i < points.size(); i += stride) cycle.unknown_sample_W.push_back(points[i]);
+}
+}  // namespace
 
 TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
@@ -185,6 +197,11 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
         // What only the simulator knows goes into the record too.
         cycle.cross_track_m = distance_to_path(spec.path, st.T_W_B.p_W);
         cycle.clearance_m = clearance_since_cycle > 1e299 ? spec.sim.ground_truth_cap_m : clearance_since_cycle;
+        if (spec.log.rollouts > 0) {  // the DWA's rollouts, when it ran this cycle
+          if (out.planned) planner.log_rollouts(static_cast<std::size_t>(spec.log.rollouts), cycle.rollouts);
+          else cycle.rollouts.clear();
+        }
+        if (spec.log.unknown_sample > 0) sample_unknown(stack.unknown_obstacles().points(), spec.log.unknown_sample, cycle);
         io::write_cycle(*log, cycle);
       }
       clearance_since_cycle = 1e300;

@@ -5,8 +5,10 @@
 // every field, with units and frames, is documented in docs/log.md.
 #include <cstddef>
 #include <optional>
+#include <vector>
 
 #include "omnidwa/geometry.hpp"
+#include "omnidwa/rollout_log.hpp"
 #include "omnidwa/supervisor.hpp"
 
 namespace omnidwa {
@@ -24,6 +26,11 @@ struct CycleRecord {
   //! Known to a simulator only (the stack leaves them empty; written when set):
   std::optional<double> cross_track_m;  //!< distance of the vehicle to the path [m]
   std::optional<double> clearance_m;    //!< ground-truth minimum clearance since the last cycle [m]
+  //! Optional content, filled by the caller (the simulator: the scenario's log block) and
+  //! written when set; the stack leaves them empty:
+  RolloutLog rollouts;  //!< log.rollouts: the cycle's logged rollouts (Planner::log_rollouts); written when not empty
+  std::size_t unknown_sample_stride = 0;  //!< log.unknown_sample: every stride-th O_u voxel; 0 = not written
+  std::vector<Vec3> unknown_sample_W;     //!< ... those voxel centres (W)
 };
 
 }  // namespace omnidwa

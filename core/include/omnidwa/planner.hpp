@@ -13,6 +13,7 @@
 #include "omnidwa/collision.hpp"
 #include "omnidwa/cost_terms.hpp"
 #include "omnidwa/planner_config.hpp"
+#include "omnidwa/rollout_log.hpp"
 #include "omnidwa/dynamic_window.hpp"
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/sampler.hpp"
@@ -120,6 +121,12 @@ class Planner {
   const std::vector<std::string>& problems() const { return problems_; }
   const PathTracker& tracker() const { return tracker_; }
   RolloutRecord last_rollouts() const;
+  //! After plan(): the last cycle's chosen rollout, its k best others (lowest J among the
+  //! rollouts scored in full: under pruning, a pruned one has no J and is never listed) and up
+  //! to k rejected ones evenly spread over the rejected (rollout_log.hpp, docs/log.md). Empty
+  //! when the cycle evaluated no rollouts (InvalidInput, GoalReached). Reads only: plan()'s
+  //! results are the same with or without it. Reuses out's buffers.
+  void log_rollouts(std::size_t k, RolloutLog& out) const;
 
  private:
   struct Impl;

@@ -20,6 +20,7 @@ void BestFirstEvaluator::resize(std::size_t n) {
   sorted_.resize(chunk_count(n));
   taken_.resize(n, 0);
   heap_.reserve(n);
+  full_.reserve(n);
   batch_.reserve(n);
 }
 
@@ -66,6 +67,7 @@ struct BestFirstEvaluator::Run {
     if (s.total[i] < e.best_J || (s.total[i] == e.best_J && s.total[i] < CycleContext::kInf && i < e.best))
       e.best_J = s.total[i], e.best = i;
     ++decided;
+    b.full_.push_back(i);
   }
   void pass1_chunk(std::size_t ch);
   std::size_t pass1();
@@ -212,6 +214,7 @@ void BestFirstEvaluator::Run::pass2(std::size_t done_chunks, std::size_t n_bound
 // pass 2 evaluates the most promising in full, in growing batches, until the smallest bound
 // left exceeds the best J.
 Evaluation BestFirstEvaluator::run(CycleContext& c) {
+  full_.clear();
   Run r(*this, c);
   const std::size_t done_chunks = r.pass1();
   const std::size_t n_bound = std::min(c.n, done_chunks * kChunk);

@@ -22,6 +22,7 @@
 #include "omnidwa/cost_terms.hpp"
 #include "omnidwa/observed_space.hpp"
 #include "omnidwa/planner.hpp"
+#include "omnidwa/rollout_log.hpp"
 
 namespace omnidwa::planner_detail {
 
@@ -212,6 +213,22 @@ struct CycleContext {
   Evaluation reduce_chunks(std::size_t done_chunks);
 };
 
+//! What Planner::log_rollouts reads of the last cycle besides SampleBuffers.
+struct LogSelectionInput {
+  std::size_t n = 0;           //!< samples (N + 2)
+  bool all_samples = true;     //!< every sample of [0, n) holds this cycle's result (plain, one-pass)
+  std::span<const std::uint32_t> evaluated;  //!< else: the samples evaluated in full (best-first)
+  std::size_t best = 0;        //!< the chosen sample; n: none
+  std::array<double, kCostTermCount> w{};  //!< the cycle's weights
+  bool all_terms_scored = false;           //!< record_all_rollouts: weight-0 terms scored too
+  std::size_t poses = 0;
+  double horizon_s = 0.0;
+};
+
+//! The chosen rollout, the k best others (lowest J among the samples scored in full: a pruned
+//! sample has a bound, not a J) and up to k rejected ones (rollout_log.hpp). Reuses out's buffers.
+void select_logged_rollouts(const SampleBuffers& s, const LogSelectionInput& in, std::size_t k, RolloutLog& out);
+
 class PlainEvaluator {
  public:
   Evaluation run(CycleContext& c);
@@ -226,9 +243,13 @@ class BestFirstEvaluator {
  public:
   void resize(std::size_t n);
   Evaluation run(CycleContext& c);
+  //! The samples the last run evaluated in full, in evaluation order (the others were pruned
+  //! or, at a deadline, not decided; their per-sample arrays are stale).
+  std::span<const std::uint32_t> fully_evaluated() const { return full_; }
 
  private:
   struct Run;
+  std::vector<std::uint32_t> full_;     // the samples evaluated in full (reserved: no allocation)
   std::vector<double> lower_;           // pass 1: lower bound of J per sample
   EndPoses ends_;                       // pass 1: end poses, contiguous
   std::vector<std::uint32_t> heap_;     // pass 2: samples not yet decided

@@ -94,6 +94,14 @@ struct ThreatSpec {
   std::vector<std::string> validate() const;
 };
 
+//! What the flight log (log.jsonl, docs/log.md) records beyond its default fields; all 0: the
+//! default log (the same bytes as without these settings).
+struct LogSpec {
+  int rollouts = 0;        //!< K: per cycle the chosen rollout, the K best others and up to K rejected
+  int unknown_sample = 0;  //!< at most this many O_u voxel centres per cycle (every ceil(|O_u| / M)-th)
+  std::vector<std::string> validate() const;
+};
+
 //! Per-trial randomisation for Monte-Carlo trials (omnidwa trials); all zero = none.
 struct RandomizationSpec {
   Vec3 start_position_m = Vec3::Zero();  //!< uniform jitter half-width per axis
@@ -124,6 +132,7 @@ struct ScenarioSpec {
   EvasionParams evasion;
   SupervisorParams supervisor;  //!< incl. stall_time_s / stall_progress_m (-> Stalled)
   FacingParams facing;          //!< which O_u points the soft terms and the Agile switch see
+  LogSpec log;                  //!< optional log content (rollouts, O_u sample)
 
   //! Every problem of every part (vehicle, planner, map, simulation), naming the field.
   std::vector<std::string> validate() const;

@@ -68,6 +68,16 @@ void describe(ThreatSpec& t, V& v) {
 }
 
 template <class V>
+void describe(LogSpec& l, V& v) {
+  using config::Range;
+  v.integer("rollouts", l.rollouts, Range::in(0, 1000), "",
+            "K: per planning cycle, log the chosen rollout, the K best others (J, per-term costs, poses) and up to K "
+            "rejected ones (reason); 0 = none (the command is the same either way)");
+  v.integer("unknown_sample", l.unknown_sample, Range::in(0, 1000000), "",
+            "per planning cycle, log at most this many O_u voxel centres (an even subsample); 0 = none");
+}
+
+template <class V>
 void describe(RandomizationSpec& r, V& v) {
   v.vec3("start_position_m", r.start_position_m, "m", "uniform jitter half-width of the start position per axis");
   v.number("start_yaw_deg", r.start_yaw_deg, config::Range::any(), "deg", "uniform jitter half-width of the start yaw");
@@ -98,6 +108,7 @@ void describe(ScenarioSpec& s, V& v) {
   v.group("supervisor", s.supervisor, "the supervisor state machine (SupervisorParams)");
   v.group("facing", s.facing, "beyond the paper: which O_u points eqs. 7-9 see (FacingParams)");
   v.group("randomization", s.randomization, "per-trial jitter for `omnidwa trials` (RandomizationSpec)");
+  v.group("log", s.log, "optional content of log.jsonl for `omnidwa view` (LogSpec, docs/log.md)");
 }
 
 }  // namespace omnidwa::sim
