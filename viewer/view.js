@@ -7,6 +7,7 @@
   'use strict';
   const t_start = performance.now();
   const D = JSON.parse(document.getElementById('omnidwa-data').textContent);
+  D.mesh = JSON.parse(document.getElementById('omnidwa-mesh').textContent);
   const stateEl = document.getElementById('omnidwa-state');
   const C = D.cycles;
   const TERMS = D.terms;  // kCostTerms' names, in eq. 2's order

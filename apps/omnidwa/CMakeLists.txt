@@ -4,7 +4,7 @@ file(GLOB omnidwa_cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(NOT TARGET omnidwa::experiments)
   # Sub-commands that fly the simulator need omnidwa::sim; trials, sweeps, merges, reports
   # and the benchmark scenes need omnidwa::experiments (built with the simulator).
-  list(FILTER omnidwa_cli_srcs EXCLUDE REGEX "cmd_(run|trials|sweep|report|merge|bench|config)\\.cpp$")
+  list(FILTER omnidwa_cli_srcs EXCLUDE REGEX "cmd_(run|trials|sweep|report|merge|bench|config|view)\\.cpp$")
 endif()
 add_executable(omnidwa_cli ${omnidwa_cli_srcs})
 set_target_properties(omnidwa_cli PROPERTIES OUTPUT_NAME omnidwa)
@@ -15,6 +15,14 @@ if(TARGET omnidwa::experiments)
 endif()
 install(TARGETS omnidwa_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_compile_definitions(omnidwa_cli PRIVATE OMNIDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# `omnidwa view` inlines Debian's three.js r111 (libjs-three); found here or at run time.
+find_path(OMNIDWA_THREE_DIR three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH)
+if(OMNIDWA_THREE_DIR)
+  target_compile_definitions(omnidwa_cli PRIVATE OMNIDWA_THREE_DIR="${OMNIDWA_THREE_DIR}")
+else()
+  message(STATUS "libjs-three not found: `omnidwa view` needs it at run time (apt-get install libjs-three)")
+endif()
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/viewer/ DESTINATION ${CMAKE_INSTALL_DATADIR}/omnidwa/viewer)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/omnidwa/scenarios)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/vehicles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/omnidwa/vehicles)
 # `omnidwa report` runs the report package (tools/report/) from here when installed.

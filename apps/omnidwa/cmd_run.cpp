@@ -91,6 +91,13 @@ int run(const RunArgs& a) {
     };
   }
   const sim::TrialResult r = sim::run_trial(spec, seed, opt);
+  {  // the run's scenario (geometry, file, --set overrides) for `omnidwa view` and the report
+    io::Json sj = experiments::scenario_geometry_json(spec);
+    io::Json sj_sets = io::Json::array();
+    for (const auto& s : sets) sj_sets.push(std::string_view(s));
+    sj.set("set", sj_sets);
+    io::write_text_file(opt.out_dir / "scenario.json", sj.dump(1) + "\n");
+  }
   if (live) fmt::print("\n");
   if (a.json) {
     std::cout << sim::summary_json(r).dump(2) << "\n";
