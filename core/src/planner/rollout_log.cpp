@@ -45,6 +45,8 @@ void select_logged_rollouts(const SampleBuffers& s, const LogSelectionInput& in,
   out.poses_per_rollout = in.poses;
   out.horizon_s = in.horizon_s;
   const std::size_t n = in.n;
+  out.rollouts.reserve(1 + 2 * k);  // the most there can be: no growth after the first call
+  out.poses.reserve((1 + 2 * k) * in.poses);
   auto for_each = [&](auto&& f) {
     if (in.all_samples)
       for (std::uint32_t i = 0; i < n; ++i) f(i);

@@ -72,3 +72,44 @@ TEST(PlannerAllocation, NoHeapAllocationPerCycleAfterTheFirst) {
   EXPECT_GE(g_allocations.load(), 1);
   delete v;
 }
+
+// log.rollouts: logging the rollouts into a reused RolloutLog allocates nothing after the
+// first cycle either (for each evaluation).
+TEST(PlannerAllocation, RolloutLogNoHeapAllocationPerCycleAfterTheFirst) {
+  std::vector<Waypoint> w;
+  for (int i = 0; i <= 60; ++i) w.push_back({Vec3(0.1 * i, 0.0, 1.5), Quat::Identity()});
+  const GlobalPath path(w);
+  std::mt19937_64 g(2);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p = test::random_vec(g, -3.0, 3.0) + Vec3(0, 0, 1.5);
+    if ((p - Vec3(0, 0, 1.5)).norm() > 0.8 && (p - Vec3(0, 0, 1.5)).norm() < 2.5) pts.push_back(p);
+  }
+  const KdTreeMap stat(pts);
+  for (int mode = 0; mode < 3; ++mode) {
+    PlannerConfig c;
+    c.sampler.samples = 1000;
+    c.prune_by_cost_bound = mode > 0;
+    c.best_first = mode == 2;
+    Planner planner(test::omnicopter(), c);
+    VehicleState s;
+    s.T_W_B.p_W = Vec3(0, 0, 1.5);
+    s.twist_B.v_B = Vec3(0.4, 0, 0);
+    Rng rng(5);
+    PlanResult r;
+    RolloutLog log;
+    planner.plan(s, path, {&stat, nullptr}, rng, r);
+    planner.log_rollouts(8, log);
+    ASSERT_FALSE(log.rollouts.empty());
+    g_allocations = 0;
+    g_counting = true;
+    for (int cycle = 0; cycle < 4; ++cycle) {
+      s.T_W_B.p_W.x() += 0.05;
+      planner.plan(s, path, {&stat, nullptr}, rng, r);
+      planner.log_rollouts(8, log);
+    }
+    g_counting = false;
+    EXPECT_EQ(r.status, PlanStatus::Ok);
+    EXPECT_EQ(g_allocations.load(), 0) << "evaluation " << mode;
+  }
+}
