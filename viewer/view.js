@@ -49,7 +49,10 @@
     const curve = new THREE.CurvePath();
     for (let i = 1; i < pts.length; ++i) curve.add(new THREE.LineCurve3(pts[i - 1], pts[i]));
     const g = new THREE.TubeBufferGeometry(curve, Math.max(1, pts.length - 1), radius, 6, false);
-    return new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: color }));
+    // Drawn after the translucent world (which writes no depth), so its colour stays exact.
+    const m = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: color, transparent: true, opacity: 1 }));
+    m.renderOrder = 2;
+    return m;
   };
   const ball = (p, r, color, opts) => {
     const m = new THREE.Mesh(new THREE.SphereBufferGeometry(r, 16, 12),
@@ -92,7 +95,7 @@
   // Flown trajectory, one tube per run of the same colour key.
   {
     let run = [], key = null;
-    const flush = () => { if (run.length > 1) scene.add(tubeOf(run, COL[key], 0.025)); };
+    const flush = () => { if (run.length > 1) scene.add(tubeOf(run, COL[key], 0.035)); };
     for (const c of C) {
       const p = V(c.pose.p, 0), k = modeKey(c);
       if (k !== key) { flush(); run = run.length ? [run[run.length - 1]] : []; key = k; }
@@ -143,7 +146,7 @@
   // ---- camera placement: an oblique view of the flight's bounds
   const centre = box.getCenter(new THREE.Vector3()), size = box.getSize(new THREE.Vector3());
   const span = Math.max(size.x, size.y, 2.0);
-  camera.position.set(centre.x - 0.15 * span, centre.y - 0.95 * span, centre.z + 0.75 * span);
+  camera.position.set(centre.x - 0.1 * span, centre.y - 0.9 * span, centre.z + 0.8 * span);
   camera.lookAt(centre);
   let controls = null;
   if (webgl) {
@@ -192,11 +195,11 @@
       if (r.kind === 'chosen') {
         dynamic.add(tubeOf(pts, COL.chosen, 0.018));
       } else if (r.kind === 'rejected') {
-        dynamic.add(lineOf(pts, COL.rejected));
+        dynamic.add(tubeOf(pts, COL.rejected, 0.006));
         if (r.first_collision_pose !== undefined) dynamic.add(ball(pts[r.first_collision_pose + 1], 0.035, COL.rejected));
       } else {
         const u = jmax > jmin ? (r.total_cost - jmin) / (jmax - jmin) : 0;
-        dynamic.add(lineOf(pts, new THREE.Color().setHSL(0.33 - 0.28 * u, 0.75, 0.38 + 0.2 * u)));
+        dynamic.add(tubeOf(pts, new THREE.Color().setHSL(0.33 - 0.28 * u, 0.75, 0.38 + 0.2 * u), 0.006));
       }
     }
     if (c.unknown_sample && c.unknown_sample.length) {
@@ -286,6 +289,13 @@
     for (const el of side.querySelectorAll('.ev')) el.onclick = () => showCycle(cycleAt(parseFloat(el.dataset.t)));
   }
 
+  // The vehicle's position on the page [px from the top left] (the scene is at the top left).
+  function vehiclePixel() {
+    camera.updateMatrixWorld();
+    const v = vehicle.position.clone().project(camera);
+    return [Math.round((v.x + 1) / 2 * host.clientWidth), Math.round((1 - v.y) / 2 * host.clientHeight)];
+  }
+
   // What the page shows, as data (the browser test reads it with --dump-dom).
   function publish(c, i, nRollouts) {
     const s = {
@@ -294,6 +304,7 @@
       costs: c.costs || null, weighted: c.weighted || null, counts: c.counts || null,
       rollouts_shown: nRollouts, unknown_shown: c.unknown_sample ? c.unknown_sample.length / 3 : 0,
       webgl: webgl, load_ms: load_ms, script_ms: script_ms,
+      vehicle_px: vehiclePixel(), viewport: [window.innerWidth, window.innerHeight],
     };
     stateEl.textContent = JSON.stringify(s);
     document.title = `omnidwa view: ${D.run.scenario} cycle ${i} t=${c.t.toFixed(2)}`;
