@@ -1,10 +1,11 @@
 // `omnidwa report DIR [--scenario-dir D]...`: runs tools/report/ (Debian's /usr/bin/python3
 // + matplotlib) on a results folder: PNG plots and DIR/report.md, the paper-vs-ours table.
-// First, every run folder (summary.json) without a recorded scenario.json (`omnidwa run`
+// First, every run folder (summary.json) without a recorded scenario.json (older `omnidwa run`
 // records none; `omnidwa trials` does) gets one, looked up by the summary's scenario name
 // among the scenario files under the scenario folders (default: the shipped scenarios/),
 // so that the plots can draw the exact global path and the known meshes. The written
-// scenario.json says "inferred": true and names the file it came from.
+// scenario.json says "inferred": true and names the file it came from. Then each single run
+// folder gets its replay page (view.html, `omnidwa view`), which report.md links.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <sys/wait.h>
@@ -25,6 +26,7 @@
 #include "omnidwa/experiments/trials.hpp"
 #include "paths.hpp"
 #include "tool_paths.hpp"
+#include "view_page.hpp"
 
 namespace omnidwa::cli {
 namespace {
@@ -112,6 +114,8 @@ int run(const ReportArgs& a) {
   if (sdirs.empty()) sdirs.push_back(default_scenario_path().parent_path());
   if (const int n = infer_run_scenarios(a.dir, sdirs); n > 0)
     fmt::print("omnidwa report: recorded the scenario geometry of {} run folder(s) (scenario.json)\n", n);
+  if (const int n = write_run_pages(a.dir); n > 0)
+    fmt::print("omnidwa report: wrote the replay page (view.html) of {} run folder(s)\n", n);
   std::fflush(stdout);
   const int rc = run_program({python_interpreter().string(), script.string(), a.dir});
   if (rc != 0) fmt::print(stderr, "omnidwa report: {} {} exited with {}\n", python_interpreter().string(), script.string(), rc);

@@ -330,6 +330,26 @@ ViewPage write_view_page(const fs::path& run_dir, const ViewOptions& opt) {
   return page;
 }
 
+int write_run_pages(const fs::path& dir) {
+  std::vector<fs::path> runs;
+  for (const auto& e : fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied)) {
+    if (!e.is_regular_file() || e.path().filename() != "log.jsonl") continue;
+    const fs::path d = e.path().parent_path();
+    if (fs::exists(d / "summary.json") && !fs::exists(d.parent_path() / "trials.json")) runs.push_back(d);
+  }
+  std::sort(runs.begin(), runs.end());
+  int written = 0;
+  for (const auto& d : runs) {
+    try {
+      write_view_page(d, {});
+      ++written;
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "omnidwa report: {}: no replay page ({})\n", d.string(), e.what());
+    }
+  }
+  return written;
+}
+
 namespace {
 
 struct ViewArgs {

@@ -33,4 +33,10 @@ std::filesystem::path resolve_run_dir(const std::filesystem::path& dir, int tria
 //! problem (a missing three.js names the Debian package).
 ViewPage write_view_page(const std::filesystem::path& run_dir, const ViewOptions& options);
 
+//! `omnidwa report`: writes RUN/view.html for every single-run folder under `dir` (log.jsonl
+//! and summary.json, not a trial of a trials folder: those get a page on request, `omnidwa
+//! view DIR --trial N`). A folder whose page cannot be made is reported on stderr and skipped.
+//! Returns the pages written.
+int write_run_pages(const std::filesystem::path& dir);
+
 }  // namespace omnidwa::cli

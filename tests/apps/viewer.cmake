@@ -27,3 +27,12 @@ set_tests_properties(viewer.missing_three PROPERTIES FIXTURES_REQUIRED viewer_fl
   PASS_REGULAR_EXPRESSION "three.js not found .*install Debian's libjs-three")
 add_test(NAME viewer.no_log COMMAND $<TARGET_FILE:omnidwa_cli> view ${PROJECT_SOURCE_DIR}/scenarios)
 set_tests_properties(viewer.no_log PROPERTIES PASS_REGULAR_EXPRESSION "log.jsonl not found")
+# A trials folder (the report tests' two trials): without --trial the error lists the trials;
+# with it, the trial's page (its scenario from the trials run's invocation.json).
+add_test(NAME viewer.trials_needs_trial COMMAND $<TARGET_FILE:omnidwa_cli> view ${CMAKE_CURRENT_BINARY_DIR}/report_results/trials)
+set_tests_properties(viewer.trials_needs_trial PROPERTIES FIXTURES_REQUIRED report_inputs
+  PASS_REGULAR_EXPRESSION "is a trials folder \\(2 trials, trial_000 .. trial_001\\): pick one with --trial N")
+add_test(NAME viewer.trial_page
+  COMMAND $<TARGET_FILE:omnidwa_cli> view ${CMAKE_CURRENT_BINARY_DIR}/report_results/trials --trial 1 --out ${omnidwa_view_dir}/trial_1.html)
+set_tests_properties(viewer.trial_page PROPERTIES FIXTURES_REQUIRED "report_inputs;viewer_clean"
+  PASS_REGULAR_EXPRESSION "wrote .*trial_1.html")

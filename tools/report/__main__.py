@@ -110,14 +110,20 @@ def main(argv):
                 f"{o.get('success', 0)}/{o.get('collision', 0)}/{o.get('timeout', 0)}/{o.get('stalled', 0)} | "
                 f"{fmt(metric(t, 'cross_track_mean_m'), 4)} | {fmt(metric(t, 'heading_error_mean_deg'), 2)} | "
                 f"{fmt(metric(t, 'lookahead_error_mean_deg'), 2)} | {fmt(metric(t, 'min_clearance_m', 'median'), 3)} |")
+    if res.trial_sets:
+        lines += ["", "The replay page of one trial: `omnidwa view TRIALS_DIR --trial N` (docs/viewer.md)."]
     if res.runs:
-        lines += ["", "## Single runs", "", "| run | scenario | outcome | cross-track mean [m] | heading [deg] | look-ahead [deg] |",
-                  "| --- | --- | --- | --- | --- | --- |"]
+        lines += ["", "## Single runs", "",
+                  "| run | scenario | outcome | cross-track mean [m] | heading [deg] | look-ahead [deg] | replay |",
+                  "| --- | --- | --- | --- | --- | --- | --- |"]
         for r in res.runs:
             s = r["summary"]
-            lines.append(f"| {os.path.relpath(r['dir'], root)} | {s.get('scenario', '?')} | {s.get('outcome', '?')} | "
+            rel = os.path.relpath(r['dir'], root)
+            page = os.path.join(r['dir'], "view.html")  # written by `omnidwa report` (omnidwa view)
+            replay = f"[view.html]({rel}/view.html)" if os.path.exists(page) else f"`omnidwa view {rel}`"
+            lines.append(f"| {rel} | {s.get('scenario', '?')} | {s.get('outcome', '?')} | "
                          f"{fmt(s.get('cross_track_mean_m'), 4)} | {fmt(s.get('heading_error_mean_deg'), 2)} | "
-                         f"{fmt(s.get('lookahead_error_mean_deg'), 2)} |")
+                         f"{fmt(s.get('lookahead_error_mean_deg'), 2)} | {replay} |")
     if res.sweeps:
         lines += ["", "## Sweeps", ""]
         for p, d in res.sweeps:
