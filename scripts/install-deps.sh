@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package omnidwa needs, and only those that are missing.
 # Idempotent and non-interactive; runs `apt-get update` at most once, and only when
-# something is missing. Needs root (or sudo). Usage: scripts/install-deps.sh [--ros]
+# something is missing. Needs root (or sudo). Usage: scripts/install-deps.sh [--ros] [--no-browser]
 set -euo pipefail
 
 # The one list of the project's Debian packages (see docs/architecture.md).
@@ -20,12 +20,23 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # plots (run with Debian's /usr/bin/python3)
   python3 python3-matplotlib python3-numpy
+  # replay page (`omnidwa view` inlines three.js r111) and its browser test (ctest viewer.browser:
+  # headless Chromium; ~122 MB download, ~414 MB installed, ~20 s to install here; --no-browser
+  # leaves it out and the test is then skipped with a message)
+  libjs-three chromium
 )
 ros_packages=(
   catkin libroscpp-dev libtf2-ros-dev libnav-msgs-dev libsensor-msgs-dev
   libgeometry-msgs-dev libvisualization-msgs-dev python3-rostest rosout python3-rosmaster
 )
-if [[ "${1:-}" == "--ros" ]]; then packages+=("${ros_packages[@]}"); fi
+for arg in "$@"; do
+  case "$arg" in
+    --ros) packages+=("${ros_packages[@]}") ;;
+    --no-browser) packages=("${packages[@]/chromium}") ;;
+    *) echo "install-deps: unknown option $arg (use --ros, --no-browser)" >&2; exit 2 ;;
+  esac
+done
+packages=(${packages[@]})  # drop the emptied entry
 
 sudo_cmd=()
 if [[ "$(id -u)" != 0 ]]; then
