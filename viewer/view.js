@@ -95,7 +95,7 @@
   // Flown trajectory, one tube per run of the same colour key.
   {
     let run = [], key = null;
-    const flush = () => { if (run.length > 1) scene.add(tubeOf(run, COL[key], 0.035)); };
+    const flush = () => { if (run.length > 1) scene.add(tubeOf(run, COL[key], 0.022)); };
     for (const c of C) {
       const p = V(c.pose.p, 0), k = modeKey(c);
       if (k !== key) { flush(); run = run.length ? [run[run.length - 1]] : []; key = k; }
@@ -123,7 +123,7 @@
   const vehicle = new THREE.Group();
   for (const s of D.vehicle.spheres) {
     const m = new THREE.Mesh(new THREE.SphereBufferGeometry(s[3], 14, 10),
-      new THREE.MeshBasicMaterial({ color: COL.vehicle, wireframe: true, transparent: true, opacity: 0.35 }));
+      new THREE.MeshBasicMaterial({ color: COL.vehicle, wireframe: true, transparent: true, opacity: 0.16 }));
     m.position.set(s[0], s[1], s[2]);
     vehicle.add(m);
   }
@@ -181,6 +181,12 @@
     const c = C[i];
     vehicle.position.set(c.pose.p[0], c.pose.p[1], c.pose.p[2]);
     vehicle.quaternion.set(c.pose.q[1], c.pose.q[2], c.pose.q[3], c.pose.q[0]);
+    if (followBox.checked && controls) {  // move the view with the vehicle
+      const d = vehicle.position.clone().sub(controls.target);
+      camera.position.add(d);
+      controls.target.add(d);
+      controls.update();
+    }
     for (const [m, o] of movers) { o.position.copy(movingAt(m, c.t)); o.visible = c.t >= 0; }
     disposeGroup(dynamic);
     const p0 = V(c.pose.p, 0);
@@ -189,17 +195,19 @@
     // the chosen one a thick cyan tube.
     let jmin = Infinity, jmax = -Infinity;
     for (const r of ro) if (r.kind === 'best') { jmin = Math.min(jmin, r.total_cost); jmax = Math.max(jmax, r.total_cost); }
+    // Rollouts are drawn over everything (the vehicle's spheres enclose their first poses).
+    const onTop = (o) => { o.material.depthTest = false; o.renderOrder = 3; return o; };
     for (const r of ro) {
       const pts = [p0];
       for (let k = 0; k + 2 < r.p.length; k += 3) pts.push(V(r.p, k));
       if (r.kind === 'chosen') {
-        dynamic.add(tubeOf(pts, COL.chosen, 0.018));
+        dynamic.add(onTop(tubeOf(pts, COL.chosen, 0.012)));
       } else if (r.kind === 'rejected') {
-        dynamic.add(tubeOf(pts, COL.rejected, 0.006));
-        if (r.first_collision_pose !== undefined) dynamic.add(ball(pts[r.first_collision_pose + 1], 0.035, COL.rejected));
+        dynamic.add(onTop(tubeOf(pts, COL.rejected, 0.004)));
+        if (r.first_collision_pose !== undefined) dynamic.add(onTop(ball(pts[r.first_collision_pose + 1], 0.012, COL.rejected)));
       } else {
         const u = jmax > jmin ? (r.total_cost - jmin) / (jmax - jmin) : 0;
-        dynamic.add(tubeOf(pts, new THREE.Color().setHSL(0.33 - 0.28 * u, 0.75, 0.38 + 0.2 * u), 0.006));
+        dynamic.add(onTop(tubeOf(pts, new THREE.Color().setHSL(0.33 - 0.28 * u, 0.75, 0.38 + 0.2 * u), 0.004)));
       }
     }
     if (c.unknown_sample && c.unknown_sample.length) {
@@ -382,8 +390,20 @@
     else if (e.key === 'ArrowRight') { showCycle(current + 1); e.preventDefault(); }
     else if (e.key === ' ') { playBtn.click(); e.preventDefault(); }
   });
+  const followBox = document.getElementById('follow');
+  // Following: a close view from behind and above the vehicle (the user can orbit it).
+  function followNow() {
+    if (!controls || current < 0) return;
+    const p = V(C[current].pose.p, 0);
+    controls.target.copy(p);
+    camera.position.set(p.x - 0.5, p.y - 1.1, p.z + 2.4);
+    controls.update();
+    render();
+  }
+  followBox.onchange = () => { if (followBox.checked) followNow(); };
   function fromHash() {
     const h = new URLSearchParams(location.hash.replace(/^#/, ''));
+    if (h.get('follow') === '1' && !followBox.checked) { followBox.checked = true; pendingFollow = true; }
     if (h.has('cycle')) return parseInt(h.get('cycle'), 10);
     if (h.has('t')) return cycleAt(parseFloat(h.get('t')));
     return 0;
@@ -399,7 +419,7 @@
     sw(COL.unknown, 'O_u') + sw(COL.goal, 'local goal') + sw(COL.look, 'look-ahead') +
     (movers.length ? sw(COL.threat, 'threats') : '') + (webgl ? '' : ' <b>WebGL unavailable: no 3-D view</b>');
 
-  let load_ms = 0, script_ms = 0;
+  let load_ms = 0, script_ms = 0, pendingFollow = false;
   if (C.length === 0) {
     side.innerHTML = '<h1>No cycle records in this log.</h1>';
     stateEl.textContent = JSON.stringify({ cycle: -1, cycles: 0, webgl: webgl });
@@ -407,6 +427,7 @@
   }
   resize();
   showCycle(fromHash());
+  if (pendingFollow) { followNow(); publish(C[current], current, (C[current].rollouts || []).length); }
   // Since navigation start (parsing the page, three.js and the data included) / this script.
   load_ms = performance.now();
   script_ms = performance.now() - t_start;
