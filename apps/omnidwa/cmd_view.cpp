@@ -231,7 +231,7 @@ ViewPage write_view_page(const fs::path& run_dir, const ViewOptions& opt) {
     cam.set("q", std::vector<double>{T.q_W_B.w(), T.q_W_B.x(), T.q_W_B.y(), T.q_W_B.z()});
     cam.set("hfov_deg", cp.horizontal_fov_deg);
     cam.set("aspect", static_cast<double>(cp.width_px) / cp.height_px);
-    cam.set("range_m", std::min(cp.max_range_m, 2.0));
+    cam.set("range_m", std::min(cp.max_range_m, 1.5));  // drawn this far (the full range hides the scene)
     cam.set("simulated", spec.perception.camera);
     v.set("camera", cam);
     data.set("vehicle", v);
