@@ -21,7 +21,7 @@ print(max(first_pillar)[1])
 PY
 )
 mkdir -p "$(dirname "$out")"
-chromium --headless --no-sandbox --enable-unsafe-swiftshader --window-size=1400,860 --hide-scrollbars \
+chromium --headless --no-sandbox --enable-unsafe-swiftshader --window-size=1400,1000 --hide-scrollbars \
   --virtual-time-budget=5000 --user-data-dir="$work/profile" --screenshot="$out" \
   "file://$work/view.html#cycle=$cycle&follow=1" >/dev/null 2>&1
 echo "screenshot-viewer: wrote $out (cycle $cycle of the default flight)"

@@ -16,6 +16,9 @@
     chosen: 0x00bcd4, goal: 0x00c853, look: 0xffc400, unknown: 0xd500f9, threat: 0xff1744,
     vehicle: 0x37474f, frustum: 0x455a64, world: 0x9aa5b1,
   };
+  // counts.rejected_<reason>: what each rejection reason means.
+  const REASON = { static: 'hits O_obs (static map)', unknown: 'hits O_u', tilt: 'beyond the tilt envelope',
+    unobserved: 'stops outside observed space' };
   const hex = (c) => '#' + c.toString(16).padStart(6, '0');
   // The flown trajectory's colour key: the supervisor evading, else the DWA's weight set.
   const modeKey = (c) => (c.state === 'evade' ? 'evade' : c.mode === 'agile' ? 'agile' : 'standard');
@@ -256,20 +259,16 @@
       for (const t of TERMS) h += `<tr><td>${t}</td><td>${fmt(c.costs[t], 4)}</td><td>${fmt(w[t], 1)}</td><td>${fmt(c.weighted[t], 4)}</td></tr>`;
       h += `<tr class="chosen"><td>J</td><td></td><td></td><td>${fmt(c.total_cost, 4)}</td></tr></table>`;
     }
-    if (c.counts) {
-      h += '<h2>Samples</h2><table class="kv">';
-      for (const k of Object.keys(c.counts)) kv(k.replace('_', ' '), c.counts[k]);
-      h += '</table>';
-    }
     const ro = c.rollouts || [];
     if (ro.length) {
-      h += '<h2>Logged rollouts (w C per term)</h2><table><tr><th>kind</th><th>#</th>';
+      h += '<h2>Logged rollouts (w C per term)</h2><table class="ro"><tr><th>kind</th><th>#</th>';
       for (const t of TERMS) h += `<th>${t}</th>`;
       h += '<th>J</th></tr>';
       for (const r of ro) {
         h += `<tr class="${r.kind}"><td title="${esc(r.stage)}">${r.kind}</td><td>${r.sample}</td>`;
         if (r.kind === 'rejected') {
-          h += `<td colspan="${TERMS.length + 1}">${esc(r.reason)}${r.first_collision_pose !== undefined ? ' at pose ' + r.first_collision_pose : ''}</td>`;
+          const why = REASON[r.reason] || r.reason;
+          h += `<td colspan="${TERMS.length + 1}" class="why">${esc(why)}${r.first_collision_pose !== undefined ? ', pose ' + (r.first_collision_pose + 1) + ' of ' + r.p.length / 3 : ''}</td>`;
         } else {
           for (const t of TERMS) h += `<td>${fmt(r.weighted[t], 2)}</td>`;
           h += `<td>${fmt(r.total_cost, 2)}</td>`;
@@ -279,6 +278,11 @@
       h += '</table>';
     } else if (c.status !== 'not_planned') {
       h += '<p class="muted">No rollouts in this log: fly with <code>--set log.rollouts=8</code> to see them.</p>';
+    }
+    if (c.counts) {
+      h += '<h2>Samples</h2><table class="kv">';
+      for (const k of Object.keys(c.counts)) kv(k.replace('_', ' '), c.counts[k]);
+      h += '</table>';
     }
     if (c.evasion) {
       h += '<h2>Evasion</h2><table class="kv">';

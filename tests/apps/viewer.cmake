@@ -36,3 +36,8 @@ add_test(NAME viewer.trial_page
   COMMAND $<TARGET_FILE:omnidwa_cli> view ${CMAKE_CURRENT_BINARY_DIR}/report_results/trials --trial 1 --out ${omnidwa_view_dir}/trial_1.html)
 set_tests_properties(viewer.trial_page PROPERTIES FIXTURES_REQUIRED "report_inputs;viewer_clean"
   PASS_REGULAR_EXPRESSION "wrote .*trial_1.html")
+# A world mesh beyond --max-triangles is decimated (the default world has 108 triangles).
+add_test(NAME viewer.decimated
+  COMMAND $<TARGET_FILE:omnidwa_cli> view ${omnidwa_view_dir}/run --max-triangles 60 --out ${omnidwa_view_dir}/decimated.html)
+set_tests_properties(viewer.decimated PROPERTIES FIXTURES_REQUIRED viewer_flight
+  PASS_REGULAR_EXPRESSION "world ([1-5][0-9]|[0-9]) triangles \\(decimated from 108\\)")
