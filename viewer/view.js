@@ -14,7 +14,7 @@
   const COL = {
     standard: 0x1f77b4, agile: 0xff7f0e, evade: 0x9467bd, path: 0x2ca02c, rejected: 0xd62728,
     chosen: 0x00bcd4, goal: 0x00c853, look: 0xffc400, unknown: 0xd500f9, threat: 0xff1744,
-    vehicle: 0x37474f, frustum: 0x455a64, world: 0x9aa5b1,
+    vehicle: 0x37474f, frustum: 0x455a64, world: 0x9aa5b1, track: 0x795548,
   };
   // counts.rejected_<reason>: what each rejection reason means.
   const REASON = { static: 'hits O_obs (static map)', unknown: 'hits O_u', tilt: 'beyond the tilt envelope',
@@ -122,6 +122,16 @@
     movers.push([m, o]);
   }
 
+  // The threat messages' tracks (log.threats): per id, the reported positions over the flight.
+  {
+    const tracks = new Map();
+    for (const c of C) for (const m of c.threat_messages || []) {
+      if (!tracks.has(m.id)) tracks.set(m.id, []);
+      tracks.get(m.id).push(V(m.p, 0));
+    }
+    for (const pts of tracks.values()) if (pts.length > 1) scene.add(lineOf(pts, COL.track));
+  }
+
   // The vehicle at t: its inflated spheres (B) and the camera frustum.
   const vehicle = new THREE.Group();
   for (const s of D.vehicle.spheres) {
@@ -217,6 +227,11 @@
       const g = new THREE.BufferGeometry();
       g.setAttribute('position', new THREE.Float32BufferAttribute(c.unknown_sample, 3));
       dynamic.add(new THREE.Points(g, new THREE.PointsMaterial({ color: COL.unknown, size: 0.06 })));
+    }
+    for (const m of c.threat_messages || []) {  // what the supervisor was told: position, 1 s of velocity
+      const p = V(m.p, 0);
+      dynamic.add(ball(p, Math.max(0.05, m.radius_m), COL.track, { wireframe: true }));
+      dynamic.add(lineOf([p, p.clone().add(V(m.v, 0))], COL.track));
     }
     if (c.local_goal) dynamic.add(ball(V(c.local_goal, 0), 0.06, COL.goal));
     if (c.lookahead) dynamic.add(ball(V(c.lookahead, 0), 0.05, COL.look));
@@ -421,7 +436,8 @@
   legend.innerHTML = sw(COL.standard, 'standard') + sw(COL.agile, 'agile') + sw(COL.evade, 'evading') + sw(COL.path, 'global path') +
     sw(COL.chosen, 'chosen') + sw(0x2e9e40, 'rollouts (J low&rarr;high)') + sw(COL.rejected, 'rejected') +
     sw(COL.unknown, 'O_u') + sw(COL.goal, 'local goal') + sw(COL.look, 'look-ahead') +
-    (movers.length ? sw(COL.threat, 'threats') : '') + (webgl ? '' : ' <b>WebGL unavailable: no 3-D view</b>');
+    (movers.length ? sw(COL.threat, 'threats (truth)') : '') +
+    (C.some((c) => c.threat_messages && c.threat_messages.length) ? sw(COL.track, 'threat messages, tracks') : '') + (webgl ? '' : ' <b>WebGL unavailable: no 3-D view</b>');
 
   let load_ms = 0, script_ms = 0, pendingFollow = false;
   if (C.length === 0) {

@@ -151,6 +151,17 @@ Json cycle_json(const CycleRecord& c) {
     r.set("unknown_sample_stride", c.unknown_sample_stride);
     r.set("unknown_sample", u);
   }
+  if (c.threat_messages_logged) {
+    Json a = Json::array();
+    for (const ThreatMessage& m : c.threat_messages)
+      a.push(Json()
+                 .set("id", m.id)
+                 .set("p", vec3(m.p_W))
+                 .set("v", vec3(m.v_W))
+                 .set("stamp_s", m.stamp_s)
+                 .set("radius_m", m.radius_m));
+    r.set("threat_messages", a);
+  }
   return r;
 }
 

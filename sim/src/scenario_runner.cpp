@@ -202,6 +202,12 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
           else cycle.rollouts.clear();
         }
         if (spec.log.unknown_sample > 0) sample_unknown(stack.unknown_obstacles().points(), spec.log.unknown_sample, cycle);
+        if (spec.log.threats) {  // what the threat source gave the stack this cycle
+          cycle.threat_messages_logged = true;
+          if (spec.threats.source == ThreatSpec::Artificial) cycle.threat_messages = threats;
+          else if (spec.threats.source == ThreatSpec::Tracker) cycle.threat_messages = stack.tracker().threats(t);
+          else cycle.threat_messages.clear();
+        }
         io::write_cycle(*log, cycle);
       }
       clearance_since_cycle = 1e300;

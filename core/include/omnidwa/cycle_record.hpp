@@ -31,6 +31,8 @@ struct CycleRecord {
   RolloutLog rollouts;  //!< log.rollouts: the cycle's logged rollouts (Planner::log_rollouts); written when not empty
   std::size_t unknown_sample_stride = 0;  //!< log.unknown_sample: every stride-th O_u voxel; 0 = not written
   std::vector<Vec3> unknown_sample_W;     //!< ... those voxel centres (W)
+  bool threat_messages_logged = false;       //!< log.threats: write threat_messages
+  std::vector<ThreatMessage> threat_messages;  //!< ... the cycle's threat messages from its source
 };
 
 }  // namespace omnidwa

@@ -114,3 +114,32 @@ TEST(LogRollouts, OutOfRangeSettingsAreRejected) {
   EXPECT_NE(all.find("log.rollouts"), std::string::npos) << all;
   EXPECT_NE(all.find("log.unknown_sample"), std::string::npos) << all;
 }
+
+// log.threats: the artificial threat messages of each cycle (the moving sphere's id and its
+// reported position), and the flight is the same with or without them.
+TEST(LogRollouts, ThreatMessagesLogged) {
+  const auto dir = std::filesystem::path(OMNIDWA_BINARY_DIR) / "test_log_threats";
+  std::filesystem::remove_all(dir);
+  ScenarioSpec spec = test::small_scenario(2.0, 300);
+  spec.world.moving.push_back({MovingObstacleSpec::Sphere, Vec3(1.0, 3.0, 1.5), Vec3(0.0, -0.5, 0.0), 0.15, Vec3::Constant(0.3), 0.0});
+  spec.threats.source = ThreatSpec::Artificial;
+  TrialOptions opt;
+  opt.keep_trajectory = true;
+  opt.out_dir = dir / "off";
+  const TrialResult a = run_trial(spec, 2, opt);
+  spec.log.threats = true;
+  opt.out_dir = dir / "on";
+  const TrialResult b = run_trial(spec, 2, opt);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) ASSERT_EQ(a.trajectory[i].p_W, b.trajectory[i].p_W) << i;
+  const auto la = lines_of(dir / "off/log.jsonl"), lb = lines_of(dir / "on/log.jsonl");
+  ASSERT_EQ(la.size(), lb.size());
+  std::size_t with = 0;
+  for (std::size_t i = 0; i < la.size(); ++i) {
+    EXPECT_EQ(la[i].find("threat_messages"), std::string::npos);
+    if (lb[i].find("\"transition\"") != std::string::npos) continue;
+    EXPECT_NE(lb[i].find("\"threat_messages\":["), std::string::npos) << lb[i];
+    with += lb[i].find("\"threat_messages\":[{\"id\":0,\"p\":[") != std::string::npos;
+  }
+  EXPECT_GT(with, 5u);
+}

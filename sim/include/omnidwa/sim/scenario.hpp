@@ -99,6 +99,7 @@ struct ThreatSpec {
 struct LogSpec {
   int rollouts = 0;        //!< K: per cycle the chosen rollout, the K best others and up to K rejected
   int unknown_sample = 0;  //!< at most this many O_u voxel centres per cycle (every ceil(|O_u| / M)-th)
+  bool threats = false;    //!< the cycle's threat messages (artificial ones, or the tracker's tracks)
   std::vector<std::string> validate() const;
 };
 

@@ -75,6 +75,8 @@ void describe(LogSpec& l, V& v) {
             "rejected ones (reason); 0 = none (the command is the same either way)");
   v.integer("unknown_sample", l.unknown_sample, Range::in(0, 1000000), "",
             "per planning cycle, log at most this many O_u voxel centres (an even subsample); 0 = none");
+  v.flag("threats", l.threats,
+         "per planning cycle, log the threat messages of threats.source (artificial: the messages; tracker: its tracks)");
 }
 
 template <class V>
