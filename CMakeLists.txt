@@ -38,6 +38,7 @@ include(GNUInstallDirs)
 add_subdirectory(core)
 add_subdirectory(io)
 if(OMNIDWA_BUILD_SIM)
+  add_subdirectory(global)       # omnidwa::global (OMPL), below sim
   add_subdirectory(sim)
   add_subdirectory(experiments)  # needs omnidwa::sim
 endif()

@@ -26,6 +26,7 @@ add_library(omnidwa_core
   src/path_distance.cpp
   src/depth_frame.cpp
   src/observed_space.cpp
+  src/path_recovery.cpp
   src/unknown_obstacles.cpp
   src/evasion.cpp
   src/supervisor.cpp

@@ -14,6 +14,8 @@ packages=(
   libassimp-dev libyaml-cpp-dev nlohmann-json3-dev
   # sim
   libembree-dev libfcl-dev libccd-dev libtbb-dev
+  # global planning (omnidwa::global)
+  libompl-dev
   # apps
   libcli11-dev libfmt-dev
   # tests and benchmarks

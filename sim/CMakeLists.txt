@@ -11,7 +11,7 @@ target_include_directories(omnidwa_sim PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
 )
 # Embree, FCL and yaml-cpp stay private: no heavy header leaks into users of omnidwa::sim.
-target_link_libraries(omnidwa_sim PUBLIC omnidwa::core omnidwa::io TBB::tbb PRIVATE embree fcl yaml-cpp)
+target_link_libraries(omnidwa_sim PUBLIC omnidwa::core omnidwa::io omnidwa::global TBB::tbb PRIVATE embree fcl yaml-cpp)
 install(TARGETS omnidwa_sim EXPORT omnidwaTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -23,6 +23,7 @@ endfunction()
 omnidwa_test_exe(omnidwa_core_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/core/*.cpp omnidwa::core)
 omnidwa_test_exe(omnidwa_io_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/io/*.cpp omnidwa::core omnidwa::io)
 if(OMNIDWA_BUILD_SIM)
+  omnidwa_test_exe(omnidwa_global_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/global/*.cpp omnidwa::core omnidwa::io omnidwa::global)
   omnidwa_test_exe(omnidwa_sim_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/sim/*.cpp omnidwa::core omnidwa::io omnidwa::sim)
   omnidwa_test_exe(omnidwa_experiments_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/experiments/*.cpp
     omnidwa::core omnidwa::io omnidwa::sim omnidwa::experiments)

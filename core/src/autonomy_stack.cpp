@@ -24,7 +24,8 @@ AutonomyStack::AutonomyStack(AutonomyStackConfig config, LocalMap& static_map, s
       tracker_(config_.tracker),
       rng_(seed),
       memory_(config_.supervisor.memory),
-      observed_(config_.observed) {}
+      observed_(config_.observed),
+      recovery_(config_.recovery) {}
 
 AutonomyStack::AutonomyStack(AutonomyStackConfig config, std::vector<Vec3> static_points_W, LocalMapParams map_params,
                              std::uint64_t seed)
@@ -36,7 +37,8 @@ AutonomyStack::AutonomyStack(AutonomyStackConfig config, std::vector<Vec3> stati
       tracker_(config_.tracker),
       rng_(seed),
       memory_(config_.supervisor.memory),
-      observed_(config_.observed) {}
+      observed_(config_.observed),
+      recovery_(config_.recovery) {}
 
 AutonomyStack::~AutonomyStack() = default;
 
@@ -47,6 +49,12 @@ std::vector<std::string> AutonomyStack::problems() const {
   for (auto& e : config_.facing.validate()) p.push_back(std::move(e));
   if (config_.planner.braking_rule)
     for (const auto& e : observed_.problems()) p.push_back(e);
+  if (config_.recovery.enabled) {  // issue 14
+    for (auto& e : config_.recovery.validate()) p.push_back(std::move(e));
+    if (!(config_.recovery.trigger_time_s < config_.supervisor.stall_time_s))
+      p.push_back("recovery.trigger_time_s must be < supervisor.stall_time_s (" +
+                  format_number(config_.supervisor.stall_time_s) + "), got " + format_number(config_.recovery.trigger_time_s));
+  }
   if (config_.threat_source == ThreatSource::Tracker) {
     for (const auto& e : tracker_.problems()) p.push_back(e);
     if (!(config_.cluster_tolerance_m > 0.0))
@@ -57,7 +65,14 @@ std::vector<std::string> AutonomyStack::problems() const {
   return p;
 }
 
-void AutonomyStack::set_path(GlobalPath path) { path_ = std::move(path); }
+void AutonomyStack::set_path(GlobalPath path) {
+  if (config_.recovery.enabled) {  // issue 14: an equal copy of the mission keeps the detour
+    if (path.id() == mission_id_ && recovery_.following_detour()) return;
+    mission_id_ = path.id();
+    recovery_.set_mission(path);
+  }
+  path_ = std::move(path);
+}
 
 void AutonomyStack::on_depth_frame(double t_s, const std::vector<Vec3>& points_W, const Vec3& origin_W) {
   if (!config_.unknown_obstacles) return;
@@ -71,7 +86,7 @@ void AutonomyStack::on_depth_frame(double t_s, const DepthFrame& frame) {
     track_frame(t_s, frame.points_W, frame.T_W_C.p_W);
   }
   if (config_.supervisor.threat_memory) memory_.observe(frame, t_s);
-  if (config_.planner.braking_rule && config_.unknown_obstacles) observed_.add(frame, t_s);
+  if ((config_.planner.braking_rule || config_.recovery.enabled) && config_.unknown_obstacles) observed_.add(frame, t_s);
 }
 
 void AutonomyStack::track_frame(double t_s, const std::vector<Vec3>& points_W, const Vec3& origin_W) {
@@ -146,6 +161,14 @@ CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& odometry) {
   }
   const auto c0 = std::chrono::steady_clock::now();
   supervisor_.step(t_s, odometry, path_, obstacles, evasion_obstacles, threats_, rng_, record_.out);
+  if (config_.recovery.enabled && path_recovery_) {  // issue 14: stall recovery
+    if (config_.unknown_obstacles) observed_.expire(t_s);
+    recovery_.update(t_s, odometry, record_.out, path_recovery_, &map_->global(),
+                     config_.unknown_obstacles ? &unknown_.query() : nullptr,
+                     config_.unknown_obstacles ? &observed_ : nullptr, path_);
+    if (recovery_.blocked() && record_.out.state != SupervisorState::Stalled)
+      supervisor_.block(t_s, odometry, recovery_.blocked_reason(), record_.out);
+  }
   record_.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   record_.t = t_s;
   record_.state = odometry;

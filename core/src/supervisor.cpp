@@ -51,6 +51,8 @@ const char* to_string(TransitionReason r) {
     case TransitionReason::LeftGoal: return "left_goal";
     case TransitionReason::Stalled: return "stalled";
     case TransitionReason::NewPath: return "new_path";
+    case TransitionReason::Detour: return "detour";
+    case TransitionReason::Blocked: return "blocked";
   }
   return "?";
 }
@@ -88,6 +90,14 @@ void Supervisor::reset() {
   path_id_ = 0;
   last_mode_ = PlannerMode::Standard;
   last_evasion_valid_ = false;
+}
+
+// issue 14: stall recovery gave up.
+void Supervisor::block(double now_s, const VehicleState& state, std::string detail, SupervisorOutput& out) {
+  active_ = EvasionPlan{};
+  transition(out, SupervisorState::Stalled, TransitionReason::Blocked, std::move(detail), now_s);
+  out.command = brake(state);
+  out.state = state_;
 }
 
 Transition& Supervisor::transition(SupervisorOutput& out, SupervisorState to, TransitionReason reason,

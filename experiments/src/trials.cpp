@@ -231,7 +231,7 @@ io::Json trial_record_json(const TrialRecord& r) {
 }
 
 Outcome outcome_from_string(std::string_view name) {
-  for (Outcome o : {Outcome::Success, Outcome::Collision, Outcome::Timeout, Outcome::Stalled})
+  for (Outcome o : {Outcome::Success, Outcome::Collision, Outcome::Timeout, Outcome::Stalled, Outcome::Blocked})
     if (name == to_string(o)) return o;
   throw std::invalid_argument("unknown outcome '" + std::string(name) + "' (valid: success, collision, timeout, stalled)");
 }
@@ -265,7 +265,7 @@ io::Json trials_json(const TrialsSummary& s) {
   j.set("wilson_low", s.wilson_low);
   j.set("wilson_high", s.wilson_high);
   io::Json o;
-  for (Outcome k : {Outcome::Success, Outcome::Collision, Outcome::Timeout, Outcome::Stalled})
+  for (Outcome k : {Outcome::Success, Outcome::Collision, Outcome::Timeout, Outcome::Stalled, Outcome::Blocked})
     o.set(to_string(k), s.outcome_count(k));
   j.set("outcomes", o);
   io::Json m;

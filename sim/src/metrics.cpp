@@ -12,6 +12,7 @@ const char* to_string(Outcome o) {
     case Outcome::Collision: return "collision";
     case Outcome::Timeout: return "timeout";
     case Outcome::Stalled: return "stalled";
+    case Outcome::Blocked: return "blocked";
   }
   return "?";
 }

@@ -71,7 +71,22 @@ std::vector<std::string> ScenarioSpec::validate() const {
   if (threats.source == ThreatSpec::Tracker && !perception.camera)
     p.push_back("threats.source: tracker needs perception.camera: true");
   add(perception_problems(), "");
-  if (path.empty()) p.push_back("path: no waypoints");
+  add(recovery.validate(), "");
+  if (recovery.enabled && !(recovery.trigger_time_s < supervisor.stall_time_s))
+    p.push_back("recovery.trigger_time_s must be < supervisor.stall_time_s (" + format_number(supervisor.stall_time_s) +
+                "), got " + format_number(recovery.trigger_time_s));
+  if (path.empty() && !path_plan) p.push_back("path: no waypoints");
+  if (path_plan) {
+    if (!all_finite(path_plan->start.p_W) || !all_finite(path_plan->goal.p_W))
+      p.push_back("path.plan: start and goal must be finite");
+    if (!(std::isfinite(path_plan->time_s) && path_plan->time_s > 0))
+      p.push_back("path.plan.time_s must be > 0, got " + format_number(path_plan->time_s));
+    if (path_plan->iterations < 1) p.push_back("path.plan.iterations must be >= 1, got " + std::to_string(path_plan->iterations));
+    if (!(std::isfinite(path_plan->margin_m) && path_plan->margin_m > 0))
+      p.push_back("path.plan.margin_m must be > 0, got " + format_number(path_plan->margin_m));
+    if (path_plan->planner != "rrtstar" && path_plan->planner != "informed_rrtstar" && path_plan->planner != "bitstar")
+      p.push_back("path.plan.planner must be one of rrtstar, informed_rrtstar, bitstar, got '" + path_plan->planner + "'");
+  }
   if (start && (!all_finite(*start) || std::abs(start->q_W_B.norm() - 1.0) > kQuatNormTolerance))
     p.push_back("start: pose must be finite with a unit quaternion");
   if (p.empty()) {

@@ -9,6 +9,7 @@
 #include "omnidwa/io/yaml_strict.hpp"
 #include "omnidwa/io/yaml_util.hpp"
 #include "omnidwa/path_generation.hpp"
+#include "omnidwa/sim/scenario_path.hpp"
 #include "omnidwa/sim/scenario_settings.hpp"
 
 namespace omnidwa::sim {
@@ -41,13 +42,39 @@ Pose read_pose(const Value& v) {
   return {w.p_W, w.q_W_B};
 }
 
-GlobalPath read_path(const Value& v, const std::filesystem::path& base) {
+// path.plan: converted only; sim::plan_scenario_path plans it (scenario_path.hpp).
+PathPlanSpec read_path_plan(const Value& v) {
   StrictMap m = v.as_map();
-  const bool has_w = m.has("waypoints"), has_f = m.has("file"), has_s = m.has("spline");
-  if (int(has_w) + int(has_f) + int(has_s) != 1) v.fail("give exactly one of 'waypoints', 'file' or 'spline'");
+  PathPlanSpec p;
+  p.start = read_pose(m.required("start"));
+  p.goal = read_pose(m.required("goal"));
+  if (auto k = m.optional("planner")) p.planner = k->as_one_of({"rrtstar", "informed_rrtstar", "bitstar"});
+  if (auto k = m.optional("time_s")) {
+    p.time_s = k->as_double();
+    if (!(p.time_s > 0)) k->fail("time_s must be > 0");
+  }
+  if (auto k = m.optional("iterations")) {
+    p.iterations = k->as_int();
+    if (p.iterations < 1) k->fail("iterations must be >= 1");
+  }
+  if (auto k = m.optional("margin_m")) {
+    p.margin_m = k->as_double();
+    if (!(p.margin_m > 0)) k->fail("margin_m must be > 0");
+  }
+  m.finish();
+  return p;
+}
+
+GlobalPath read_path(const Value& v, const std::filesystem::path& base, std::optional<PathPlanSpec>* plan) {
+  StrictMap m = v.as_map();
+  const bool has_w = m.has("waypoints"), has_f = m.has("file"), has_s = m.has("spline"), has_p = m.has("plan");
+  if (int(has_w) + int(has_f) + int(has_s) + int(has_p) != 1)
+    v.fail("give exactly one of 'waypoints', 'file', 'spline' or 'plan'");
   GlobalPath path;
   try {
-    if (has_w) {
+    if (has_p) {
+      *plan = read_path_plan(m.required("plan"));
+    } else if (has_w) {
       std::vector<Waypoint> w;
       for (const auto& e : m.required("waypoints").as_seq()) w.push_back(read_waypoint(e));
       path = GlobalPath(std::move(w));
@@ -210,7 +237,7 @@ ScenarioSpec parse_scenario_yaml(std::string_view text, std::string_view source,
   const std::filesystem::path vehicle_file = resolve(base, m.required("vehicle"));
   s.vehicle = load_vehicle_file(vehicle_file, s.dynamics, s.body);
   if (auto x = m.optional("world")) read_world(*x, base, s.world);
-  s.path = read_path(m.required("path"), base);
+  s.path = read_path(m.required("path"), base, &s.path_plan);
   if (auto x = m.optional("start")) s.start = read_pose(*x);
   r.finish();
   io::yaml::throw_if_problems(root, "scenario", s.validate());
@@ -221,7 +248,9 @@ ScenarioSpec load_scenario(const std::filesystem::path& file, const std::vector<
   const std::string text = io::read_text_file(file);
   auto base = file.parent_path();
   if (base.empty()) base = ".";
-  return parse_scenario_yaml(text, file.string(), base, overrides);
+  ScenarioSpec s = parse_scenario_yaml(text, file.string(), base, overrides);
+  if (s.path_plan) plan_scenario_path(s);  // issue 14: the reader only converted path.plan
+  return s;
 }
 
 }  // namespace omnidwa::sim

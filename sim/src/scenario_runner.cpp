@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "omnidwa/autonomy_stack.hpp"
+#include "omnidwa/global/detour_planner.hpp"
 #include "omnidwa/io/log_schema.hpp"
 #include "omnidwa/io/mesh_io.hpp"
 #include "omnidwa/local_map.hpp"
@@ -96,7 +97,13 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   stack_cfg.cluster_tolerance_m = spec.threats.cluster_tolerance_m;
   stack_cfg.cluster_min_points = spec.threats.cluster_min_points;
   stack_cfg.tracker = spec.threats.tracker;
+  stack_cfg.recovery = spec.recovery;
   AutonomyStack stack(std::move(stack_cfg), local_map, seed);
+  // Stall recovery (issue 14): the OMPL detour planner, seeded per trial.
+  global::GlobalPlannerParams detour_params;
+  detour_params.seed = seed;
+  global::DetourPlanner detours(spec.vehicle, detour_params);
+  if (spec.recovery.enabled) stack.set_path_recovery(&detours);
   throw_if_invalid(stack.supervisor().problems(), "scenario '" + spec.name + "' planner");
   stack.set_path(spec.path);
   // Ground truth at every physics step; the exact FCL check runs only when the conservative
@@ -197,6 +204,11 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
         res.events.push_back({t, "goal reached"});
         break;
       }
+      if (out.state == SupervisorState::Stalled && stack.recovery().blocked()) {  // issue 14
+        res.outcome = Outcome::Blocked;
+        res.events.push_back({t, stack.recovery().blocked_reason()});
+        break;
+      }
       if (out.state == SupervisorState::Stalled) {
         res.outcome = Outcome::Stalled;
         res.events.push_back({t, "stalled: no progress for " + std::to_string(spec.supervisor.stall_time_s) + " s"});
@@ -228,7 +240,7 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
       }
     }
   }
-  if (!done && res.outcome != Outcome::Success && res.outcome != Outcome::Stalled) {
+  if (!done && res.outcome != Outcome::Success && res.outcome != Outcome::Stalled && res.outcome != Outcome::Blocked) {
     res.outcome = Outcome::Timeout;
     res.events.push_back({spec.sim.timeout_s, "timeout"});
   }

@@ -58,6 +58,7 @@
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/observed_space.hpp"
+#include "omnidwa/path_recovery.hpp"
 #include "omnidwa/planner.hpp"
 #include "omnidwa/sampler.hpp"
 #include "omnidwa/supervisor.hpp"
@@ -93,6 +94,8 @@ struct AutonomyStackConfig {
   //! The recent depth frames the braking rule (planner.braking_rule) checks stopping points
   //! against; filled by on_depth_frame(t, DepthFrame) while the rule and O_u are on.
   ObservedSpaceParams observed;
+  //! Stall recovery (issue 14, path_recovery.hpp; off by default): needs set_path_recovery().
+  RecoveryParams recovery;
 };
 
 class AutonomyStack {
@@ -129,6 +132,10 @@ class AutonomyStack {
   const LocalMap& static_map() const { return *map_; }
   const GlobalPath& path() const { return path_; }
   const AutonomyStackConfig& config() const { return config_; }
+  //! Stall recovery (issue 14): the detour planner (not owned; must outlive the stack), used
+  //! when config.recovery.enabled. After plan(), path() is the followed (maybe spliced) path.
+  void set_path_recovery(PathRecovery* recovery) { path_recovery_ = recovery; }
+  const StallRecovery& recovery() const { return recovery_; }
   const CycleRecord& last_cycle() const { return record_; }
   const ThreatMemory& threat_memory() const { return memory_; }
   const ObservedSpace& observed_space() const { return observed_; }
@@ -167,6 +174,10 @@ class AutonomyStack {
   PathTracker facing_tracker_;
   std::uint64_t facing_path_id_ = 0;
   const DistanceQuery* last_costs_ = nullptr;
+  // stall recovery (issue 14)
+  StallRecovery recovery_;
+  PathRecovery* path_recovery_ = nullptr;
+  std::uint64_t mission_id_ = 0;
 };
 
 }  // namespace omnidwa

@@ -103,6 +103,9 @@ enum class TransitionReason {
   LeftGoal,                 //!< the planner left the goal tolerance again
   Stalled,                  //!< no path progress within the stall time
   NewPath,                  //!< a new path ended Stalled
+  // issue 14 (stall recovery, path_recovery.hpp):
+  Detour,                   //!< recovery spliced a detour into the path (no state change)
+  Blocked,                  //!< recovery gave up: -> Stalled, brake (the goal is unreachable)
 };
 const char* to_string(TransitionReason r);
 
@@ -153,6 +156,9 @@ class Supervisor {
 
   //! Back to FollowPath with a fresh planner; forgets any evasion and the stall clock.
   void reset();
+  //! Stall recovery gave up (issue 14): -> Stalled with reason Blocked and `detail`, and the
+  //! braking command into out (appends the transition; out.state updated). Never throws.
+  void block(double now_s, const VehicleState& state, std::string detail, SupervisorOutput& out);
 
   SupervisorState state() const { return state_; }
   //! The evasion being executed (status Evade while in Evade).

@@ -8,7 +8,8 @@
 
 namespace omnidwa::sim {
 
-enum class Outcome { Success, Collision, Timeout, Stalled };
+//! Blocked (issue 14): stall recovery gave up (the goal is unreachable from there).
+enum class Outcome { Success, Collision, Timeout, Stalled, Blocked };
 const char* to_string(Outcome o);
 
 struct TrialMetrics {

@@ -15,6 +15,7 @@
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/observed_space.hpp"
+#include "omnidwa/path_recovery.hpp"
 #include "omnidwa/planner.hpp"
 #include "omnidwa/supervisor.hpp"
 #include "omnidwa/tracking.hpp"
@@ -101,6 +102,17 @@ struct RandomizationSpec {
   Vec3 obstacle_position_m = Vec3::Zero();  //!< jitter of unknown boxes and moving obstacles
 };
 
+//! `path: {plan: {...}}` (issue 14): the path is planned from start to goal by the global
+//! planner (omnidwa::global) when the scenario is loaded (sim::plan_scenario_path).
+struct PathPlanSpec {
+  Pose start;
+  Pose goal;
+  std::string planner = "bitstar";  //!< rrtstar | informed_rrtstar | bitstar
+  double time_s = 1.0;              //!< wall-clock cap of the search [s]
+  int iterations = 4000;            //!< the deterministic stop
+  double margin_m = 3.0;            //!< the search box: start and goal's bounding box + this
+};
+
 struct ScenarioSpec {
   std::string name = "scenario";
   std::string experiment;                     //!< the experiment it belongs to ("e6"), for reports
@@ -115,7 +127,8 @@ struct ScenarioSpec {
   LocalMapParams local_map;
   bool map_cache = true;
   WorldSpec world;
-  GlobalPath path;
+  GlobalPath path;             //!< empty until plan_scenario_path when path_plan is set
+  std::optional<PathPlanSpec> path_plan;  //!< `path: {plan: ...}`
   std::optional<Pose> start;   //!< default: the first waypoint
   SimulationSpec sim;
   RandomizationSpec randomization;
@@ -124,6 +137,7 @@ struct ScenarioSpec {
   EvasionParams evasion;
   SupervisorParams supervisor;  //!< incl. stall_time_s / stall_progress_m (-> Stalled)
   FacingParams facing;          //!< which O_u points the soft terms and the Agile switch see
+  RecoveryParams recovery;      //!< stall recovery (issue 14; off: the paper)
 
   //! Every problem of every part (vehicle, planner, map, simulation), naming the field.
   std::vector<std::string> validate() const;

@@ -12,14 +12,16 @@
 
 namespace omnidwa::sim {
 
-//! Loads and validates a scenario file (and the vehicle file and path file it names).
+//! Loads and validates a scenario file (and the vehicle file and path file it names); a
+//! `path: {plan: ...}` is planned here (plan_scenario_path, scenario_path.hpp).
 //! `overrides` are "KEY=VALUE" texts (`--set`): KEY the dotted YAML path
 //! ("planner.sampler.samples"), VALUE a YAML scalar or flow collection; each replaces or adds
 //! that key before the file is read, with the same checks (errors name "--set KEY=VALUE").
 //! Throws io::ConfigError naming the file and line (or the override).
 ScenarioSpec load_scenario(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
-//! The same from text; relative paths resolve against base_dir.
+//! The same from text; relative paths resolve against base_dir. A pure conversion: a
+//! `path: {plan: ...}` is left in path_plan (path empty) for plan_scenario_path.
 ScenarioSpec parse_scenario_yaml(std::string_view text, std::string_view source_name,
                                  const std::filesystem::path& base_dir, const std::vector<std::string>& overrides = {});
 

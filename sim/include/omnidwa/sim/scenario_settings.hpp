@@ -5,6 +5,7 @@
 // marked custom (vehicle, world, path, start) are read by hand in scenario_io.cpp.
 #include "omnidwa/config/planner_settings.hpp"
 #include "omnidwa/config/reactive_settings.hpp"
+#include "omnidwa/config/recovery_settings.hpp"
 #include "omnidwa/io/map_settings.hpp"
 #include "omnidwa/sim/scenario.hpp"
 
@@ -83,7 +84,7 @@ void describe(ScenarioSpec& s, V& v) {
   v.integer("seed", s.seed, Range::any(), "", "default seed (run/trials --seed override it)");
   v.custom("vehicle", "file", "required: the vehicle file (planner model, `simulation:`, `body:`; docs/vehicle.md)");
   v.custom("world", "mapping", "known_meshes, unknown_meshes, unknown_boxes, moving_obstacles (see the example)");
-  v.custom("path", "mapping", "required: exactly one of waypoints, file or spline (see the example)");
+  v.custom("path", "mapping", "required: exactly one of waypoints, file, spline or plan {start, goal, planner, time_s, iterations, margin_m} (see the example)");
   v.custom("start", "pose", "{position: [x, y, z], orientation: [w, x, y, z]}; default: the first waypoint");
   v.group("planner", s.planner, "the 6D-DWA (PlannerConfig, docs/planner.md)");
   v.section("map", "the static map build (io::StaticMapParams) and the local map (LocalMapParams)", [&](auto& m) {
@@ -97,6 +98,7 @@ void describe(ScenarioSpec& s, V& v) {
   v.group("evasion", s.evasion, "the evasion manoeuvre (EvasionParams, paper II-D)");
   v.group("supervisor", s.supervisor, "the supervisor state machine (SupervisorParams)");
   v.group("facing", s.facing, "beyond the paper: which O_u points eqs. 7-9 see (FacingParams)");
+  v.group("recovery", s.recovery, "beyond the paper: stall recovery by a global detour (RecoveryParams, docs/global-planning.md)");
   v.group("randomization", s.randomization, "per-trial jitter for `omnidwa trials` (RandomizationSpec)");
 }
 

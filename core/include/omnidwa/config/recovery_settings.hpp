@@ -1,0 +1,27 @@
+#pragma once
+// The description (config/setting.hpp) of the stall recovery's settings (issue 14,
+// path_recovery.hpp; docs/global-planning.md).
+#include "omnidwa/config/setting.hpp"
+#include "omnidwa/path_recovery.hpp"
+
+namespace omnidwa {
+
+template <class V>
+void describe(RecoveryParams& c, V& v) {
+  using config::Range;
+  v.flag("enabled", c.enabled,
+         "beyond the paper: on a stall, plan a detour to the path beyond the blockage (off: a stall ends the flight)");
+  v.number("trigger_time_s", c.trigger_time_s, Range::positive(), "s",
+           "recover when progress grew less than trigger_progress_m within this (< supervisor.stall_time_s)");
+  v.number("trigger_progress_m", c.trigger_progress_m, Range::non_negative(), "m", "... see trigger_time_s");
+  v.integer("max_attempts", c.max_attempts, Range::at_least(1), "", "attempts (farther rejoin, wider search) before blocked");
+  v.number("rejoin_ahead_m", c.rejoin_ahead_m, Range::positive(), "m", "attempt k rejoins the path (k+1) times this beyond the stall");
+  v.number("search_margin_m", c.search_margin_m, Range::positive(), "m", "attempt k searches (k+1) times this around start and rejoin");
+  v.number("same_place_m", c.same_place_m, Range::non_negative(), "m", "a stall this close to the last one starts at the next attempt");
+  v.number("time_budget_s", c.time_budget_s, Range::positive(), "s", "wall-clock cap of one attempt's search");
+  v.integer("iterations", c.iterations, Range::at_least(1), "", "planner iterations of one attempt (the deterministic stop)");
+  v.number("min_observed_m", c.min_observed_m, Range::non_negative(), "m",
+           "unknown obstacles on: the detour is flown as far as the camera saw it free, at least this far");
+}
+
+}  // namespace omnidwa

@@ -1,0 +1,60 @@
+#pragma once
+// The global planner's validity test: exactly eq. 1 (collision.hpp) of the vehicle's inflated
+// sphere model against the static map and, optionally, a second set (O_u), at single poses and
+// along straight motions (position linear, orientation slerped) checked at a resolution that
+// bounds how far any sphere centre moves between two checked poses.
+//
+// Motion resolution: with every sphere centre moving at most res between checked poses, a
+// point between them is within res/2 of a checked centre, so each sphere's UN-inflated ball
+// (radius r_inf - inflation) is clear along the whole motion when res <= inflation_m (the
+// checked inflated balls are clear by eq. 1). Hence the default resolution is inflation_m.
+#include <optional>
+#include <string>
+
+#include "omnidwa/collision.hpp"
+#include "omnidwa/obstacle_map.hpp"
+#include "omnidwa/vehicle.hpp"
+
+namespace omnidwa::global {
+
+//! The first sphere (in model order) that violates eq. 1 at a pose, and the obstacle point
+//! nearest to its centre.
+struct Contact {
+  int sphere = -1;
+  Vec3 sphere_center_W = Vec3::Zero();
+  double r_inf_m = 0.0;
+  Vec3 obstacle_W = Vec3::Zero();
+  bool unknown = false;  //!< the point is in the second set (O_u), not the static map
+  //! "sphere 3 (centre (x, y, z), r_inf R m) within r_inf of static obstacle point (x, y, z)"
+  std::string text() const;
+};
+
+class PoseValidity {
+ public:
+  //! Maps not owned (must outlive this); static_map required, unknown may be null.
+  PoseValidity(const VehicleModel& vehicle, const DistanceQuery* static_map, const DistanceQuery* unknown = nullptr);
+
+  //! eq. 1 against both sets (the CollisionChecker's predicate, bounding-sphere early-out on).
+  //! Thread-safe, no allocation.
+  bool valid(const Pose& T_W_B) const;
+  //! The contact that makes T_W_B invalid, or none when valid.
+  std::optional<Contact> first_contact(const Pose& T_W_B) const;
+  //! An upper bound of how far any sphere centre moves from a to b: |dp| + angle(qa, qb) max|c_i|.
+  double max_sphere_displacement_m(const Pose& a, const Pose& b) const;
+  //! Every pose of the straight motion a -> b at a resolution res_m (see the file comment),
+  //! b included, a not (it is assumed checked). The number of poses checked into *checks.
+  bool motion_valid(const Pose& a, const Pose& b, double res_m, int* checks = nullptr) const;
+  const VehicleModel& vehicle() const { return vehicle_; }
+
+ private:
+  VehicleModel vehicle_;
+  CollisionChecker checker_;
+  const DistanceQuery* static_map_;
+  const DistanceQuery* unknown_;
+  double max_center_norm_m_ = 0.0;
+};
+
+//! Pose at fraction f in [0, 1] of the straight motion a -> b (lerp, slerp).
+Pose interpolate(const Pose& a, const Pose& b, double f);
+
+}  // namespace omnidwa::global

@@ -1,0 +1,79 @@
+#include "omnidwa/global/pose_validity.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace omnidwa::global {
+namespace {
+
+std::string vec_text(const Vec3& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", v.x(), v.y(), v.z());
+  return buf;
+}
+
+CollisionOptions early_out() {
+  CollisionOptions o;
+  o.bounding_sphere_early_out = true;  // never changes an answer (collision.hpp)
+  return o;
+}
+
+}  // namespace
+
+std::string Contact::text() const {
+  char r[32];
+  std::snprintf(r, sizeof r, "%.3f", r_inf_m);
+  return "sphere " + std::to_string(sphere) + " (centre " + vec_text(sphere_center_W) + ", r_inf " + r +
+         " m) within r_inf of " + (unknown ? "unknown" : "static") + " obstacle point " + vec_text(obstacle_W);
+}
+
+PoseValidity::PoseValidity(const VehicleModel& vehicle, const DistanceQuery* static_map, const DistanceQuery* unknown)
+    : vehicle_(vehicle), checker_(vehicle, early_out()), static_map_(static_map), unknown_(unknown) {
+  if (static_map_ == nullptr) throw std::invalid_argument("PoseValidity: the static map is required");
+  for (const auto& s : vehicle_.spheres) max_center_norm_m_ = std::max(max_center_norm_m_, s.center_B.norm());
+}
+
+bool PoseValidity::valid(const Pose& T) const {
+  if (checker_.pose_collides(T, *static_map_)) return false;
+  return unknown_ == nullptr || !checker_.pose_collides(T, *unknown_);
+}
+
+std::optional<Contact> PoseValidity::first_contact(const Pose& T) const {
+  for (std::size_t i = 0; i < vehicle_.spheres.size(); ++i) {
+    const Vec3 c = T.p_W + T.q_W_B * vehicle_.spheres[i].center_B;
+    const double r = vehicle_.inflated_radius(i);
+    for (const DistanceQuery* m : {static_map_, unknown_}) {
+      if (m == nullptr || !m->any_closer_than(c, r)) continue;
+      std::size_t idx = 0;
+      m->nearest_squared(c, &idx);
+      Contact k;
+      k.sphere = static_cast<int>(i);
+      k.sphere_center_W = c;
+      k.r_inf_m = r;
+      k.obstacle_W = m->points()[idx];
+      k.unknown = m == unknown_;
+      return k;
+    }
+  }
+  return std::nullopt;
+}
+
+double PoseValidity::max_sphere_displacement_m(const Pose& a, const Pose& b) const {
+  return (b.p_W - a.p_W).norm() + a.q_W_B.angularDistance(b.q_W_B) * max_center_norm_m_;
+}
+
+bool PoseValidity::motion_valid(const Pose& a, const Pose& b, double res_m, int* checks) const {
+  const int n = std::max(1, static_cast<int>(std::ceil(max_sphere_displacement_m(a, b) / res_m - 1e-12)));
+  for (int i = 1; i <= n; ++i) {
+    if (checks) ++*checks;
+    if (!valid(interpolate(a, b, static_cast<double>(i) / n))) return false;
+  }
+  return true;
+}
+
+Pose interpolate(const Pose& a, const Pose& b, double f) {
+  return {a.p_W + f * (b.p_W - a.p_W), a.q_W_B.slerp(f, b.q_W_B).normalized()};
+}
+
+}  // namespace omnidwa::global
