@@ -24,3 +24,5 @@ perception:
 simulation: {timeout_s: 60}
 supervisor: {stall_time_s: 10}
 randomization: {start_position_m: [0.2, 0.2, 0.05], start_yaw_deg: 10, obstacle_position_m: [0.2, 0.1, 0]}
+# Stall recovery (issue 14, docs/global-planning.md): on in this suite; off = the paper.
+recovery: {enabled: true}

@@ -17,3 +17,5 @@ planner:
 simulation: {timeout_s: 60}
 supervisor: {stall_time_s: 10}
 randomization: {start_position_m: [0.2, 0.2, 0.1], start_yaw_deg: 5}
+# Stall recovery (issue 14, docs/global-planning.md): on in this suite; off = the paper.
+recovery: {enabled: true}
