@@ -203,6 +203,31 @@ std::vector<Pose> shortcut(const std::vector<Pose>& p, const PoseValidity& v, do
   return out;
 }
 
+// Yaw along the horizontal tangent, blended from the first waypoint's orientation over the
+// first blend_m and into the last one's over the last blend_m.
+std::vector<Waypoint> with_tangent_yaw(const std::vector<Waypoint>& w, double blend_m) {
+  std::vector<Waypoint> out = w;
+  const std::size_t n = w.size();
+  if (n < 2) return out;
+  std::vector<double> arc(n, 0.0);
+  for (std::size_t i = 1; i < n; ++i) arc[i] = arc[i - 1] + (w[i].p_W - w[i - 1].p_W).norm();
+  double yaw = yaw_of(w.front().q_W_B);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = i + 1 < n ? i + 1 : i;
+    const std::size_t k = i + 1 < n ? i : i - 1;
+    const Vec3 d = w[j].p_W - w[k].p_W;
+    if (std::hypot(d.x(), d.y()) > 1e-6) yaw = std::atan2(d.y(), d.x());
+    Quat q = yaw_quat(yaw);
+    if (blend_m > 0 && arc[i] < blend_m) q = w.front().q_W_B.slerp(arc[i] / blend_m, q);
+    const double rem = arc.back() - arc[i];
+    if (blend_m > 0 && rem < blend_m) q = w.back().q_W_B.slerp(rem / blend_m, q);
+    out[i].q_W_B = q.normalized();
+  }
+  out.front().q_W_B = w.front().q_W_B;
+  out.back().q_W_B = w.back().q_W_B;
+  return out;
+}
+
 }  // namespace
 
 const char* to_string(PlannerKind k) {
@@ -246,6 +271,7 @@ std::vector<std::string> GlobalPlannerParams::validate(const std::string& prefix
   if (!(std::isfinite(yaw_weight_m_per_rad) && yaw_weight_m_per_rad > 0))
     bad("yaw_weight_m_per_rad", "must be > 0, got " + format_number(yaw_weight_m_per_rad));
   if (!(std::isfinite(range_m) && range_m >= 0)) bad("range_m", "must be >= 0, got " + format_number(range_m));
+  if (!(std::isfinite(blend_m) && blend_m >= 0)) bad("blend_m", "must be >= 0, got " + format_number(blend_m));
   if (!all_finite(bounds_lo_W) || !all_finite(bounds_hi_W) || !(bounds_lo_W.array() < bounds_hi_W.array()).all())
     bad("bounds", "must be finite with lo < hi on every axis, got " + vec_text(bounds_lo_W) + " .. " + vec_text(bounds_hi_W));
   return p;
@@ -373,6 +399,13 @@ PathPlanResult plan_path(const VehicleModel& vehicle, const DistanceQuery& stati
       return res;
     }
     res.waypoints = std::move(dense);
+  }
+  if (params.tangent_yaw) {
+    std::vector<Waypoint> t = with_tangent_yaw(res.waypoints, params.blend_m);
+    if (dense_path_valid(t, validity, res_m)) {
+      res.waypoints = std::move(t);
+      res.tangent_yaw = true;
+    }
   }
   std::vector<Pose> out;
   for (const auto& w : res.waypoints) out.push_back({w.p_W, w.q_W_B});

@@ -79,7 +79,7 @@ struct TrialsSummary {
   double success_rate = 0.0;   //!< successes / trials (0 when no trials)
   double wilson_low = 0.0;     //!< 95 % Wilson score interval (z = 1.959964)
   double wilson_high = 1.0;
-  std::array<int, 4> outcomes{};  //!< count per Outcome (success, collision, timeout, stalled)
+  std::array<int, 5> outcomes{};  //!< count per Outcome (success, collision, timeout, stalled, blocked)
   //! mean / median / p95 over ALL trials (whatever their outcome), per metric, in
   //! trial_metric_fields() order.
   std::vector<std::pair<std::string, MetricStats>> metrics;
@@ -125,7 +125,7 @@ TrialsSummary run_trials(const sim::ScenarioSpec& spec, int n, int jobs, std::ui
 std::string trial_dir_name(int index);
 
 //! trials.json: scenario, base_seed, trials, successes, success_rate, wilson_low,
-//! wilson_high, outcomes {success, collision, timeout, stalled}, metrics {NAME: {mean,
+//! wilson_high, outcomes {success, collision, timeout, stalled, blocked}, metrics {NAME: {mean,
 //! median, p95}}, per_trial [trial_record_json...].
 io::Json trials_json(const TrialsSummary& s);
 

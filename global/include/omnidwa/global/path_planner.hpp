@@ -38,6 +38,11 @@ struct GlobalPlannerParams {
   double yaw_weight_m_per_rad = 0.3;  //!< the metric: |dp| + this |dyaw|
   double range_m = 1.0;           //!< RRT*: longest motion added at once (0 = OMPL's default)
   bool smooth = true;             //!< shortcut + B-spline (both keep validity)
+  //! Orientation out: yaw along the path's tangent (the camera looks where the vehicle goes),
+  //! blended from the start's yaw and into the goal's over blend_m; kept only if the re-yawed
+  //! path passes the same final check, else the planned yaw. false: the planned yaw.
+  bool tangent_yaw = true;
+  double blend_m = 1.0;
   Vec3 bounds_lo_W = Vec3::Constant(-10.0);  //!< the search box (positions)
   Vec3 bounds_hi_W = Vec3::Constant(10.0);
   //! Every problem, naming the field (prefix + name) and value.
@@ -57,6 +62,7 @@ struct PathPlanResult {
   int iterations = 0;
   bool budget_hit = false;            //!< the time cap stopped the search before `iterations`
   bool smoothed = false;              //!< the smoothed path passed the final check
+  bool tangent_yaw = false;           //!< the tangent-yaw orientation passed the final check
   bool ok() const { return status == PlanPathStatus::Ok; }
 };
 
