@@ -92,9 +92,9 @@ int run(const TrialsArgs& a) {
   }
   fmt::print("\n  {:<26} {}/{} = {:.1f} % (95 % Wilson interval {:.1f} .. {:.1f} %)\n", "success rate", s.successes, s.trials,
              100.0 * s.success_rate, 100.0 * s.wilson_low, 100.0 * s.wilson_high);
-  fmt::print("  {:<26} success {}, collision {}, timeout {}, stalled {}\n", "outcomes", s.outcome_count(sim::Outcome::Success),
+  fmt::print("  {:<26} success {}, collision {}, timeout {}, stalled {}, blocked {}\n", "outcomes", s.outcome_count(sim::Outcome::Success),
              s.outcome_count(sim::Outcome::Collision), s.outcome_count(sim::Outcome::Timeout),
-             s.outcome_count(sim::Outcome::Stalled));
+             s.outcome_count(sim::Outcome::Stalled), s.outcome_count(sim::Outcome::Blocked));
   fmt::print("\n  {:<26} {:>12} {:>12} {:>12}\n", "metric (all trials)", "mean", "median", "p95");
   for (const auto& [name, st] : s.metrics) {
     if (name == "samples" || name == "path_length_m") continue;

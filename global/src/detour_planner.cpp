@@ -29,7 +29,7 @@ RecoveryResult DetourPlanner::plan_detour(const RecoveryRequest& rq) {
   const GlobalPath& path = *rq.path;
   const RecoveryParams& P = *rq.params;
   const double scale = rq.attempt + 1.0;
-  const PoseValidity validity(vehicle_, rq.static_map, rq.unknown);
+  const PoseValidity validity(vehicle_, rq.static_map, rq.unknown, P.unknown_margin_m);
 
   // Rejoin point: the first valid level pose at or beyond s + ahead.
   double s = std::min(path.length(), rq.stalled_at_m + P.rejoin_ahead_m * scale);
@@ -52,6 +52,7 @@ RecoveryResult DetourPlanner::plan_detour(const RecoveryRequest& rq) {
   GlobalPlannerParams gp = base_;
   gp.iterations = P.iterations;
   gp.time_s = P.time_budget_s;
+  gp.unknown_margin_m = P.unknown_margin_m;
   gp.seed = base_.seed * 1000003ull + static_cast<std::uint64_t>(calls_);
   Vec3 lo = rq.T_W_B.p_W.cwiseMin(rejoin.p_W), hi = rq.T_W_B.p_W.cwiseMax(rejoin.p_W);
   for (std::size_t i = 0; i < path.size(); ++i) {

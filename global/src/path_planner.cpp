@@ -271,6 +271,8 @@ std::vector<std::string> GlobalPlannerParams::validate(const std::string& prefix
   if (!(std::isfinite(yaw_weight_m_per_rad) && yaw_weight_m_per_rad > 0))
     bad("yaw_weight_m_per_rad", "must be > 0, got " + format_number(yaw_weight_m_per_rad));
   if (!(std::isfinite(range_m) && range_m >= 0)) bad("range_m", "must be >= 0, got " + format_number(range_m));
+  if (!(std::isfinite(unknown_margin_m) && unknown_margin_m >= 0))
+    bad("unknown_margin_m", "must be >= 0, got " + format_number(unknown_margin_m));
   if (!(std::isfinite(blend_m) && blend_m >= 0)) bad("blend_m", "must be >= 0, got " + format_number(blend_m));
   if (!all_finite(bounds_lo_W) || !all_finite(bounds_hi_W) || !(bounds_lo_W.array() < bounds_hi_W.array()).all())
     bad("bounds", "must be finite with lo < hi on every axis, got " + vec_text(bounds_lo_W) + " .. " + vec_text(bounds_hi_W));
@@ -292,7 +294,7 @@ PathPlanResult plan_path(const VehicleModel& vehicle, const DistanceQuery& stati
     for (std::size_t i = 1; i < problems.size(); ++i) res.message += "; " + problems[i];
     return res;
   }
-  const PoseValidity validity(vehicle, &static_map, unknown);
+  const PoseValidity validity(vehicle, &static_map, unknown, params.unknown_margin_m);
   const double res_m = params.motion_resolution_m > 0 ? params.motion_resolution_m : vehicle.inflation_m;
   const Pose start = level_pose(start_W), goal = level_pose(goal_W);
   auto inside = [&](const Vec3& p) { return (p.array() >= params.bounds_lo_W.array()).all() && (p.array() <= params.bounds_hi_W.array()).all(); };

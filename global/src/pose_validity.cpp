@@ -28,22 +28,35 @@ std::string Contact::text() const {
          " m) within r_inf of " + (unknown ? "unknown" : "static") + " obstacle point " + vec_text(obstacle_W);
 }
 
-PoseValidity::PoseValidity(const VehicleModel& vehicle, const DistanceQuery* static_map, const DistanceQuery* unknown)
-    : vehicle_(vehicle), checker_(vehicle, early_out()), static_map_(static_map), unknown_(unknown) {
+PoseValidity::PoseValidity(const VehicleModel& vehicle, const DistanceQuery* static_map, const DistanceQuery* unknown,
+                           double unknown_margin_m)
+    : vehicle_(vehicle),
+      checker_(vehicle, early_out()),
+      static_map_(static_map),
+      unknown_(unknown),
+      unknown_margin_m_(unknown_margin_m),
+      bound_(vehicle.bounding_sphere()) {
+  if (!(unknown_margin_m >= 0.0)) throw std::invalid_argument("PoseValidity: unknown_margin_m must be >= 0");
   if (static_map_ == nullptr) throw std::invalid_argument("PoseValidity: the static map is required");
   for (const auto& s : vehicle_.spheres) max_center_norm_m_ = std::max(max_center_norm_m_, s.center_B.norm());
 }
 
 bool PoseValidity::valid(const Pose& T) const {
   if (checker_.pose_collides(T, *static_map_)) return false;
-  return unknown_ == nullptr || !checker_.pose_collides(T, *unknown_);
+  if (unknown_ == nullptr) return true;
+  if (unknown_margin_m_ == 0.0) return !checker_.pose_collides(T, *unknown_);
+  const double m = unknown_margin_m_;
+  if (!unknown_->any_closer_than(T.transform(bound_.center_B), bound_.radius_m + vehicle_.inflation_m + m)) return true;
+  for (std::size_t i = 0; i < vehicle_.spheres.size(); ++i)
+    if (unknown_->any_closer_than(T.transform(vehicle_.spheres[i].center_B), vehicle_.inflated_radius(i) + m)) return false;
+  return true;
 }
 
 std::optional<Contact> PoseValidity::first_contact(const Pose& T) const {
   for (std::size_t i = 0; i < vehicle_.spheres.size(); ++i) {
     const Vec3 c = T.p_W + T.q_W_B * vehicle_.spheres[i].center_B;
-    const double r = vehicle_.inflated_radius(i);
     for (const DistanceQuery* m : {static_map_, unknown_}) {
+      const double r = vehicle_.inflated_radius(i) + (m == unknown_ ? unknown_margin_m_ : 0.0);
       if (m == nullptr || !m->any_closer_than(c, r)) continue;
       std::size_t idx = 0;
       m->nearest_squared(c, &idx);

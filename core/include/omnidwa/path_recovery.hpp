@@ -42,11 +42,14 @@ struct RecoveryParams {
   double rejoin_ahead_m = 2.0;       //!< attempt k rejoins (k + 1) times this beyond the stall
   double search_margin_m = 1.5;      //!< attempt k searches (k + 1) times this around the way
   double same_place_m = 0.5;         //!< a stall this close to the last one escalates the attempt
-  double time_budget_s = 1.0;        //!< wall-clock cap of one attempt's search
+  double time_budget_s = 3.0;        //!< wall-clock cap of one attempt's search
   int iterations = 3000;             //!< planner iterations of one attempt (deterministic stop)
   //! Unknown obstacles on: the detour is flown only as far as the camera saw it free; this much
   //! of it at least, or the attempt fails.
   double min_observed_m = 0.3;
+  //! A detour keeps this much more than eq. 1's r_inf from O_u points (what the camera saw of an
+  //! unknown obstacle is its near surface, and the DWA cuts corners towards its local goal).
+  double unknown_margin_m = 0.25;
   std::vector<std::string> validate() const;
 };
 

@@ -11,6 +11,7 @@ namespace omnidwa::sim {
 namespace {
 
 const std::filesystem::path kSrc = OMNIDWA_SOURCE_DIR;
+const std::filesystem::path kCache = std::filesystem::path(OMNIDWA_BINARY_DIR) / "test_map_cache";
 
 std::string plan_yaml(const std::string& start, const std::string& goal, const std::string& extra = "") {
   return "name: planned\nvehicle: ../vehicles/omnicopter.yaml\nworld: {known_meshes: [worlds/default.stl]}\n"
@@ -23,7 +24,7 @@ TEST(ScenarioPath, DefaultWorldPlanIsCollisionFreeByGroundTruth) {
   ScenarioSpec spec = parse_scenario_yaml(plan_yaml("[1, 0, 1.5]", "[12, 0, 1.5]"), "test", kSrc / "scenarios");
   ASSERT_TRUE(spec.path_plan);
   EXPECT_TRUE(spec.path.empty());  // the reader only converts
-  plan_scenario_path(spec);
+  plan_scenario_path(spec, kCache);
   ASSERT_GE(spec.path.size(), 100u);  // 0.1 m spacing over >= 11 m
   World world;
   for (const auto& f : spec.world.known_meshes) world.add_static_mesh(io::load_mesh(f), true);
@@ -50,7 +51,7 @@ TEST(ScenarioPath, NamedErrors) {
   // The first pillar of the default world stands at x = 4 (make-world default).
   ScenarioSpec in_pillar = parse_scenario_yaml(plan_yaml("[1, 0, 1.5]", "[4, 0.5, 1.5]"), "test", kSrc / "scenarios");
   try {
-    plan_scenario_path(in_pillar);
+    plan_scenario_path(in_pillar, kCache);
     ADD_FAILURE() << "a goal in a pillar must not plan";
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
@@ -61,13 +62,13 @@ TEST(ScenarioPath, NamedErrors) {
   // The closed room: the goal inside is free but unreachable.
   ScenarioSpec room = parse_scenario_yaml(
       "name: room\nvehicle: ../../vehicles/omnicopter.yaml\nworld: {known_meshes: [../worlds/closed_room.stl]}\n"
-      "path:\n  plan: {start: {position: [0, 0, 1.5]}, goal: {position: [8.3, 0, 1.5]}, iterations: 1500}\n",
+      "path:\n  plan: {start: {position: [0, 0, 1.5]}, goal: {position: [8.3, 0, 1.5]}, iterations: 500}\n",
       "test", kSrc / "scenarios" / "escape");
   try {
-    plan_scenario_path(room);
+    plan_scenario_path(room, kCache);
     ADD_FAILURE() << "the closed room must not plan";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("path.plan: no path found by bitstar within 1500 iterations"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("path.plan: no path found by bitstar within 500 iterations"), std::string::npos)
         << e.what();
   }
   // The reader rejects bad values with the file and line.

@@ -22,6 +22,8 @@ void describe(RecoveryParams& c, V& v) {
   v.integer("iterations", c.iterations, Range::at_least(1), "", "planner iterations of one attempt (the deterministic stop)");
   v.number("min_observed_m", c.min_observed_m, Range::non_negative(), "m",
            "unknown obstacles on: the detour is flown as far as the camera saw it free, at least this far");
+  v.number("unknown_margin_m", c.unknown_margin_m, Range::non_negative(), "m",
+           "a detour keeps this much more than r_inf from O_u points (eq. 1 against the static map)");
 }
 
 }  // namespace omnidwa

@@ -38,6 +38,7 @@ struct GlobalPlannerParams {
   double yaw_weight_m_per_rad = 0.3;  //!< the metric: |dp| + this |dyaw|
   double range_m = 1.0;           //!< RRT*: longest motion added at once (0 = OMPL's default)
   bool smooth = true;             //!< shortcut + B-spline (both keep validity)
+  double unknown_margin_m = 0.0;  //!< added to r_inf against the unknown set only (0: eq. 1)
   //! Orientation out: yaw along the path's tangent (the camera looks where the vehicle goes),
   //! blended from the start's yaw and into the goal's over blend_m; kept only if the re-yawed
   //! path passes the same final check, else the planned yaw. false: the planned yaw.

@@ -32,9 +32,12 @@ struct Contact {
 class PoseValidity {
  public:
   //! Maps not owned (must outlive this); static_map required, unknown may be null.
-  PoseValidity(const VehicleModel& vehicle, const DistanceQuery* static_map, const DistanceQuery* unknown = nullptr);
+  //! unknown_margin_m >= 0 is added to every r_inf against `unknown` only (0: eq. 1 exactly).
+  PoseValidity(const VehicleModel& vehicle, const DistanceQuery* static_map, const DistanceQuery* unknown = nullptr,
+               double unknown_margin_m = 0.0);
 
-  //! eq. 1 against both sets (the CollisionChecker's predicate, bounding-sphere early-out on).
+  //! eq. 1 against both sets (the CollisionChecker's predicate, bounding-sphere early-out on;
+  //! against `unknown` with r_inf + unknown_margin_m).
   //! Thread-safe, no allocation.
   bool valid(const Pose& T_W_B) const;
   //! The contact that makes T_W_B invalid, or none when valid.
@@ -52,6 +55,8 @@ class PoseValidity {
   const DistanceQuery* static_map_;
   const DistanceQuery* unknown_;
   double max_center_norm_m_ = 0.0;
+  double unknown_margin_m_ = 0.0;
+  Sphere bound_;  // the vehicle's bounding sphere (un-inflated)
 };
 
 //! Pose at fraction f in [0, 1] of the straight motion a -> b (lerp, slerp).
