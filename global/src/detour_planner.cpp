@@ -29,7 +29,8 @@ RecoveryResult DetourPlanner::plan_detour(const RecoveryRequest& rq) {
   const GlobalPath& path = *rq.path;
   const RecoveryParams& P = *rq.params;
   const double scale = rq.attempt + 1.0;
-  const PoseValidity validity(vehicle_, rq.static_map, rq.unknown, P.unknown_margin_m);
+  PoseValidity validity(vehicle_, rq.static_map, rq.unknown, P.unknown_margin_m);
+  validity.ramp_margin_from(level_pose(rq.T_W_B));
 
   // Rejoin point: the first valid level pose at or beyond s + ahead.
   double s = std::min(path.length(), rq.stalled_at_m + P.rejoin_ahead_m * scale);
@@ -53,6 +54,7 @@ RecoveryResult DetourPlanner::plan_detour(const RecoveryRequest& rq) {
   gp.iterations = P.iterations;
   gp.time_s = P.time_budget_s;
   gp.unknown_margin_m = P.unknown_margin_m;
+  gp.goal_yaw = rq.unknown != nullptr;  // O_u on: keep looking the way the mission goes
   gp.seed = base_.seed * 1000003ull + static_cast<std::uint64_t>(calls_);
   Vec3 lo = rq.T_W_B.p_W.cwiseMin(rejoin.p_W), hi = rq.T_W_B.p_W.cwiseMax(rejoin.p_W);
   for (std::size_t i = 0; i < path.size(); ++i) {

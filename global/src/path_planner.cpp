@@ -228,6 +228,20 @@ std::vector<Waypoint> with_tangent_yaw(const std::vector<Waypoint>& w, double bl
   return out;
 }
 
+// The start's orientation blended into the goal's over the first blend_m, then the goal's.
+std::vector<Waypoint> with_goal_yaw(const std::vector<Waypoint>& w, double blend_m) {
+  std::vector<Waypoint> out = w;
+  double arc = 0.0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (i > 0) arc += (w[i].p_W - w[i - 1].p_W).norm();
+    const double f = blend_m > 0 ? std::min(1.0, arc / blend_m) : 1.0;
+    out[i].q_W_B = w.front().q_W_B.slerp(f, w.back().q_W_B).normalized();
+  }
+  out.front().q_W_B = w.front().q_W_B;
+  out.back().q_W_B = w.back().q_W_B;
+  return out;
+}
+
 }  // namespace
 
 const char* to_string(PlannerKind k) {
@@ -294,9 +308,10 @@ PathPlanResult plan_path(const VehicleModel& vehicle, const DistanceQuery& stati
     for (std::size_t i = 1; i < problems.size(); ++i) res.message += "; " + problems[i];
     return res;
   }
-  const PoseValidity validity(vehicle, &static_map, unknown, params.unknown_margin_m);
+  PoseValidity validity(vehicle, &static_map, unknown, params.unknown_margin_m);
   const double res_m = params.motion_resolution_m > 0 ? params.motion_resolution_m : vehicle.inflation_m;
   const Pose start = level_pose(start_W), goal = level_pose(goal_W);
+  validity.ramp_margin_from(start);
   auto inside = [&](const Vec3& p) { return (p.array() >= params.bounds_lo_W.array()).all() && (p.array() <= params.bounds_hi_W.array()).all(); };
   for (const auto& [T, what] : {std::pair{start, "start"}, std::pair{goal, "goal"}}) {
     if (!inside(T.p_W)) {
@@ -402,8 +417,9 @@ PathPlanResult plan_path(const VehicleModel& vehicle, const DistanceQuery& stati
     }
     res.waypoints = std::move(dense);
   }
-  if (params.tangent_yaw) {
-    std::vector<Waypoint> t = with_tangent_yaw(res.waypoints, params.blend_m);
+  if (params.tangent_yaw || params.goal_yaw) {
+    std::vector<Waypoint> t =
+        params.goal_yaw ? with_goal_yaw(res.waypoints, params.blend_m) : with_tangent_yaw(res.waypoints, params.blend_m);
     if (dense_path_valid(t, validity, res_m)) {
       res.waypoints = std::move(t);
       res.tangent_yaw = true;

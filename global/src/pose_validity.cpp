@@ -45,7 +45,7 @@ bool PoseValidity::valid(const Pose& T) const {
   if (checker_.pose_collides(T, *static_map_)) return false;
   if (unknown_ == nullptr) return true;
   if (unknown_margin_m_ == 0.0) return !checker_.pose_collides(T, *unknown_);
-  const double m = unknown_margin_m_;
+  const double m = margin_at(T.p_W);
   if (!unknown_->any_closer_than(T.transform(bound_.center_B), bound_.radius_m + vehicle_.inflation_m + m)) return true;
   for (std::size_t i = 0; i < vehicle_.spheres.size(); ++i)
     if (unknown_->any_closer_than(T.transform(vehicle_.spheres[i].center_B), vehicle_.inflated_radius(i) + m)) return false;
@@ -56,7 +56,7 @@ std::optional<Contact> PoseValidity::first_contact(const Pose& T) const {
   for (std::size_t i = 0; i < vehicle_.spheres.size(); ++i) {
     const Vec3 c = T.p_W + T.q_W_B * vehicle_.spheres[i].center_B;
     for (const DistanceQuery* m : {static_map_, unknown_}) {
-      const double r = vehicle_.inflated_radius(i) + (m == unknown_ ? unknown_margin_m_ : 0.0);
+      const double r = vehicle_.inflated_radius(i) + (m == unknown_ ? margin_at(T.p_W) : 0.0);
       if (m == nullptr || !m->any_closer_than(c, r)) continue;
       std::size_t idx = 0;
       m->nearest_squared(c, &idx);
@@ -70,6 +70,18 @@ std::optional<Contact> PoseValidity::first_contact(const Pose& T) const {
     }
   }
   return std::nullopt;
+}
+
+void PoseValidity::ramp_margin_from(const Pose& start) {
+  if (unknown_ == nullptr || unknown_margin_m_ == 0.0) return;
+  double m0 = unknown_margin_m_;
+  for (std::size_t i = 0; i < vehicle_.spheres.size(); ++i) {
+    const double d2 = unknown_->nearest_squared(start.transform(vehicle_.spheres[i].center_B));
+    m0 = std::min(m0, std::sqrt(d2) - vehicle_.inflated_radius(i));
+  }
+  ramp_ = true;
+  ramp_origin_W_ = start.p_W;
+  ramp_m0_ = std::max(0.0, m0 - 1e-9);
 }
 
 double PoseValidity::max_sphere_displacement_m(const Pose& a, const Pose& b) const {

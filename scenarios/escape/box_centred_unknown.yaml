@@ -20,7 +20,9 @@ planner:
 perception:
   camera: true
   camera_params: {width_px: 80, height_px: 60, max_range_m: 5.0, rate_hz: 15}
-  unknown: {ttl_s: 2.0}
+  # raycast memory (issue 13): O_u keeps the box's sides while the detour has them out of view
+  # (with ttl the sides expire and the DWA cuts the corner into the box: 1/10 succeeded).
+  unknown: {ttl_s: 2.0, memory: raycast}
 simulation: {timeout_s: 60}
 supervisor: {stall_time_s: 10}
 randomization: {start_position_m: [0.2, 0.2, 0.05], start_yaw_deg: 10, obstacle_position_m: [0.2, 0.1, 0]}

@@ -38,11 +38,17 @@ struct GlobalPlannerParams {
   double yaw_weight_m_per_rad = 0.3;  //!< the metric: |dp| + this |dyaw|
   double range_m = 1.0;           //!< RRT*: longest motion added at once (0 = OMPL's default)
   bool smooth = true;             //!< shortcut + B-spline (both keep validity)
-  double unknown_margin_m = 0.0;  //!< added to r_inf against the unknown set only (0: eq. 1)
+  //! Added to r_inf against the unknown set only (0: eq. 1), ramped up from what the start
+  //! has (PoseValidity::ramp_margin_from).
+  double unknown_margin_m = 0.0;
   //! Orientation out: yaw along the path's tangent (the camera looks where the vehicle goes),
   //! blended from the start's yaw and into the goal's over blend_m; kept only if the re-yawed
   //! path passes the same final check, else the planned yaw. false: the planned yaw.
   bool tangent_yaw = true;
+  //! Instead of the tangent: the goal's yaw from blend_m on (blended from the start's before):
+  //! the camera keeps looking the way the mission goes (detours around an unknown obstacle keep
+  //! it in view). Kept only if it passes the final check, like tangent_yaw.
+  bool goal_yaw = false;
   double blend_m = 1.0;
   Vec3 bounds_lo_W = Vec3::Constant(-10.0);  //!< the search box (positions)
   Vec3 bounds_hi_W = Vec3::Constant(10.0);

@@ -42,6 +42,10 @@ class PoseValidity {
   bool valid(const Pose& T_W_B) const;
   //! The contact that makes T_W_B invalid, or none when valid.
   std::optional<Contact> first_contact(const Pose& T_W_B) const;
+  //! With a margin: from now on the margin at a pose is min(margin, m0 + |p - start|), m0 the
+  //! largest margin (>= 0) the start pose itself has, so a start nearer than the margin (but
+  //! valid by eq. 1) can leave. No-op without a margin.
+  void ramp_margin_from(const Pose& start);
   //! An upper bound of how far any sphere centre moves from a to b: |dp| + angle(qa, qb) max|c_i|.
   double max_sphere_displacement_m(const Pose& a, const Pose& b) const;
   //! Every pose of the straight motion a -> b at a resolution res_m (see the file comment),
@@ -56,6 +60,12 @@ class PoseValidity {
   const DistanceQuery* unknown_;
   double max_center_norm_m_ = 0.0;
   double unknown_margin_m_ = 0.0;
+  bool ramp_ = false;
+  Vec3 ramp_origin_W_ = Vec3::Zero();
+  double ramp_m0_ = 0.0;
+  double margin_at(const Vec3& p_W) const {
+    return ramp_ ? std::min(unknown_margin_m_, ramp_m0_ + (p_W - ramp_origin_W_).norm()) : unknown_margin_m_;
+  }
   Sphere bound_;  // the vehicle's bounding sphere (un-inflated)
 };
 
