@@ -48,7 +48,7 @@ void BM_PlanPath(benchmark::State& state) {
   global::PathPlanResult r;
   for (auto _ : state) {
     r = global::plan_path(w.spec.vehicle, *w.map, nullptr, w.start, w.goal, p);
-    benchmark::DoNotOptimize(r.length_m);
+    benchmark::DoNotOptimize(r.waypoints.data());  // (DoNotOptimize on the double lvalue clobbered it)
   }
   state.SetLabel(std::string(global::to_string(p.planner)) + (r.ok() ? "" : " FAILED: " + r.message));
   state.counters["budget_s"] = p.time_s;
