@@ -2,8 +2,8 @@
 # worlds/escape_box_centred.stl (make-world box --distance 4.5 --size 0.7 0.9 3.0 --floor):
 # 0.7 x 0.9 x 3 m at x = 4.5 on the path, on a floor, in the map: the E5 detour's local
 # minimum (docs/experiments.md) with a box of our own. Standard (paper) weights as e5_detour.
-# The path is the straight spline from start to goal (the format has no start/goal-only form
-# yet; path.plan comes with the global planner): the point is that it is blocked.
+# The path is the straight spline from start to goal: the point is that it is blocked (stall
+# recovery, on below, detours around it; the *_plan.yaml variants give start and goal only).
 name: escape_box_centred
 seed: 21
 vehicle: ../../vehicles/omnicopter.yaml

@@ -1,8 +1,8 @@
 # Escape suite (issue 14, deliverable 4): the box of box_centred.yaml (0.7 x 0.9 x 3 m at
 # x = 4.5 on the path) UNKNOWN: in the world, not in the map (only the floor is); the camera
 # finds it and the planner switches to Agile weights (the shipped E6 settings).
-# The path is the straight spline from start to goal (the format has no start/goal-only form
-# yet; path.plan comes with the global planner): the point is that it is blocked.
+# The path is the straight spline from start to goal: the point is that it is blocked (stall
+# recovery, on below, detours around it; the *_plan.yaml variants give start and goal only).
 name: escape_box_centred_unknown
 seed: 29
 vehicle: ../../vehicles/omnicopter.yaml

@@ -1,8 +1,8 @@
 # Escape suite (issue 14, deliverable 4): the known box 0.25 m OFF the path.
 # worlds/escape_box_025.stl: the box of box_centred.yaml at y = 0.25 (y in [-0.2, 0.7]).
 # Standard (paper) weights as e5_detour.
-# The path is the straight spline from start to goal (the format has no start/goal-only form
-# yet; path.plan comes with the global planner): the point is that it is blocked.
+# The path is the straight spline from start to goal: the point is that it is blocked (stall
+# recovery, on below, detours around it; the *_plan.yaml variants give start and goal only).
 name: escape_box_offset_025
 seed: 22
 vehicle: ../../vehicles/omnicopter.yaml

@@ -1,9 +1,9 @@
 # Escape suite (issue 14, deliverable 4): an UNREACHABLE goal inside a CLOSED ROOM.
 # worlds/closed_room.stl (make-world closed_room): a closed 2.6 x 2.6 x 2.8 m shell (inner x in
-# [7, 9.6], 0.2 m walls) on a floor; the goal (8.3, 0, 1.5) is inside it. Issue 14 wants
-# `blocked` here (no such outcome yet: today it can only stall or time out), never a collision.
-# The path is the straight spline from start to goal (the format has no start/goal-only form
-# yet; path.plan comes with the global planner): the point is that it is blocked.
+# [7, 9.6], 0.2 m walls) on a floor; the goal (8.3, 0, 1.5) is inside it. It must end
+# `blocked` (stall recovery finds no way in), never a timeout or a collision.
+# The path is the straight spline from start to goal: the point is that it is blocked (stall
+# recovery, on below, detours around it; the *_plan.yaml variants give start and goal only).
 name: escape_closed_room
 seed: 28
 vehicle: ../../vehicles/omnicopter.yaml

@@ -2,8 +2,8 @@
 # worlds/doorway_side.stl (make-world doorway --door-offset 2.0): wall at x = 5 (0.25 thick,
 # 7 m wide, 3.2 m tall) with a 1.8 x 2.5 m door centred 2 m to the side (y in [1.1, 2.9]);
 # the straight path hits the wall 1.1 m from the door's edge.
-# The path is the straight spline from start to goal (the format has no start/goal-only form
-# yet; path.plan comes with the global planner): the point is that it is blocked.
+# The path is the straight spline from start to goal: the point is that it is blocked (stall
+# recovery, on below, detours around it; the *_plan.yaml variants give start and goal only).
 name: escape_door_side
 seed: 24
 vehicle: ../../vehicles/omnicopter.yaml

@@ -2,8 +2,8 @@
 # worlds/poles_grazing.stl (make-world poles --cols 5 --spacing 1.7 1.9 --y-offset 0.15
 # --jitter 0): 4 rows (x = 3, 4.7, 6.4, 8.1) x 5 columns of 0.2 m poles, the middle column
 # at y = 0.15: the path passes 0.05 m from four pole faces; lanes between columns are 1.7 m.
-# The path is the straight spline from start to goal (the format has no start/goal-only form
-# yet; path.plan comes with the global planner): the point is that it is blocked.
+# The path is the straight spline from start to goal: the point is that it is blocked (stall
+# recovery, on below, detours around it; the *_plan.yaml variants give start and goal only).
 name: escape_poles_grazing
 seed: 25
 vehicle: ../../vehicles/omnicopter.yaml

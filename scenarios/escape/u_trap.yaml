@@ -2,8 +2,8 @@
 # worlds/u_trap.stl (make-world u_trap): back wall across the path at x = 5.5, arms from
 # x = 3.3 along both sides (inner width 2.6 m), 3 m tall on a floor: the path runs into the
 # U; the way out is back and around (or over, 3 m up).
-# The path is the straight spline from start to goal (the format has no start/goal-only form
-# yet; path.plan comes with the global planner): the point is that it is blocked.
+# The path is the straight spline from start to goal: the point is that it is blocked (stall
+# recovery, on below, detours around it; the *_plan.yaml variants give start and goal only).
 name: escape_u_trap
 seed: 26
 vehicle: ../../vehicles/omnicopter.yaml

@@ -1,8 +1,8 @@
 # Escape suite (issue 14, deliverable 4): a goal behind a wall reachable only AROUND it.
 # worlds/wall_around.stl (make-world wall_around): under a ceiling at 2.8 m, a floor-to-ceiling
 # wall at x = 5 from y = -4 (the world's edge) to y = 1.9: the only way is around its +y end.
-# The path is the straight spline from start to goal (the format has no start/goal-only form
-# yet; path.plan comes with the global planner): the point is that it is blocked.
+# The path is the straight spline from start to goal: the point is that it is blocked (stall
+# recovery, on below, detours around it; the *_plan.yaml variants give start and goal only).
 name: escape_wall_around
 seed: 27
 vehicle: ../../vehicles/omnicopter.yaml
