@@ -15,6 +15,11 @@
 #   E7  omnidwa trials  e7_*.yaml and e8_tracked_threat (beyond the paper: camera-tracked
 #       threat)                          -> results/paper/e7/NAME/
 # and `omnidwa report results/paper` (report.md: paper vs ours, plots/*.png).
+# Every reproduction run uses `--profile faithful` (sim/profiles.hpp: the paper's mechanisms
+# wherever round 2 added a safety option: O_u by TTL, no tilt envelope, no braking rule, no
+# threat memory, the paper's facing rule, the dynamic-window brake, no stall recovery), so the
+# numbers stay those of the paper's system; E6 and E7 are also flown with the shipped defaults
+# (NAME_defaults), beside them.
 #
 # Size (PAPER_SIZE). paper_sh.txt in the results folder records the stage times of every run.
 #   small (default)  finishes in < 30 min on 2 cores: measured 7.3 min on 2026-12-15 with a
@@ -46,6 +51,7 @@ only="${PAPER_ONLY:-}"
 all_stages="e1,e2,e3,e4,e5,e6,e7"
 stage() { printf '\n==== %s ====\n' "$*"; }
 run() { echo "+ $*" >&2; "$@"; }
+faithful=(--profile faithful)
 
 case "${size}" in
   small)
@@ -116,19 +122,19 @@ fi
 if wants e2; then
   begin_stage E2 "E2 velocity sampling evaluation (${n_e2} trials per configuration)"
   for f in scenarios/paper/e2_*.yaml; do
-    run "${omnidwa}" trials "${f}" -n "${n_e2}" -j "${jobs}" --out "${out}/e2/$(basename "${f}" .yaml)"
+    run "${omnidwa}" trials "${f}" -n "${n_e2}" -j "${jobs}" "${faithful[@]}" --out "${out}/e2/$(basename "${f}" .yaml)"
   done
 fi
 
 if wants e3; then
   begin_stage E3 "E3 weight tuning (grid ${grid}, ${n_e3} trial(s) per configuration)"
-  run "${omnidwa}" sweep scenarios/paper/e3_weight_tuning.yaml --grid "${grid}" -n "${n_e3}" -j "${jobs}" \
+  run "${omnidwa}" sweep scenarios/paper/e3_weight_tuning.yaml --grid "${grid}" -n "${n_e3}" -j "${jobs}" "${faithful[@]}" \
     --grading baseline --out "${out}/e3/sweep.json"
 fi
 
 if wants e4; then
   begin_stage E4 "E4 dense-waypoint path following (${n_e4} trials)"
-  run "${omnidwa}" trials scenarios/paper/e4_dense_path.yaml -n "${n_e4}" -j "${jobs}" --out "${out}/e4"
+  run "${omnidwa}" trials scenarios/paper/e4_dense_path.yaml -n "${n_e4}" -j "${jobs}" "${faithful[@]}" --out "${out}/e4"
 fi
 
 if wants e5; then
@@ -136,14 +142,14 @@ if wants e5; then
   for f in scenarios/paper/e5_*.yaml; do
     n="${n_e5}"
     [[ "${f}" == *gaps* ]] && n="${n_gaps}"
-    run "${omnidwa}" trials "${f}" -n "${n}" -j "${jobs}" --out "${out}/e5/$(basename "${f}" .yaml)"
+    run "${omnidwa}" trials "${f}" -n "${n}" -j "${jobs}" "${faithful[@]}" --out "${out}/e5/$(basename "${f}" .yaml)"
   done
 fi
 
 e6_trials() {  # e6_trials FILE N [--set KEY=VALUE]...: the trials of FILE into e6/NAME (NAME: the scenario's)
   local f="$1" n="$2"
   shift 2
-  run "${omnidwa}" trials "${f}" -n "${n}" -j "${jobs}" --out "${out}/e6/$(basename "${f}" .yaml)" "$@"
+  run "${omnidwa}" trials "${f}" -n "${n}" -j "${jobs}" "${faithful[@]}" --out "${out}/e6/$(basename "${f}" .yaml)" "$@"
 }
 # e6_run N SRC NAME KEY=VALUE...: the trials of SRC named NAME with its Agile weights KEY (goal,
 # path, head, look, clear, face) set to VALUE (`--set planner.weights.agile.KEY=VALUE`), into
@@ -154,7 +160,7 @@ e6_run() {
   shift 3
   local sets=(--set "name=${name}")
   for kv in "$@"; do sets+=(--set "planner.weights.agile.${kv}"); done
-  run "${omnidwa}" trials "${src}" -n "${n}" -j "${jobs}" --out "${out}/e6/${name}" "${sets[@]}"
+  run "${omnidwa}" trials "${src}" -n "${n}" -j "${jobs}" "${faithful[@]}" --out "${out}/e6/${name}" "${sets[@]}"
 }
 
 if wants e6; then
@@ -162,6 +168,8 @@ if wants e6; then
   for geo in offcentre centred; do
     src="scenarios/paper/e6_${geo}.yaml"
     e6_trials "${src}" "${n_e6}"  # as shipped: Agile w_clear 0.1, w_head 0
+    # the same scenario with the shipped defaults (issue 13's safety options and recovery on)
+    run "${omnidwa}" trials "${src}" -n "${n_e6}" -j "${jobs}" --set "name=e6_${geo}_defaults" --out "${out}/e6/e6_${geo}_defaults"
     for c in 1 2 5; do             # the paper's grid (III-E)
       for h in 30 0; do
         e6_run "${n_e6_var}" "${src}" "e6_${geo}_clear${c}_head${h}" "clear=${c}" "head=${h}"
@@ -180,9 +188,12 @@ fi
 if wants e7; then
   begin_stage E7 "E7 evasion (${n_e7} trials per scenario; e8 tracked threat: ${n_e8})"
   for f in scenarios/paper/e7_*.yaml; do
-    run "${omnidwa}" trials "${f}" -n "${n_e7}" -j "${jobs}" --out "${out}/e7/$(basename "${f}" .yaml)"
+    b="$(basename "${f}" .yaml)"
+    run "${omnidwa}" trials "${f}" -n "${n_e7}" -j "${jobs}" "${faithful[@]}" --out "${out}/e7/${b}"
+    run "${omnidwa}" trials "${f}" -n "${n_e7}" -j "${jobs}" --set "name=${b}_defaults" --out "${out}/e7/${b}_defaults"
   done
-  run "${omnidwa}" trials scenarios/paper/e8_tracked_threat.yaml -n "${n_e8}" -j "${jobs}" --out "${out}/e7/e8_tracked_threat"
+  run "${omnidwa}" trials scenarios/paper/e8_tracked_threat.yaml -n "${n_e8}" -j "${jobs}" "${faithful[@]}" --out "${out}/e7/e8_tracked_threat"
+  run "${omnidwa}" trials scenarios/paper/e8_tracked_threat.yaml -n "${n_e8}" -j "${jobs}" --set "name=e8_tracked_threat_defaults" --out "${out}/e7/e8_tracked_threat_defaults"
 fi
 
 begin_stage report "report (omnidwa report ${out})"

@@ -18,6 +18,7 @@ const std::vector<ScenarioProfile>& scenario_profiles() {
            "facing.rule=paper",                  // eqs. 7-9 over all of O_u
            "evasion.partial_fallback=false",     // all candidates blocked: brake
            "evasion.choice=first",               // e_opt first, then the rotations in order
+           "recovery.enabled=false",             // a stall ends the flight (issue 14's recovery off)
        }},
   };
   return profiles;

@@ -26,3 +26,31 @@ inline VehicleModel omnicopter() {
 }
 
 }  // namespace omnidwa::test
+
+#include "omnidwa/evasion.hpp"
+#include "omnidwa/supervisor.hpp"
+#include "omnidwa/unknown_obstacles.hpp"
+
+namespace omnidwa::test {
+
+//! The paper's evasion (II-D): the first free candidate in order, abort when all are blocked
+//! (the defaults add the farthest choice and the partial fallback, test_safety_fallbacks.cpp).
+inline EvasionParams paper_evasion() {
+  EvasionParams p;
+  p.choice = EvasionChoice::First;
+  p.partial_fallback = false;
+  return p;
+}
+//! The paper's O_u memory (TTL) and supervisor (no threat memory).
+inline UnknownObstacleParams ttl_memory() {
+  UnknownObstacleParams p;
+  p.memory = ObstacleMemory::Ttl;
+  return p;
+}
+inline SupervisorParams paper_supervisor() {
+  SupervisorParams p;
+  p.threat_memory = false;
+  return p;
+}
+
+}  // namespace omnidwa::test

@@ -35,7 +35,7 @@ struct Transition;
 struct VehicleState;
 
 struct RecoveryParams {
-  bool enabled = false;              //!< off: the paper (a stall ends the flight)
+  bool enabled = true;               //!< off: the paper (a stall ends the flight)
   double trigger_time_s = 4.0;       //!< recover if progress grew less than ...
   double trigger_progress_m = 0.15;  //!< ... this within trigger_time_s
   int max_attempts = 3;              //!< attempts (farther rejoin, wider search) before blocked

@@ -17,6 +17,10 @@ AutonomyStackConfig small_config() {
   AutonomyStackConfig c;
   c.vehicle = test::omnicopter();
   c.planner.sampler.samples = 200;
+  // The paper's mechanisms (the stack's issue-13 options have tests of their own).
+  c.unknown = test::ttl_memory();
+  c.evasion = test::paper_evasion();
+  c.supervisor = test::paper_supervisor();
   return c;
 }
 

@@ -45,7 +45,7 @@ TEST(Evasion, CpaHeadOn) {
   // Vehicle at the origin flying +x at 1 m/s; obstacle at (10, 0, 0) flying -x at 4 m/s.
   // r = (10, 0, 0), v_rel = (-5, 0, 0): t_cpa = -(r . v_rel)/|v_rel|^2 = 50/25 = 2 s,
   // d_miss = |r + 2 v_rel| = 0 (eq. 10).
-  EvasionParams p;
+  EvasionParams p = test::paper_evasion();
   const auto c = compute_cpa(threat({10, 0, 0}, {-4, 0, 0}), Vec3::Zero(), Vec3(1, 0, 0), 0.0, p, 0.5);
   ASSERT_TRUE(c.valid);
   EXPECT_DOUBLE_EQ(c.t_cpa_s, 2.0);
@@ -60,7 +60,7 @@ TEST(Evasion, CpaCrossing) {
   // Vehicle at the origin at (1, 0, 0) m/s; obstacle at (4, -3, 0) at (0, 1, 0) m/s.
   // r = (4, -3, 0), v_rel = (-1, 1, 0): r . v_rel = -7, |v_rel|^2 = 2 -> t_cpa = 3.5 s;
   // r + 3.5 v_rel = (0.5, 0.5, 0) -> d_miss = sqrt(0.5) = 0.70711 m.
-  EvasionParams p;
+  EvasionParams p = test::paper_evasion();
   const auto c = compute_cpa(threat({4, -3, 0}, {0, 1, 0}), Vec3::Zero(), Vec3(1, 0, 0), 0.0, p, 1.0);
   ASSERT_TRUE(c.valid);
   EXPECT_DOUBLE_EQ(c.t_cpa_s, 3.5);
@@ -72,7 +72,7 @@ TEST(Evasion, CpaCrossing) {
 
 TEST(Evasion, LatencyCompensation) {
   // The message is 0.5 s old: the obstacle is now at p + 0.5 v = (0, 5, 0) + (1, 0, 0).
-  EvasionParams p;
+  EvasionParams p = test::paper_evasion();
   const auto c = compute_cpa(threat({0, 5, 0}, {2, 0, 0}, /*stamp=*/9.5), Vec3::Zero(), Vec3::Zero(), 10.0, p, 0.5);
   EXPECT_DOUBLE_EQ(c.latency_s, 0.5);
   EXPECT_EQ(c.p_obs_W, Vec3(1, 5, 0));
@@ -90,7 +90,7 @@ TEST(Evasion, LatencyCompensation) {
 }
 
 TEST(Evasion, NoRiskWhenTooEarlyOrPast) {
-  EvasionParams p;  // threshold 2 s
+  EvasionParams p = test::paper_evasion();  // threshold 2 s
   // Head-on from 10.5 m at 5 m/s closing: t_cpa = 2.1 s > 2 s.
   EXPECT_FALSE(compute_cpa(threat({10.5, 0, 0}, {-4, 0, 0}), Vec3::Zero(), Vec3(1, 0, 0), 0.0, p, 0.5).risk);
   // Behind the vehicle and receding: t_cpa = -(-2 * -3)/9 < 0.
@@ -107,7 +107,7 @@ TEST(Evasion, NoRiskWhenTooEarlyOrPast) {
 TEST(Evasion, RiskBoundaryOnTheMissDistance) {
   // Vehicle still at the origin; obstacle at (2, -4, 0) at (0, 2, 0) m/s:
   // t_cpa = -((2,-4,0).(0,2,0))/4 = 2 s, d_miss = |(2, 0, 0)| = 2 m exactly.
-  EvasionParams p;
+  EvasionParams p = test::paper_evasion();
   const ThreatMessage th = threat({2, -4, 0}, {0, 2, 0}, 0.0, /*radius=*/0.5);
   const auto c = compute_cpa(th, Vec3::Zero(), Vec3::Zero(), 0.0, p, 1.5);
   EXPECT_DOUBLE_EQ(c.t_cpa_s, 2.0);
@@ -120,7 +120,7 @@ TEST(Evasion, RiskBoundaryOnTheMissDistance) {
 }
 
 TEST(Evasion, NonFiniteThreatIsInvalid) {
-  EvasionParams p;
+  EvasionParams p = test::paper_evasion();
   ThreatMessage th = threat({1, 0, 0}, {-1, 0, 0});
   th.v_W.y() = std::nan("");
   EXPECT_FALSE(th.is_valid());
@@ -135,7 +135,7 @@ TEST(Evasion, NonFiniteThreatIsInvalid) {
 }
 
 TEST(Evasion, OptimalDirectionHandMade) {
-  EvasionParams p;
+  EvasionParams p = test::paper_evasion();
   // v = (0, 2, 0), r = (2, -4, 0): v x r = (2*0 - 0*(-4), 0*2 - 0*0, 0*(-4) - 2*2) = (0, 0, -4).
   EXPECT_NEAR((evasion_direction({0, 2, 0}, {2, -4, 0}, p) - Vec3(0, 0, -1)).norm(), 0.0, 1e-15);
   // v = (1, 0, 0), r = (0, 0, 2): v x r = (0, -2, 0).
@@ -145,7 +145,7 @@ TEST(Evasion, OptimalDirectionHandMade) {
 }
 
 TEST(Evasion, ParallelCaseGivesAUnitPerpendicular) {
-  EvasionParams p;
+  EvasionParams p = test::paper_evasion();
   // Head-on along x: the perpendicular closest to +z is +z itself.
   const Vec3 e = evasion_direction({-3, 0, 0}, {3, 0, 0}, p);
   EXPECT_NEAR(e.norm(), 1.0, 1e-15);
@@ -196,7 +196,7 @@ TEST(Evasion, CandidateSetCountNormOrder) {
   }
   // A general axis: all unit, all perpendicular, pairwise angles as documented.
   const Vec3 v = Vec3(1, 2, -0.5).normalized();
-  const Vec3 e = evasion_direction(v, Vec3(0.3, -1, 2), EvasionParams{});
+  const Vec3 e = evasion_direction(v, Vec3(0.3, -1, 2), test::paper_evasion());
   candidate_directions(e, v, s, c);
   for (int k = 0; k < 8; ++k) {
     EXPECT_NEAR(c[k].norm(), 1.0, 1e-14);
@@ -211,7 +211,7 @@ TEST(Evasion, ManoeuvreRespectsTheLimits) {
   Limits lim;
   lim.velocity_max = {0.5, 1.0, 1.0, 1, 1, 1};
   lim.acceleration_max = {0.5, 2.0, 1.0, 1, 1, 1};
-  EvasionParams p;  // 1 m/s, 1 s
+  EvasionParams p = test::paper_evasion();  // 1 m/s, 1 s
   // Along body x (identity orientation): speed capped at vx max 0.5, accel at ax max 0.5:
   // ramp 1 s, p(1) = 0.5 * 0.5 * 1^2 = 0.25 m.
   const auto m = make_evasion_manoeuvre(Pose{}, Vec3::Zero(), Vec3(1, 0, 0), lim, p);
@@ -244,7 +244,7 @@ TEST(Evasion, ManoeuvreRespectsTheLimits) {
 
 TEST(Evasion, StaticWallBlocksTheFirstCandidate) {
   const VehicleModel v = test::omnicopter();
-  EvasionPlanner planner(v, EvasionParams{});
+  EvasionPlanner planner(v, test::paper_evasion());
   ASSERT_TRUE(planner.problems().empty());
   // Threat from +x flying -x, passing 0.2 m to the -y side: r = (3, -0.2, 0),
   // v x r = (0, 0, 0.6): e_opt = +z, axis -x; candidates as in CandidateSetCountNormOrder.
@@ -283,7 +283,7 @@ TEST(Evasion, StaticWallBlocksTheFirstCandidate) {
 
 TEST(Evasion, AllCandidatesBlockedAborts) {
   const VehicleModel v = test::omnicopter();
-  EvasionPlanner planner(v, EvasionParams{});
+  EvasionPlanner planner(v, test::paper_evasion());
   // A shell of radius 0.7 m around the vehicle. An inflated sphere (centre c, radius r)
   // touches it iff 0.7 - r < |c| < 0.7 + r. Now: arms |c| = 0.45 < 0.53, big spheres
   // |c| = 0.1175 < 0.359: clear. A 0.5 m move in any direction carries some sphere centre
@@ -306,7 +306,7 @@ TEST(Evasion, AllCandidatesBlockedAborts) {
 }
 
 TEST(Evasion, NoThreatAndInvalidInput) {
-  EvasionPlanner planner(test::omnicopter(), EvasionParams{});
+  EvasionPlanner planner(test::omnicopter(), test::paper_evasion());
   const auto none = planner.plan(Pose{}, Twist{}, threat({3, 5, 0}, {-3, 0, 0}), 0.0, nullptr, nullptr);
   EXPECT_EQ(none.status, EvasionPlan::Status::NoThreat);
   EXPECT_TRUE(none.candidates.empty());
@@ -319,7 +319,7 @@ TEST(Evasion, NoThreatAndInvalidInput) {
   const auto pi = planner.plan(Pose{}, Twist{}, th, 0.0, nullptr, nullptr);
   EXPECT_EQ(pi.status, EvasionPlan::Status::InvalidInput);
   EXPECT_NE(pi.message.find("covariance"), std::string::npos);
-  EvasionParams p;
+  EvasionParams p = test::paper_evasion();
   p.sample_dt_s = 0.0;
   EvasionPlanner broken(test::omnicopter(), p);
   ASSERT_FALSE(broken.problems().empty());
@@ -329,7 +329,7 @@ TEST(Evasion, NoThreatAndInvalidInput) {
 }
 
 TEST(Evasion, CommandFollowsTheChosenDirectionInTheBodyFrame) {
-  EvasionPlanner planner(test::omnicopter(), EvasionParams{});
+  EvasionPlanner planner(test::omnicopter(), test::paper_evasion());
   // Vehicle yawed by 90 deg: body +x is world +y, body +y is world -x.
   Pose T;
   T.q_W_B = Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()));

@@ -44,6 +44,18 @@ TEST(FacingRule, RelevantPoints) {
   EXPECT_FALSE(is_relevant(Vec3(0, 1, 0), p, d, 0.5));    // abeam (not ahead), beyond it
   EXPECT_TRUE(is_relevant(Vec3(0.3, 0, 0), p, Vec3::Zero(), 0.5));  // no direction: reach only
   EXPECT_FALSE(is_relevant(Vec3(3, 0, 0), p, Vec3::Zero(), 0.5));
+  // A 45 deg cone: (1, 5, 0) is ahead of the half-space but 79 deg off the axis.
+  const double c45 = std::cos(kPi / 4);
+  EXPECT_FALSE(is_relevant(Vec3(1, 5, 0), RelevanceTest{p, d, 0.5, c45}));
+  EXPECT_TRUE(is_relevant(Vec3(2, 1, 0), RelevanceTest{p, d, 0.5, c45}));   // 27 deg
+  EXPECT_FALSE(is_relevant(Vec3(1, 1.01, 0), RelevanceTest{p, d, 0.5, c45}));  // just outside 45 deg
+  // The braking test along the motion: within reach but beside the motion (moving +x) is not
+  // relevant; within reach along it is; with no motion every direction counts.
+  const RelevanceTest moving{p, Vec3::Zero(), 0.5, c45, Vec3(1, 0, 0)};
+  EXPECT_FALSE(is_relevant(Vec3(0, 0.4, 0), moving));
+  EXPECT_TRUE(is_relevant(Vec3(0.4, 0.1, 0), moving));
+  EXPECT_TRUE(is_relevant(Vec3(0, 0.4, 0), RelevanceTest{p, Vec3::Zero(), 0.5, c45, Vec3::Zero()}));
+  EXPECT_FALSE(is_relevant(Vec3(0.6, 0, 0), moving));  // beyond the reach
   Limits l;
   l.acceleration_max = {2.0, 1.0, 4.0, 1, 1, 1};
   EXPECT_DOUBLE_EQ(braking_reach_m(Vec3(2, 0, 0), l, 0.5), 4.0 / 2.0 + 0.5);  // a = min = 1
@@ -56,15 +68,15 @@ TEST(FacingRule, RelevantPoints) {
 TEST(FacingRule, RelevantObstaclesRebuildOnlyWhenTheSubsetChanges) {
   KdTreeMap all({Vec3(1, 0, 0), Vec3(-2, 0, 0), Vec3(2, 1, 0)});
   RelevantObstacles r;
-  const DistanceQuery* q = r.update(all, Vec3::Zero(), Vec3(1, 0, 0), 0.5);
+  const DistanceQuery* q = r.update(all, RelevanceTest{Vec3::Zero(), Vec3(1, 0, 0), 0.5});
   ASSERT_NE(q, nullptr);
   EXPECT_EQ(q->size(), 2u);
   EXPECT_EQ(q->points()[0], Vec3(1, 0, 0));
   EXPECT_EQ(q->points()[1], Vec3(2, 1, 0));
-  EXPECT_EQ(r.update(all, Vec3(0.1, 0, 0), Vec3(1, 0, 0), 0.5), q);  // same subset: no rebuild
+  EXPECT_EQ(r.update(all, RelevanceTest{Vec3(0.1, 0, 0), Vec3(1, 0, 0), 0.5}), q);  // same subset: no rebuild
   EXPECT_EQ(r.rebuilds(), 1u);
-  EXPECT_EQ(r.update(all, Vec3::Zero(), Vec3(1, 0, 0), 3.0), nullptr);  // all relevant: use `all`
-  EXPECT_EQ(r.update(all, Vec3(5, 0, 0), Vec3(1, 0, 0), 0.1)->size(), 0u);  // none relevant
+  EXPECT_EQ(r.update(all, RelevanceTest{Vec3::Zero(), Vec3(1, 0, 0), 3.0}), nullptr);  // all relevant: use `all`
+  EXPECT_EQ(r.update(all, RelevanceTest{Vec3(5, 0, 0), Vec3(1, 0, 0), 0.1})->size(), 0u);  // none relevant
 }
 
 // An obstacle just behind the hovering vehicle: with the paper's rule Agile weights face it and

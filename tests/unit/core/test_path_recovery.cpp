@@ -113,7 +113,9 @@ TEST(StallRecovery, FailuresEscalateThenBlock) {
 
 TEST(StallRecovery, OffOrEvadingDoesNothing) {
   const GlobalPath mission = test::straight_path(0, 10);
-  StallRecovery off;  // enabled false: the paper
+  RecoveryParams off_params;
+  off_params.enabled = false;  // the paper
+  StallRecovery off(off_params);
   off.set_mission(mission);
   StallRecovery r(on());
   r.set_mission(mission);

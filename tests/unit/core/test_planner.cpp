@@ -71,6 +71,7 @@ TEST(Planner, InvalidInputNeverCrashes) {
 TEST(Planner, NoFeasibleTrajectoryBrakes) {
   PlannerConfig c;
   c.sampler.samples = 200;
+  c.emergency_brake = EmergencyBrake::Window;  // the paper's dynamic-window brake (Stop: test_safety_fallbacks)
   Planner planner(test::omnicopter(), c);
   // Vehicle already inside an obstacle cloud: every rollout collides.
   std::vector<Vec3> pts;
@@ -193,7 +194,10 @@ TEST(Planner, PropertyOkCommandsAreCollisionFreeAndInsideTheWindow) {
     planner.reset();
     const auto r = planner.plan(s, path, {&smap, &umap}, rng);
     ASSERT_NE(r.status, PlanStatus::InvalidInput) << r.message;
-    EXPECT_TRUE(r.window.contains(r.command)) << "case " << n;
+    if (r.status == PlanStatus::NoFeasibleTrajectory)  // the emergency brake (default: the zero twist)
+      EXPECT_EQ(r.command.to_array(), emergency_brake_command(c, r.window).to_array()) << "case " << n;
+    else
+      EXPECT_TRUE(r.window.contains(r.command)) << "case " << n;
     if (r.status != PlanStatus::Ok) {
       ++none;
       continue;
@@ -208,7 +212,11 @@ TEST(Planner, PropertyOkCommandsAreCollisionFreeAndInsideTheWindow) {
                      c.horizon_s, rb, 0, 1);
     std::vector<Vec3> all = stat;
     all.insert(all.end(), unk.begin(), unk.end());
-    ASSERT_EQ(first_collision_brute_force(v, rb, 0, all), -1) << "case " << n;
+    // eq. 1 with the cycle's inflation (margin recovery lowers it inside the margin).
+    VehicleModel v_eff = v;
+    v_eff.inflation_m = r.effective_inflation_m;
+    ASSERT_EQ(first_collision_brute_force(v_eff, rb, 0, all), -1) << "case " << n;
+    if (!r.margin_recovery) ASSERT_EQ(first_collision_brute_force(v, rb, 0, all), -1) << "case " << n;
   }
   // Both outcomes occur, so the property is exercised.
   EXPECT_GT(ok, cases / 4);

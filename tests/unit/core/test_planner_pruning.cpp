@@ -79,10 +79,10 @@ TEST(PlannerPruning, FastPathsDecideExactlyAsTheFaithfulEvaluation) {
       expect_same_decision(a, b, n);
       expect_same_decision(a, c, n);
       expect_same_decision(a, d, n);
-      EXPECT_EQ(d.counts.evaluated, d.counts.feasible + d.counts.rejected_static + d.counts.rejected_unknown + d.counts.pruned);
+      EXPECT_EQ(d.counts.evaluated, d.counts.feasible + d.counts.rejected_static + d.counts.rejected_unknown + d.counts.rejected_tilt + d.counts.rejected_unobserved + d.counts.pruned);
       if (HasFatalFailure()) return;
       // The counts add up, and the plain runs never prune.
-      EXPECT_EQ(a.counts.evaluated, a.counts.feasible + a.counts.rejected_static + a.counts.rejected_unknown + a.counts.pruned);
+      EXPECT_EQ(a.counts.evaluated, a.counts.feasible + a.counts.rejected_static + a.counts.rejected_unknown + a.counts.rejected_tilt + a.counts.rejected_unobserved + a.counts.pruned);
       EXPECT_EQ(b.counts.pruned, 0u);
       EXPECT_EQ(b.counts.feasible, c.counts.feasible);  // same rollouts, same validity
       pruned += a.counts.pruned;

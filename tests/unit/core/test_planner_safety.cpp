@@ -67,11 +67,13 @@ int cases(int fallback) {
 
 }  // namespace
 
-TEST(PlannerSafety, DefaultsAreOffAndInvalidValuesAreNamed) {
+TEST(PlannerSafety, DefaultsAreOnAndInvalidValuesAreNamed) {
   const PlannerConfig d;
-  EXPECT_EQ(d.tilt_max_standard_rad, 0.0);
-  EXPECT_EQ(d.tilt_max_agile_rad, 0.0);
-  EXPECT_FALSE(d.braking_rule);
+  EXPECT_NEAR(d.tilt_max_standard_rad, 35.0 * kPi / 180.0, 1e-15);
+  EXPECT_NEAR(d.tilt_max_agile_rad, 35.0 * kPi / 180.0, 1e-15);
+  EXPECT_TRUE(d.braking_rule);
+  EXPECT_TRUE(d.margin_recovery);
+  EXPECT_EQ(d.emergency_brake, EmergencyBrake::Stop);
   EXPECT_TRUE(d.validate().empty());
   PlannerConfig c;
   c.tilt_max_standard_rad = -0.1;

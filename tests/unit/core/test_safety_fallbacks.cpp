@@ -90,8 +90,9 @@ TEST(MarginRecovery, BacksOutOfTheInflationMarginAndNeverCloser) {
   EXPECT_EQ(c_on.best_index, c_off.best_index);
 }
 
-// A vehicle whose bare spheres touch an obstacle is in collision: recovery does not excuse it.
-TEST(MarginRecovery, BarePenetrationStaysInfeasible) {
+// Bare spheres already inside an obstacle: the inflation drops to 0, and only commands whose
+// every pose clears the bare spheres (out of the obstacle) pass.
+TEST(MarginRecovery, BarePenetrationAdmitsOnlyWayOut) {
   const VehicleModel v = test::omnicopter();
   KdTreeMap wall(wall_y(0.0));
   CollisionChecker bare(v);
@@ -103,9 +104,11 @@ TEST(MarginRecovery, BarePenetrationStaysInfeasible) {
   Planner p(v, c);
   Rng r(2);
   const PlanResult out = p.plan(s, test::straight_path(0.0, 8.0), {&wall, nullptr}, r);
-  EXPECT_EQ(out.status, PlanStatus::NoFeasibleTrajectory);
   EXPECT_TRUE(out.margin_recovery);
   EXPECT_EQ(out.effective_inflation_m, 0.0);
+  ASSERT_EQ(out.status, PlanStatus::Ok);
+  for (const Pose& pose : out.best_rollout) EXPECT_GT(bare.bare_clearance(pose, wall), 0.0);
+  EXPECT_LT(out.command.v_B.y(), 0.0);  // the only way out is away from the wall
 }
 
 // Nothing feasible: Stop commands the zero twist, Window the dynamic window's twist closest to
@@ -120,6 +123,7 @@ TEST(EmergencyBrake, StopIsTheZeroTwistWindowIsTheDynamicWindows) {
   for (EmergencyBrake b : {EmergencyBrake::Stop, EmergencyBrake::Window}) {
     PlannerConfig c;
     c.sampler.samples = 100;
+    c.margin_recovery = false;  // nothing feasible
     c.emergency_brake = b;
     Planner p(v, c);
     Rng r(1);
@@ -203,7 +207,7 @@ TEST(EvasionChoice, FarthestPicksTheLargestMissDistanceFirstTakesTheOrder) {
   const EvasionPlan far = EvasionPlanner(v, ep).plan(T, Twist{}, th, 0.0, nullptr, nullptr);
   ASSERT_EQ(far.status, EvasionPlan::Status::Evade);
   EXPECT_FALSE(far.partial);
-  EXPECT_EQ(far.candidates.size(), first.candidates.size());  // every candidate simulated
+  EXPECT_EQ(far.candidates.size(), static_cast<std::size_t>(candidate_count(ep.candidate_step_rad)));  // all simulated
   // Its chosen direction's end is farther from the threat's path than e_opt's.
   auto miss_at_end = [&](const EvasionPlan& p) {
     const Vec3 q = p.trajectory.back().p_W;

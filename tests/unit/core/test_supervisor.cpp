@@ -48,7 +48,7 @@ std::vector<Vec3> sphere_shell(const Vec3& c, double r, int n) {
 }  // namespace
 
 TEST(Supervisor, ThreatOnACollisionCourseEvadesThenResumesThePath) {
-  Supervisor sup(test::omnicopter(), small_planner(), EvasionParams{}, SupervisorParams{});
+  Supervisor sup(test::omnicopter(), small_planner(), test::paper_evasion(), test::paper_supervisor());
   ASSERT_TRUE(sup.problems().empty());
   const GlobalPath path = straight(0, 10);
   VehicleState s;
@@ -127,7 +127,7 @@ TEST(Supervisor, ThreatOnACollisionCourseEvadesThenResumesThePath) {
 
 TEST(Supervisor, AbortedEvasionBrakesAndStaysInFollowPath) {
   const VehicleModel v = test::omnicopter();
-  Supervisor sup(v, small_planner(), EvasionParams{}, SupervisorParams{});
+  Supervisor sup(v, small_planner(), test::paper_evasion(), test::paper_supervisor());
   const GlobalPath path = straight(0, 10);
   VehicleState s;
   s.T_W_B.p_W = Vec3(0, 0, 1.5);
@@ -154,15 +154,23 @@ TEST(Supervisor, AbortedEvasionBrakesAndStaysInFollowPath) {
   EXPECT_EQ(tr.candidate, -1);
   EXPECT_EQ(out.state, SupervisorState::FollowPath);
   EXPECT_FALSE(out.planned);
-  // The dynamic-window braking command: vx in [0.5 - 1 * 0.2, 0.5 + 0.2] closest to 0 = 0.3.
+  // The emergency brake (planner.emergency_brake, default stop): the zero twist.
+  EXPECT_EQ(out.command.v_B, Vec3::Zero());
+  EXPECT_EQ(out.command.omega_B, Vec3::Zero());
+  // With the paper's dynamic-window brake: vx in [0.5 - 1 * 0.2, 0.5 + 0.2] closest to 0 = 0.3.
+  PlannerConfig window = small_planner();
+  window.emergency_brake = EmergencyBrake::Window;
+  Supervisor sup_w(v, window, test::paper_evasion(), test::paper_supervisor());
+  Rng rng_w(5);
+  const auto out_w = sup_w.step(0.0, s, path, obs, {threat(Vec3(3, -0.2, 1.5), Vec3(-3, 0, 0), 0.0, 4)}, rng_w);
   const Twist brake = compute_dynamic_window(s.twist_B, v.limits, 0.2).closest_to_zero();
-  EXPECT_EQ(out.command.v_B, brake.v_B);
-  EXPECT_EQ(out.command.omega_B, brake.omega_B);
-  EXPECT_NEAR(out.command.v_B.x(), 0.3, 1e-12);
+  EXPECT_EQ(out_w.command.v_B, brake.v_B);
+  EXPECT_EQ(out_w.command.omega_B, brake.omega_B);
+  EXPECT_NEAR(out_w.command.v_B.x(), 0.3, 1e-12);
 }
 
 TEST(Supervisor, AnotherThreatDuringEvasionReplans) {
-  Supervisor sup(test::omnicopter(), small_planner(), EvasionParams{}, SupervisorParams{});
+  Supervisor sup(test::omnicopter(), small_planner(), test::paper_evasion(), test::paper_supervisor());
   const GlobalPath path = straight(0, 10);
   VehicleState s;
   s.T_W_B.p_W = Vec3(0, 0, 1.5);
@@ -189,7 +197,7 @@ TEST(Supervisor, AnotherThreatDuringEvasionReplans) {
 }
 
 TEST(Supervisor, GoalReachedAndLeavingIt) {
-  Supervisor sup(test::omnicopter(), small_planner(), EvasionParams{}, SupervisorParams{});
+  Supervisor sup(test::omnicopter(), small_planner(), test::paper_evasion(), test::paper_supervisor());
   const GlobalPath path = straight(0, 1);
   VehicleState s;
   s.T_W_B.p_W = Vec3(1, 0, 1.5);  // on the last waypoint
@@ -218,7 +226,7 @@ TEST(Supervisor, StallsWithoutProgressUntilANewPath) {
   SupervisorParams sp;
   sp.stall_time_s = 1.0;
   const VehicleModel v = test::omnicopter();
-  Supervisor sup(v, small_planner(), EvasionParams{}, sp);
+  Supervisor sup(v, small_planner(), test::paper_evasion(), sp);
   const GlobalPath path = straight(0, 10);
   VehicleState s;  // held in place: the commands are not applied
   s.T_W_B.p_W = Vec3(0, 0, 1.5);
@@ -248,7 +256,7 @@ TEST(Supervisor, StallsWithoutProgressUntilANewPath) {
 }
 
 TEST(Supervisor, InvalidInputAndInvalidThreats) {
-  Supervisor sup(test::omnicopter(), small_planner(), EvasionParams{}, SupervisorParams{});
+  Supervisor sup(test::omnicopter(), small_planner(), test::paper_evasion(), test::paper_supervisor());
   const GlobalPath path = straight(0, 10);
   VehicleState s;
   s.T_W_B.p_W = Vec3(0, 0, 1.5);
@@ -268,7 +276,7 @@ TEST(Supervisor, InvalidInputAndInvalidThreats) {
   EXPECT_TRUE(out.planned);
   SupervisorParams sp;
   sp.stall_time_s = 0.0;
-  Supervisor broken(test::omnicopter(), small_planner(), EvasionParams{}, sp);
+  Supervisor broken(test::omnicopter(), small_planner(), test::paper_evasion(), sp);
   ASSERT_FALSE(broken.problems().empty());
   EXPECT_NE(broken.problems()[0].find("supervisor.stall_time_s must be finite and > 0, got 0"), std::string::npos);
   out = broken.step(0.0, s, path, {}, {}, rng);

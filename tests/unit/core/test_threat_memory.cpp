@@ -242,7 +242,7 @@ TEST(ThreatMemory, SecondEvasionOfTheSameThreatMayNotUndoTheFirst) {
     sp.threat_memory = memory;
     PlannerConfig pc;
     pc.sampler.samples = 100;
-    Supervisor sup(test::omnicopter(), pc, EvasionParams{}, sp);
+    Supervisor sup(test::omnicopter(), pc, test::paper_evasion(), sp);
     const GlobalPath path = straight(0, 10);
     Obstacles obs;
     Rng rng(3);
@@ -279,7 +279,7 @@ TEST(ThreatMemory, SecondEvasionOfTheSameThreatMayNotUndoTheFirst) {
 TEST(ThreatMemory, EvasionCandidatesRejectedByACeilingWithTheirBraking) {
   // Ceiling at 2.6 m: the +z manoeuvre (0 -> 1 m/s in 1 s: +0.5 m, vehicle top +0.341 m)
   // stays below it, the braking after it (+0.5 m) does not.
-  EvasionParams ep;
+  EvasionParams ep = test::paper_evasion();
   ep.check_braking = false;
   KdTreeMap ceil_map(ceiling(2.6));
   auto first = [&](bool memory) {
@@ -311,6 +311,7 @@ TEST(ThreatMemory, EvasionCandidatesRejectedByACeilingWithTheirBraking) {
     cfg.vehicle = test::omnicopter();
     cfg.planner.sampler.samples = 100;
     cfg.threat_source = ThreatSource::Artificial;
+    cfg.evasion = test::paper_evasion();
     cfg.supervisor.threat_memory = memory;
     AutonomyStack stack(cfg, ceiling(2.6), lp, 1);
     stack.set_path(straight(0, 10));

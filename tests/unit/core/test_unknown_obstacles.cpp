@@ -61,7 +61,9 @@ TEST(UnknownObstacles, OneCentroidPerVoxelOfTheFrame) {
 }
 
 TEST(UnknownObstacles, TtlExpiryAndRefresh) {
-  UnknownObstacleMap map;  // ttl 2 s: a voxel lives while now - stamp < 2
+  UnknownObstacleParams ttl;
+  ttl.memory = ObstacleMemory::Ttl;  // the paper's policy (the default is Raycast)
+  UnknownObstacleMap map(ttl);  // ttl 2 s: a voxel lives while now - stamp < 2
   const Vec3 A(1.05, 0.05, 0.05), B(2.05, 0.05, 0.05);
   map.integrate({A}, Vec3::Zero(), 0.0, nullptr);
   map.integrate({B}, Vec3::Zero(), 1.0, nullptr);

@@ -121,9 +121,9 @@ std::size_t count_near(const UnknownObstacleMap& m, const Vec3& c, double r) {
 
 }  // namespace
 
-TEST(UnknownObstacleMemory, DefaultIsTheTtlPolicy) {
+TEST(UnknownObstacleMemory, DefaultIsTheRaycastPolicy) {
   const UnknownObstacleParams p;
-  EXPECT_EQ(p.memory, ObstacleMemory::Ttl);
+  EXPECT_EQ(p.memory, ObstacleMemory::Raycast);
   EXPECT_TRUE(p.validate().empty());
   EXPECT_TRUE(raycast().validate().empty());
 }
@@ -291,9 +291,11 @@ TEST(UnknownObstacleMemory, LeavingTheLocalBoxForgets) {
 }
 
 TEST(UnknownObstacleMemory, TtlModeIsUnchanged) {
-  // Ttl (the default): the depth-frame overload is exactly the point-cloud one, and the
+  // Ttl (the paper's policy): the depth-frame overload is exactly the point-cloud one, and the
   // Raycast calls do nothing.
-  UnknownObstacleMap by_frame, by_cloud;
+  UnknownObstacleParams ttl;
+  ttl.memory = ObstacleMemory::Ttl;
+  UnknownObstacleMap by_frame(ttl), by_cloud(ttl);
   const Scene scenes[] = {{{kBox, kWall}, {}}, {{kWall}, {}}, {{}, {{Vec3(2.03, 0.6, 0.03), 0.25}}}, {{}, {}}};
   double t = 0.0;
   for (int k = 0; k < 12; ++k, t += 0.7) {

@@ -5,6 +5,7 @@
 
 #include <fstream>
 
+#include "omnidwa/io/yaml_util.hpp"
 #include "omnidwa/sim/profiles.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
 #include "omnidwa_test_support.hpp"
@@ -45,6 +46,7 @@ TEST(ScenarioProfiles, DefaultsAreTheSafetyOptionsOn) {
   EXPECT_EQ(s.facing.rule, FacingRule::Relevant);
   EXPECT_TRUE(s.evasion.partial_fallback);
   EXPECT_EQ(s.evasion.choice, EvasionChoice::Farthest);
+  EXPECT_TRUE(s.recovery.enabled);
 }
 
 TEST(ScenarioProfiles, FaithfulTurnsEveryIssue13OptionOff) {
@@ -62,6 +64,7 @@ TEST(ScenarioProfiles, FaithfulTurnsEveryIssue13OptionOff) {
     EXPECT_EQ(s.facing.rule, FacingRule::Paper);
     EXPECT_FALSE(s.evasion.partial_fallback);
     EXPECT_EQ(s.evasion.choice, EvasionChoice::First);
+    EXPECT_FALSE(s.recovery.enabled);
   }
 }
 
