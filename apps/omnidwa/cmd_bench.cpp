@@ -11,7 +11,10 @@
 #include <memory>
 #include <sstream>
 
+#include "cli_ranges.hpp"
 #include "command.hpp"
+#include "omnidwa/config/planner_settings.hpp"
+#include "omnidwa/validation.hpp"
 #include "omnidwa/distance_field.hpp"
 #include "omnidwa/io/json.hpp"
 #include "omnidwa/planner.hpp"
@@ -58,6 +61,9 @@ int bench(const BenchArgs& a) {
           const bool fast = backend == "distance-field";
           if (!fast) cfg = cfg.paper_faithful();  // per-sphere KD-tree queries, every term in full
           Planner planner(experiments::bench_vehicle(), cfg);
+          // Never a 0.000 ms record of a planner that only answers InvalidInput.
+          throw_if_invalid(planner.problems(), "bench: planner (samples " + std::to_string(s) + ", threads " +
+                                                   std::to_string(threads) + ")");
           const DistanceQuery* map = fast ? static_cast<const DistanceQuery*>(&field) : &tree;
           Rng rng(1);
           PlanResult r;
@@ -135,12 +141,15 @@ int bench(const BenchArgs& a) {
 Registrar reg{{"bench", "Planning time per cycle vs obstacle points (paper Fig. 1), per backend and thread count",
                [](CLI::App& sub) -> std::function<int()> {
                  auto a = std::make_shared<BenchArgs>();
-                 sub.add_option("--samples", a->samples, "Sample counts S")->delimiter(',');
-                 sub.add_option("--obstacles", a->obstacles, "Obstacle point counts N_o in the local map")->delimiter(',');
+                 sub.add_option("--samples", a->samples, "Sample counts S")->delimiter(',')->check(integer_in("--samples", 1, kMaxSamples));
+                 sub.add_option("--obstacles", a->obstacles, "Obstacle point counts N_o in the local map")
+                     ->delimiter(',')
+                     ->check(integer_in("--obstacles", 0, 10000000));
                  sub.add_option("--backend", a->backends, "kdtree (paper-faithful), distance-field")->delimiter(',');
-                 sub.add_option("--threads", a->threads, "Thread counts (e.g. 1,2)")->delimiter(',');
+                 sub.add_option("--threads", a->threads, "Thread counts (e.g. 1,2)")->delimiter(',')->check(integer_in("--threads", 1, 256));
                  sub.add_option("--scene", a->scene, "room or clutter")->check(CLI::IsMember({"room", "clutter"}));
-                 sub.add_option("--repeats", a->repeats, "Cycles measured per configuration (median, p99)");
+                 sub.add_option("--repeats", a->repeats, "Cycles measured per configuration (median, p99)")
+                     ->check(integer_in("--repeats", 1, 1000000));
                  sub.add_flag("--json", a->json, "Print the records and fits as JSON and nothing else");
                  return [a] { return bench(*a); };
                }}};

@@ -22,7 +22,18 @@ struct MergeArgs {
   bool json = false;
 };
 
+// The same file, also through links or another spelling of its path.
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+  std::error_code ec;
+  if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec)) return std::filesystem::equivalent(a, b, ec);
+  return std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec);
+}
+
 int run(const MergeArgs& a) {
+  for (const auto& f : a.files)
+    if (same_file(a.out, f))
+      throw std::invalid_argument("merge: --out " + a.out + " is one of the inputs (" + f +
+                                  "); merge never overwrites an input: choose another --out");
   std::vector<experiments::SweepResult> shards;
   for (const auto& f : a.files) shards.push_back(experiments::sweep_from_json(io::Json::load(f), f));
   experiments::SweepResult m = experiments::merge_sweeps(std::move(shards), a.files, a.allow_partial);

@@ -11,7 +11,10 @@
 #include <iostream>
 #include <optional>
 
+#include "cli_ranges.hpp"
 #include "command.hpp"
+#include "interrupt.hpp"
+#include "omnidwa/io/result_folder.hpp"
 #include "omnidwa/io/json.hpp"
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
@@ -22,6 +25,8 @@
 
 namespace omnidwa::cli {
 namespace {
+
+struct RunInterrupted {};  // thrown from the per-cycle callback after SIGINT / SIGTERM
 
 struct RunArgs {
   std::string scenario;
@@ -90,7 +95,27 @@ int run(const RunArgs& a) {
       std::fflush(stdout);
     };
   }
-  const sim::TrialResult r = sim::run_trial(spec, seed, opt);
+  // One writer per folder; INCOMPLETE until summary.json is written; no old summary beside a
+  // new log.
+  io::ResultFolder folder(opt.out_dir, "omnidwa run");
+  std::filesystem::remove(opt.out_dir / "summary.json");
+  const std::atomic<bool>& stop = install_stop_handlers();
+  opt.on_cycle = [&stop, show = opt.on_cycle](const sim::TrialProgress& p) {
+    if (stop.load()) throw RunInterrupted{};
+    if (show) show(p);
+  };
+  sim::TrialResult r;
+  try {
+    r = sim::run_trial(spec, seed, opt);
+  } catch (const RunInterrupted&) {
+    folder.mark_incomplete("interrupted by signal " + std::to_string(stop_signal()) +
+                           ": log.jsonl is partial and there is no summary.json");
+    std::fflush(stdout);
+    fmt::print(stderr, "\nomnidwa run: interrupted (signal {}): {} is incomplete (marked {})\n", stop_signal(),
+               opt.out_dir.string(), io::kIncompleteMarker);
+    return stop_exit_status();
+  }
+  folder.complete();
   if (live) fmt::print("\n");
   if (a.json) {
     std::cout << sim::summary_json(r).dump(2) << "\n";
@@ -116,7 +141,8 @@ Registrar reg{{"run", "Fly one closed-loop trial of a scenario (default: the shi
                [](CLI::App& sub) -> std::function<int()> {
                  auto a = std::make_shared<RunArgs>();
                  sub.add_option("scenario", a->scenario, "Scenario YAML file (default: scenarios/default.yaml)");
-                 sub.add_option("--seed", a->seed, "Random seed (default: the scenario's); no per-trial randomisation");
+                 sub.add_option("--seed", a->seed, "Random seed (default: the scenario's); no per-trial randomisation")
+                     ->check(integer_in("--seed", 0));
                  add_set_option(sub, a->sets);
                  sub.add_option("--trial", a->trial,
                                 "Replay one trial of `omnidwa trials` exactly: DIR/trial_NNN (its seed, the run's scenario, "

@@ -12,7 +12,10 @@
 #include <optional>
 #include <thread>
 
+#include "cli_ranges.hpp"
 #include "command.hpp"
+#include "interrupt.hpp"
+#include "omnidwa/io/result_folder.hpp"
 #include "omnidwa/io/json.hpp"
 #include "scenario_options.hpp"
 #include "omnidwa/io/map_cache.hpp"
@@ -32,6 +35,7 @@ struct TrialsArgs {
   std::string cache_dir;
   bool no_cache = false;
   bool no_logs = false;
+  bool resume = false;
   bool json = false;
 };
 
@@ -55,7 +59,11 @@ int run(const TrialsArgs& a) {
   sim::TrialOptions opt;
   if (!a.no_cache) opt.cache_dir = a.cache_dir.empty() ? io::default_cache_dir() : std::filesystem::path(a.cache_dir);
   if (!a.no_logs) opt.out_dir = out;
-  std::filesystem::create_directories(out);
+  if (a.resume && a.no_logs) throw std::invalid_argument("--resume needs the per-trial folders: leave out --no-logs");
+  // One writer per folder (a second is refused), INCOMPLETE until trials.json is written, and
+  // no old trials.json beside new trial folders.
+  io::ResultFolder folder(out, "omnidwa trials");
+  std::filesystem::remove(out / "trials.json");
   io::write_text_file(out / "scenario.json", experiments::scenario_geometry_json(spec).dump(1) + "\n");
   {  // what `omnidwa run --trial OUT/trial_NNN` needs to replay one trial
     io::Json sets = io::Json::array();
@@ -69,8 +77,8 @@ int run(const TrialsArgs& a) {
 
   const bool live = !a.json && ::isatty(STDOUT_FILENO);
   if (!a.json)
-    fmt::print("omnidwa trials: scenario '{}' ({}), {} trials, base seed {}, {} thread(s)\n", spec.name, file.string(), a.n,
-               seed, jobs);
+    fmt::print("omnidwa trials: scenario '{}' ({}), {} trials, base seed {}, {} thread(s){}\n", spec.name, file.string(), a.n,
+               seed, jobs, a.resume ? ", resuming" : "");
   const auto t0 = std::chrono::steady_clock::now();
   std::function<void(int, int)> progress;
   if (live) {
@@ -81,11 +89,26 @@ int run(const TrialsArgs& a) {
     };
     progress(0, a.n);
   }
-  const experiments::TrialsSummary s = experiments::run_trials(spec, a.n, jobs, seed, progress, opt);
+  experiments::TrialsControl control;
+  control.resume = a.resume;
+  control.stop = &install_stop_handlers();
+  const experiments::TrialsRun tr = experiments::run_trials_controlled(spec, a.n, jobs, seed, progress, opt, control);
+  const experiments::TrialsSummary& s = tr.summary;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (live) fmt::print("\n");
+  if (tr.interrupted) {
+    const std::string why = fmt::format("interrupted by signal {} with {} of {} trials finished ({} unfinished); "
+                                        "no trials.json. Finish with: omnidwa trials ... --out {} --resume",
+                                        stop_signal(), a.n - static_cast<int>(tr.unfinished.size()), a.n,
+                                        tr.unfinished.size(), out.string());
+    folder.mark_incomplete(why);
+    std::fflush(stdout);
+    fmt::print(stderr, "omnidwa trials: {}\n", why);
+    return stop_exit_status();
+  }
   const io::Json j = experiments::trials_json(s);
   io::write_text_file(out / "trials.json", j.dump(2) + "\n");
+  folder.complete();
   if (a.json) {
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -100,6 +123,7 @@ int run(const TrialsArgs& a) {
     if (name == "samples" || name == "path_length_m") continue;
     fmt::print("  {:<26} {:>12.4g} {:>12.4g} {:>12.4g}\n", name, st.mean, st.median, st.p95);
   }
+  if (a.resume) fmt::print("  {:<26} {} reused, {} run now\n", "resume", tr.reused, tr.ran);
   fmt::print("\n  {:<26} {:.1f} s ({} thread(s))\n", "wall time", wall, jobs);
   fmt::print("  {:<26} {}\n", "results", (out / "trials.json").string());
   if (!a.no_logs) fmt::print("  {:<26} {}\n", "per-trial logs", (out / "trial_NNN").string());
@@ -111,13 +135,16 @@ Registrar reg{{"trials", "Run N randomised closed-loop trials of a scenario in p
                  auto a = std::make_shared<TrialsArgs>();
                  sub.add_option("scenario", a->scenario, "Scenario YAML file")->required();
                  add_set_option(sub, a->sets);
-                 sub.add_option("-n,--trials", a->n, "Number of trials")->required()->check(CLI::PositiveNumber);
-                 sub.add_option("-j,--jobs", a->jobs, "Parallel trials (default: the number of cores)")->check(CLI::PositiveNumber);
-                 sub.add_option("--seed", a->seed, "Base seed; trial i uses splitmix64(seed + i) (default: the scenario's)");
+                 sub.add_option("-n,--trials", a->n, "Number of trials")->required()->check(integer_in("-n", 1, 1000000));
+                 sub.add_option("-j,--jobs", a->jobs, "Parallel trials (default: the number of cores)")->check(integer_in("-j", 1, 1024));
+                 sub.add_option("--seed", a->seed, "Base seed; trial i uses splitmix64(seed + i) (default: the scenario's)")
+                     ->check(integer_in("--seed", 0));
                  sub.add_option("--out", a->out, "Output folder: trials.json, scenario.json, invocation.json, trial_NNN/ (default results/trials/NAME)");
                  sub.add_option("--cache-dir", a->cache_dir, "Static-map cache folder");
                  sub.add_flag("--no-cache", a->no_cache, "Do not read or write the static-map cache");
                  sub.add_flag("--no-logs", a->no_logs, "Do not write the per-trial folders (log.jsonl, summary.json)");
+                 sub.add_flag("--resume", a->resume,
+                              "Reuse the finished trials in --out whose seed and scenario hash match; run the rest");
                  sub.add_flag("--json", a->json, "Print trials.json to stdout and nothing else");
                  return [a] { return run(*a); };
                }}};

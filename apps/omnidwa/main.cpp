@@ -1,6 +1,7 @@
 // The `omnidwa` command line: sub-commands register themselves (command.hpp).
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdio>
 #include <exception>
 #include <iostream>
 
@@ -14,6 +15,8 @@ std::vector<Command>& registry() {
 }  // namespace omnidwa::cli
 
 int main(int argc, char** argv) {
+  // Line-buffered even into a file or pipe: an interrupted run keeps every line it printed.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   CLI::App app{"omnidwa: 6D Dynamic Window Approach planner for omnidirectional multirotors"};
   app.require_subcommand(0, 1);
   auto& cmds = omnidwa::cli::registry();

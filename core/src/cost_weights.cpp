@@ -28,7 +28,12 @@ double CostWeights::operator[](CostTermId id) const { return this->*kCostTerms[s
 double& CostWeights::operator[](CostTermId id) { return this->*kCostTerms[static_cast<std::size_t>(id)].weight; }
 
 std::vector<std::string> CostWeights::validate(const std::string& prefix) const {
-  return config::range_problems(*this, prefix);
+  std::vector<std::string> p = config::range_problems(*this, prefix);
+  bool any = false;
+  for (const auto& t : kCostTerms) any = any || this->*t.weight > 0.0;
+  // J would be the same for every rollout: the "best" command would be an arbitrary one.
+  if (!any) p.push_back(prefix + ": every weight is 0 (J would be constant and the chosen command arbitrary); give one > 0");
+  return p;
 }
 
 

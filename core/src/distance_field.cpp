@@ -51,6 +51,8 @@ std::vector<std::string> DistanceFieldParams::validate() const {
 DistanceField::DistanceField(const std::vector<Vec3>& points, const Vec3& center, const DistanceFieldParams& params)
     : center_(center), cell_(params.cell_m), inv_cell_(1.0 / params.cell_m), clip_(params.clip_to_box) {
   throw_if_invalid(params.validate(), "DistanceField");
+  if (!all_finite(center) || center.cwiseAbs().maxCoeff() > kMaxObstacleCoordinate_m)
+    throw std::invalid_argument("DistanceField: centre " + format_vec(center) + " is not finite or beyond 1e9 m");
   const int n = static_cast<int>(std::ceil(2.0 * params.half_extent_m / cell_));
   nx_ = ny_ = nz_ = n;
   lo_ = center - Vec3::Constant(0.5 * n * cell_);

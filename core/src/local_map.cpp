@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "omnidwa/vehicle.hpp"
 
@@ -26,6 +27,7 @@ std::vector<std::string> LocalMapParams::validate() const {
 
 LocalMap::LocalMap(std::vector<Vec3> static_points_W, LocalMapParams params) : params_(params) {
   throw_if_invalid(params_.validate(), "LocalMap");
+  check_obstacle_points(static_points_W, "LocalMap");
   global_ = std::make_shared<KdTreeMap>(std::move(static_points_W));
   local_ = std::make_shared<KdTreeMap>(std::vector<Vec3>{});
 }
@@ -61,11 +63,14 @@ void LocalMap::swap_in(Built b) {
 }
 
 void LocalMap::rebuild(const Vec3& p_W) {
+  if (!all_finite(p_W))
+    throw std::invalid_argument("LocalMap::rebuild: centre " + format_vec(p_W) + " is not finite");
   if (pending_.valid()) pending_.wait(), pending_ = {};
   swap_in(build(p_W));
 }
 
 bool LocalMap::update(const Vec3& p_W) {
+  if (!all_finite(p_W)) return false;  // a bad state must not move (or break) the local set
   if (!initialised_) {
     rebuild(p_W);
     return true;

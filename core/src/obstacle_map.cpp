@@ -2,6 +2,12 @@
 
 #include <nanoflann.hpp>
 
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "omnidwa/validation.hpp"
+
 namespace omnidwa {
 namespace {
 
@@ -60,6 +66,19 @@ struct VisitWithin {
 
 }  // namespace
 
+void check_obstacle_points(const std::vector<Vec3>& points, const char* who) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec3& p = points[i];
+    if (!all_finite(p))
+      throw std::invalid_argument(std::string(who) + ": obstacle point " + std::to_string(i) + " of " +
+                                  std::to_string(points.size()) + " is not finite: " + format_vec(p));
+    if (p.cwiseAbs().maxCoeff() > kMaxObstacleCoordinate_m)
+      throw std::invalid_argument(std::string(who) + ": obstacle point " + std::to_string(i) + " of " +
+                                  std::to_string(points.size()) + " " + format_vec(p) +
+                                  " is beyond the largest coordinate, 1e9 m");
+  }
+}
+
 // ---- brute force (the oracle)
 bool BruteForceMap::any_closer_than(const Vec3& p, double r) const {
   const double r2 = r * r;
@@ -96,6 +115,7 @@ struct KdTreeMap::Index {
 };
 
 KdTreeMap::KdTreeMap(std::vector<Vec3> points) : points_(std::move(points)) {
+  check_obstacle_points(points_, "KdTreeMap");
   if (!points_.empty()) index_ = std::make_unique<Index>(&points_);
 }
 KdTreeMap::~KdTreeMap() = default;

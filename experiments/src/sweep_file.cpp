@@ -1,6 +1,9 @@
 #include "omnidwa/experiments/sweep_file.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
 #include <optional>
 #include <stdexcept>
 
@@ -50,6 +53,83 @@ GradingWeights grading_from_json(const io::Json& j) {
   g.lookahead_ref_deg = j.get_double("lookahead_ref_deg");
   g.collision_penalty = j.get_double("collision_penalty");
   return g;
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// What a result file must hold to be one shard of one sweep (docs/reliability.md): every
+// check names the configuration and the field. Rankings are recomputed afterwards.
+void check_consistency(const SweepResult& r) {
+  if (r.shard.count < 1) throw std::runtime_error("shard.count must be >= 1, got " + std::to_string(r.shard.count));
+  if (r.shard.index < 1 || r.shard.index > r.shard.count)
+    throw std::runtime_error("shard.index must be in [1, shard.count = " + std::to_string(r.shard.count) + "], got " +
+                             std::to_string(r.shard.index));
+  if (r.trials_per_config < 1)
+    throw std::runtime_error("trials_per_config must be >= 1, got " + std::to_string(r.trials_per_config));
+  if (!(r.top_fraction > 0.0 && r.top_fraction <= 1.0))
+    throw std::runtime_error("top_fraction must be in (0, 1], got " + num(r.top_fraction));
+  const WeightGrid grid = parse_weight_grid(r.grid);
+  if (r.total_configs < 1 || static_cast<std::size_t>(r.total_configs) > grid.product_size())
+    throw std::runtime_error("total_configs must be in [1, " + std::to_string(grid.product_size()) + "] (the grid '" + r.grid +
+                             "' has that many points), got " + std::to_string(r.total_configs));
+  if (r.axes.size() != grid.axes.size())
+    throw std::runtime_error("axes: " + std::to_string(r.axes.size()) + " given, the grid '" + r.grid + "' has " +
+                             std::to_string(grid.axes.size()));
+  for (std::size_t a = 0; a < grid.axes.size(); ++a)
+    if (r.axes[a] != grid.axes[a].key)
+      throw std::runtime_error("axes[" + std::to_string(a) + "] is '" + r.axes[a] + "', the grid '" + r.grid + "' has '" +
+                               grid.axes[a].key + "'");
+  std::set<std::vector<double>> seen_values;
+  const ConfigResult* first = nullptr;
+  for (const auto& c : r.configs) {
+    const std::string what = "configs: configuration " + std::to_string(c.config.index);
+    if (c.config.index < 0 || c.config.index >= r.total_configs)
+      throw std::runtime_error(what + ": index beyond total_configs " + std::to_string(r.total_configs));
+    if (c.config.index % r.shard.count != r.shard.index - 1)
+      throw std::runtime_error(what + " does not belong to shard " + r.shard.text() + " (index % " +
+                               std::to_string(r.shard.count) + " must be " + std::to_string(r.shard.index - 1) + ")");
+    for (const auto* set : {&c.config.standard, &c.config.agile})
+      for (const auto& t : kCostTerms)
+        if (!std::isfinite((*set)[t.id]) || (*set)[t.id] < 0.0)
+          throw std::runtime_error(what + ": weight " + t.name + " must be finite and >= 0, got " + num((*set)[t.id]));
+    bool any = false;
+    for (const auto& t : kCostTerms) any = any || c.config.standard[t.id] > 0.0;
+    if (!any) throw std::runtime_error(what + ": every Standard weight is 0 (a sweep never flies such a configuration)");
+    for (std::size_t a = 0; a < grid.axes.size(); ++a) {
+      const auto& vals = grid.axes[a].values;
+      if (std::find(vals.begin(), vals.end(), c.config.values[a]) == vals.end())
+        throw std::runtime_error(what + ": weight " + grid.axes[a].key + " = " + num(c.config.values[a]) +
+                                 " is not a value of the grid '" + r.grid + "'");
+    }
+    if (!seen_values.insert(c.config.values).second)
+      throw std::runtime_error(what + ": the same weights as another configuration");
+    // Weights off the grid's axes are the scenario's: the same in every configuration.
+    if (first == nullptr) first = &c;
+    for (const auto& t : kCostTerms)
+      for (const bool agile : {false, true}) {
+        const std::string key = (agile ? "agile." : "") + std::string(t.name);
+        if (std::any_of(grid.axes.begin(), grid.axes.end(), [&](const WeightAxis& x) { return x.key == key; })) continue;
+        const double va = (agile ? first->config.agile : first->config.standard)[t.id];
+        const double vb = (agile ? c.config.agile : c.config.standard)[t.id];
+        if (va != vb)
+          throw std::runtime_error(what + ": weight " + key + " = " + num(vb) + " is not on the grid, yet differs from configuration " +
+                                   std::to_string(first->config.index) + "'s " + num(va));
+      }
+    if (c.trials.size() != static_cast<std::size_t>(r.trials_per_config))
+      throw std::runtime_error(what + ": " + std::to_string(c.trials.size()) + " trials, trials_per_config is " +
+                               std::to_string(r.trials_per_config));
+    for (std::size_t k = 0; k < c.trials.size(); ++k)
+      for (const auto& f : trial_metric_fields()) {
+        const double v = f.get(c.trials[k]);
+        if (std::isinf(v) || v < 0.0)
+          throw std::runtime_error(what + ", trial " + std::to_string(k) + ": metric " + f.name + " must be >= 0 (or null), got " +
+                                   num(v));
+      }
+  }
 }
 
 }  // namespace
@@ -142,6 +222,7 @@ SweepResult sweep_from_json(const io::Json& j, std::string_view source) {
       r.configs.push_back(std::move(c));
     }
     std::sort(r.configs.begin(), r.configs.end(), [](const auto& a, const auto& b) { return a.config.index < b.config.index; });
+    check_consistency(r);
     std::vector<GradingWeights> gradings;
     const io::Json rankings = j.get("rankings");
     for (std::size_t i = 0; i < rankings.size(); ++i) gradings.push_back(grading_from_json(rankings.at(i).get("grading")));

@@ -1,5 +1,8 @@
 #include "omnidwa/experiments/trials.hpp"
 #include "omnidwa/validation.hpp"
+#include "omnidwa/config/schema.hpp"
+#include "omnidwa/io/yaml_util.hpp"
+#include "omnidwa/sim/scenario_settings.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -159,8 +162,69 @@ std::string trial_dir_name(int index) {
   return buf;
 }
 
+namespace {
+
+// Thrown from the per-cycle callback when a stop was requested; caught per trial.
+struct TrialInterrupted {};
+
+std::string hex16(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+struct Fnv1a {
+  std::uint64_t h = 1469598103934665603ull;
+  void bytes(std::string_view s) {
+    for (const char c : s) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+    // Length-delimited, so ("ab", "c") and ("a", "bc") differ.
+    const std::string n = "|" + std::to_string(s.size()) + "|";
+    for (const char c : n) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  }
+};
+
+}  // namespace
+
+std::uint64_t scenario_hash(const ScenarioSpec& spec) {
+  Fnv1a f;
+  std::vector<config::SettingRow> rows;
+  config::SchemaCollector c(rows);
+  describe(const_cast<ScenarioSpec&>(spec), c);
+  for (const auto& r : rows) f.bytes(r.key + "=" + r.default_value);
+  f.bytes(scenario_geometry_json(spec).dump());
+  const auto file_bytes = [&](const std::filesystem::path& p) {
+    if (p.empty()) return;
+    try {
+      f.bytes(io::read_text_file(p));
+    } catch (const std::exception&) {
+      f.bytes("(unreadable) " + p.string());
+    }
+  };
+  file_bytes(spec.vehicle_file);
+  for (const auto& m : spec.world.known_meshes) file_bytes(m);
+  for (const auto& m : spec.world.unknown_meshes) file_bytes(m);
+  return f.h;
+}
+
+std::optional<TrialRecord> read_finished_trial(const std::filesystem::path& dir, int index, std::uint64_t seed,
+                                               std::uint64_t hash) {
+  const auto file = dir / kTrialRecordFile;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) return std::nullopt;
+  try {
+    const io::Json j = io::Json::load(file);
+    if (!j.has("scenario_hash") || j.get_string("scenario_hash") != hex16(hash)) return std::nullopt;
+    TrialRecord r = trial_record_from_json(j);
+    if (r.index != index || r.seed != seed) return std::nullopt;
+    return r;
+  } catch (const std::exception&) {
+    return std::nullopt;  // unreadable or partial: run it again
+  }
+}
+
 std::vector<TrialRecord> run_trial_tasks(std::span<const TrialTask> tasks, int jobs,
-                                         const std::function<void(int, int)>& progress, const TrialOptions& options) {
+                                         const std::function<void(int, int)>& progress, const TrialOptions& options,
+                                         const std::atomic<bool>* stop) {
   if (jobs < 1) throw std::invalid_argument("trials: jobs must be >= 1, got " + std::to_string(jobs));
   const int n = static_cast<int>(tasks.size());
   std::vector<TrialRecord> out(tasks.size());
@@ -175,15 +239,29 @@ std::vector<TrialRecord> run_trial_tasks(std::span<const TrialTask> tasks, int j
     rec.index = task.index;
     rec.seed = task.seed;
     rec.path_length_m = spec.path.length();
+    if (stop && stop->load()) {
+      rec.interrupted = true;
+      return;
+    }
     TrialOptions opt = options;
     opt.out_dir = task.out_dir;
-    opt.on_cycle = [&rec, user = options.on_cycle](const TrialProgress& p) {
+    opt.on_cycle = [&rec, stop, user = options.on_cycle](const TrialProgress& p) {
+      if (stop && stop->load()) throw TrialInterrupted{};
       rec.progress_m = p.progress_m;
       if (user) user(p);
     };
-    rec.result = sim::run_trial(spec, task.seed, opt);
-    if (!task.out_dir.empty())
+    try {
+      rec.result = sim::run_trial(spec, task.seed, opt);
+    } catch (const TrialInterrupted&) {
+      rec.interrupted = true;
+      return;
+    }
+    if (!task.out_dir.empty()) {
       io::write_text_file(task.out_dir / "scenario.json", scenario_geometry_json(spec).dump(1) + "\n");
+      io::Json j = trial_record_json(rec);
+      j.set("scenario_hash", hex16(task.scenario_hash));
+      io::write_text_file(task.out_dir / kTrialRecordFile, j.dump(1) + "\n");  // last: the trial is finished
+    }
     if (progress) {
       std::lock_guard<std::mutex> lock(mutex);
       progress(++done, n);
@@ -216,6 +294,65 @@ TrialsSummary run_trials(const ScenarioSpec& spec, int n, int jobs, std::uint64_
   s.experiment = spec.experiment;
   s.labels = spec.labels;
   return s;
+}
+
+TrialsRun run_trials_controlled(const ScenarioSpec& spec, int n, int jobs, std::uint64_t base_seed,
+                                const std::function<void(int, int)>& progress, const TrialOptions& tmpl,
+                                const TrialsControl& control) {
+  if (n < 1) throw std::invalid_argument("trials: the number of trials must be >= 1, got " + std::to_string(n));
+  if (control.resume && tmpl.out_dir.empty())
+    throw std::invalid_argument("trials: resume needs the per-trial folders (an output folder, not --no-logs)");
+  throw_if_invalid(spec.validate(), "scenario '" + spec.name + "'");
+  const std::uint64_t hash = scenario_hash(spec);
+  TrialsRun run;
+  std::vector<TrialRecord> records(static_cast<std::size_t>(n));
+  std::vector<TrialTask> tasks;
+  std::vector<int> task_index;
+  std::error_code ec;
+  if (!tmpl.out_dir.empty() && std::filesystem::is_directory(tmpl.out_dir, ec)) {
+    // Trial folders beyond n belong to an earlier, larger run: never leave them beside this one.
+    for (const auto& e : std::filesystem::directory_iterator(tmpl.out_dir)) {
+      const std::string name = e.path().filename().string();
+      int k = -1;
+      if (e.is_directory() && name.rfind("trial_", 0) == 0 && std::sscanf(name.c_str() + 6, "%d", &k) == 1 &&
+          trial_dir_name(k) == name && k >= n)
+        std::filesystem::remove_all(e.path());
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    TrialTask t{&spec, i, trial_seed(base_seed, i), {}, hash};
+    if (!tmpl.out_dir.empty()) {
+      t.out_dir = tmpl.out_dir / trial_dir_name(i);
+      if (control.resume)
+        if (auto r = read_finished_trial(t.out_dir, i, t.seed, hash)) {
+          records[static_cast<std::size_t>(i)] = std::move(*r);
+          ++run.reused;
+          continue;
+        }
+      std::filesystem::remove_all(t.out_dir);  // partial or stale: never a new log beside an old summary
+    }
+    tasks.push_back(std::move(t));
+    task_index.push_back(i);
+  }
+  std::vector<TrialRecord> ran = run_trial_tasks(tasks, jobs, progress, tmpl, control.stop);
+  std::vector<TrialRecord> finished;
+  for (std::size_t k = 0; k < ran.size(); ++k) {
+    if (ran[k].interrupted) {
+      run.unfinished.push_back(task_index[k]);
+      continue;
+    }
+    ++run.ran;
+    records[static_cast<std::size_t>(task_index[k])] = std::move(ran[k]);
+  }
+  run.interrupted = !run.unfinished.empty();
+  std::vector<char> missing(static_cast<std::size_t>(n), 0);
+  for (const int i : run.unfinished) missing[static_cast<std::size_t>(i)] = 1;
+  for (int i = 0; i < n; ++i)
+    if (!missing[static_cast<std::size_t>(i)]) finished.push_back(std::move(records[static_cast<std::size_t>(i)]));
+  run.summary = summarize_trials(std::move(finished), spec.name, base_seed);
+  run.summary.experiment = spec.experiment;
+  run.summary.labels = spec.labels;
+  return run;
 }
 
 io::Json trial_record_json(const TrialRecord& r) {

@@ -1,7 +1,10 @@
 #include "omnidwa/io/json.hpp"
 
 #include <cmath>
+#include <atomic>
 #include <fstream>
+
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -170,14 +173,25 @@ void JsonLinesWriter::write(const Json& r) {
 }
 
 void write_text_file(const std::filesystem::path& file, std::string_view text) {
-  const auto tmp = file.string() + ".tmp";
+  // A temporary name of this process and call, so two writers never share one; readers see
+  // the old file or the whole new one, never a part.
+  static std::atomic<unsigned> counter{0};
+  const auto tmp = file.string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  const auto fail = [&](const std::string& why) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error(file.string() + ": " + why);
+  };
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
+    if (!out) fail("cannot open for writing");
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!out) throw std::runtime_error(file.string() + ": write failed");
+    out.close();
+    if (!out) fail("write failed (disk full?)");
   }
-  std::filesystem::rename(tmp, file);
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) fail("cannot rename the temporary file into place: " + ec.message());
 }
 
 }  // namespace omnidwa::io

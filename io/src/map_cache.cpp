@@ -83,9 +83,7 @@ std::string hex16(std::uint64_t v) {
 }
 
 std::string read_bytes(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) throw MeshFileError(file, "cannot open: file does not exist");
-  if (std::filesystem::is_directory(file, ec)) throw MeshFileError(file, "cannot open: is a directory, not a file");
+  check_mesh_file(file);  // regular, within the size budget (never /dev/zero)
   std::ifstream in(file, std::ios::binary);
   if (!in) throw MeshFileError(file, "cannot open for reading (unreadable: check permissions)");
   std::ostringstream ss;
@@ -238,17 +236,19 @@ std::string env(const char* name) {
 
 std::vector<std::string> StaticMapParams::validate() const { return config::range_problems(*this, ""); }
 
-std::uint64_t static_map_cache_key(const std::vector<std::filesystem::path>& stl_files, const StaticMapParams& p) {
-  check_inputs(stl_files, p);
+std::uint64_t static_map_cache_key(const std::vector<std::filesystem::path>& listed, const StaticMapParams& p) {
+  check_inputs(listed, p);
+  const auto stl_files = unique_mesh_files(listed);
   std::vector<std::string> contents;
   for (const auto& f : stl_files) contents.push_back(read_bytes(f));
   return key_of(contents, p);
 }
 
-std::vector<Vec3> build_static_map(const std::vector<std::filesystem::path>& stl_files, const StaticMapParams& p,
+std::vector<Vec3> build_static_map(const std::vector<std::filesystem::path>& listed, const StaticMapParams& p,
                                    const MapCacheOptions& c, MapBuildInfo* info) {
   const auto t0 = std::chrono::steady_clock::now();
-  check_inputs(stl_files, p);
+  check_inputs(listed, p);
+  const auto stl_files = unique_mesh_files(listed);  // a mesh listed many times is read once
   MapBuildInfo inf;
   inf.files = stl_files.size();
 
@@ -298,12 +298,18 @@ std::vector<Vec3> build_static_map(const std::vector<std::filesystem::path>& stl
     }
   }
 
-  std::vector<Vec3> all_points;
+  std::vector<TriangleMesh> meshes;
+  std::vector<const TriangleMesh*> mesh_ptrs;
   for (const auto& f : stl_files) {
     MeshLoadStats st;
-    const TriangleMesh mesh = load_mesh(f, &st);
-    inf.triangles += mesh.size();
+    meshes.push_back(load_mesh(f, &st));
     inf.degenerate_dropped += st.degenerate_dropped;
+  }
+  for (const auto& m : meshes) mesh_ptrs.push_back(&m);
+  check_densify_budget(mesh_ptrs, stl_files, p.spacing_m, p.max_points);
+  std::vector<Vec3> all_points;
+  for (const auto& mesh : meshes) {
+    inf.triangles += mesh.size();
     inf.surface_area_m2 += mesh.area();
     const std::vector<Vec3> pts = densify(mesh, p.spacing_m);
     inf.densified_points += pts.size();

@@ -1,4 +1,5 @@
 #include "omnidwa/io/mesh_io.hpp"
+#include "omnidwa/io/mesh_budget.hpp"
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -310,8 +311,9 @@ void write_atomically(const std::filesystem::path& file, const std::string& byte
 
 }  // namespace
 
-TriangleMesh load_mesh(const std::filesystem::path& file, MeshLoadStats* stats) {
+TriangleMesh load_mesh(const std::filesystem::path& file, MeshLoadStats* stats, const MeshBudget& budget) {
   MeshLoadStats st;
+  check_mesh_file(file, budget);  // regular file, size, header claims: before anything is read
   Assimp::Importer importer;
   const unsigned flags = aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
   const aiScene* scene = nullptr;
@@ -334,6 +336,7 @@ TriangleMesh load_mesh(const std::filesystem::path& file, MeshLoadStats* stats) 
   }
   if (scene == nullptr) fail(file, std::string("not a readable mesh: assimp: ") + importer.GetErrorString());
   TriangleMesh mesh = convert_scene(file, *scene, st);
+  check_mesh_extent(mesh, file, budget);
   if (stats != nullptr) *stats = st;
   return mesh;
 }

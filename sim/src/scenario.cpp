@@ -1,5 +1,6 @@
 #include "omnidwa/sim/scenario.hpp"
 
+#include "omnidwa/io/result_folder.hpp"
 #include "omnidwa/sim/scenario_settings.hpp"
 
 #include <cmath>
@@ -54,6 +55,7 @@ std::vector<std::string> ScenarioSpec::validate() const {
   auto add = [&](std::vector<std::string> v, const std::string& prefix) {
     for (auto& e : v) p.push_back(prefix + e);
   };
+  if (const std::string why = io::output_name_problem(name); !why.empty()) p.push_back("name " + why);
   add(vehicle.validate(), "vehicle.");
   add(body.validate(), "body.");
   add(dynamics.validate(), "dynamics.");

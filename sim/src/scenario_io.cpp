@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "omnidwa/io/config_yaml.hpp"
+#include "omnidwa/io/mesh_budget.hpp"
 #include "omnidwa/io/vehicle_io.hpp"
 #include "omnidwa/io/yaml_strict.hpp"
 #include "omnidwa/io/yaml_util.hpp"
@@ -85,6 +86,9 @@ void read_world(const Value& v, const std::filesystem::path& base, WorldSpec& w)
     for (const auto& e : x->as_seq()) w.known_meshes.push_back(resolve(base, e));
   if (auto x = m.optional("unknown_meshes"))
     for (const auto& e : x->as_seq()) w.unknown_meshes.push_back(resolve(base, e));
+  // A mesh listed many times is one obstacle: read (and densified) once.
+  w.known_meshes = io::unique_mesh_files(w.known_meshes);
+  w.unknown_meshes = io::unique_mesh_files(w.unknown_meshes);
   if (auto x = m.optional("unknown_boxes"))
     for (const auto& e : x->as_seq()) {
       StrictMap b = e.as_map();
@@ -209,6 +213,7 @@ ScenarioSpec parse_scenario_yaml(std::string_view text, std::string_view source,
   StrictMap& m = r.map();
   const std::filesystem::path vehicle_file = resolve(base, m.required("vehicle"));
   s.vehicle = load_vehicle_file(vehicle_file, s.dynamics, s.body);
+  s.vehicle_file = vehicle_file;
   if (auto x = m.optional("world")) read_world(*x, base, s.world);
   s.path = read_path(m.required("path"), base);
   if (auto x = m.optional("start")) s.start = read_pose(*x);

@@ -45,6 +45,8 @@ def main(argv):
         print(f"report.py: {root}: not a directory", file=sys.stderr)
         return 2
     res = Results(root)
+    for d in sorted(res.skipped):
+        print(f"report: skipped {os.path.relpath(d, root)}: incomplete (being written or interrupted)")
     plots_dir = os.path.join(root, "plots")
     os.makedirs(plots_dir, exist_ok=True)
     written = []

@@ -10,16 +10,35 @@ from common import load_json, load_log, name_of_set
 # ---------------------------------------------------------------------------- discovery
 
 
+INCOMPLETE = "INCOMPLETE"  # the marker omnidwa leaves in a folder until it is complete
+
+
+def _prune(d, subdirs, files, skipped):
+    """Drops from the walk what is not a finished result: a folder marked INCOMPLETE (a
+    run or trials set being written, or interrupted) and everything below it."""
+    subdirs[:] = sorted(s for s in subdirs if s != "plots" and not os.path.exists(os.path.join(d, s, INCOMPLETE)))
+    if os.path.exists(os.path.join(d, INCOMPLETE)):
+        skipped.add(os.path.abspath(d))
+        subdirs[:] = []
+        return True
+    return False
+
+
 class Results:
     def __init__(self, root):
         self.root = root
+        self.skipped = set()  # incomplete folders (INCOMPLETE marker, or a log without its summary)
         self.trial_sets = []  # dicts: dir, data, scenario (geometry or None), logs [(name, recs)]
         self.runs = []  # dicts: dir, summary, scenario, recs
         self.bench = None
         self.sweeps = []  # (path, data)
         trial_dirs = set()
         for d, subdirs, files in os.walk(root):
-            subdirs[:] = sorted(s for s in subdirs if s != "plots")
+            for s in subdirs:
+                if os.path.exists(os.path.join(d, s, INCOMPLETE)):
+                    self.skipped.add(os.path.abspath(os.path.join(d, s)))
+            if _prune(d, subdirs, files, self.skipped):
+                continue
             if "trials.json" in files:
                 data = load_json(os.path.join(d, "trials.json"))
                 if isinstance(data, dict) and "per_trial" in data:
@@ -43,8 +62,14 @@ class Results:
                         self.sweeps.append((p, data))
         # Logs: those inside a trials folder belong to it, the others are single runs.
         for d, subdirs, files in os.walk(root):
-            subdirs[:] = sorted(s for s in subdirs if s != "plots")
+            if _prune(d, subdirs, files, self.skipped):
+                continue
             if "log.jsonl" not in files:
+                continue
+            parent_dir = os.path.dirname(os.path.abspath(d))
+            if os.path.exists(os.path.join(parent_dir, "invocation.json")) and \
+                    not os.path.exists(os.path.join(parent_dir, "trials.json")):
+                self.skipped.add(parent_dir)  # a trial of a trials set that never finished
                 continue
             owner = None
             parent = os.path.abspath(os.path.dirname(d))
@@ -54,6 +79,8 @@ class Results:
             recs = load_log(os.path.join(d, "log.jsonl"))
             if owner is not None:
                 owner["logs"].append((os.path.basename(d), recs, find_scenario(d, root, stop_at_parent=True)))
+            elif "summary.json" not in files:
+                self.skipped.add(os.path.abspath(d))  # a run that never finished: its log is partial
             else:
                 summary = load_json(os.path.join(d, "summary.json")) if "summary.json" in files else None
                 self.runs.append({"dir": d, "summary": summary or {}, "scenario": find_scenario(d, root), "recs": recs})

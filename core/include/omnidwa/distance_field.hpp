@@ -76,6 +76,7 @@ class DistanceField {
 //! other query). Decisions are identical to the exact backend's.
 class FieldBackedMap final : public DistanceQuery {
  public:
+  //! Throws std::invalid_argument for a non-finite point (KdTreeMap), centre or params.
   FieldBackedMap(std::vector<Vec3> points, const Vec3& center_W, const DistanceFieldParams& params);
   bool any_closer_than(const Vec3& p_W, double r_m) const override {
     double lo, hi;

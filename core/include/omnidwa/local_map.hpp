@@ -44,13 +44,17 @@ struct LocalMapParams {
 //! exact_reach_m() of the vehicle sees exactly the static points the whole map would.
 class LocalMap {
  public:
+  //! Throws std::invalid_argument for invalid params or a non-finite static point (or one
+  //! beyond kMaxObstacleCoordinate_m).
   LocalMap(std::vector<Vec3> static_points_W, LocalMapParams params);
   ~LocalMap();
 
   //! Keeps the local set valid for a vehicle at p_W (see the class comment); returns true
-  //! when a new local set was swapped in. Allocates when it (re)builds.
+  //! when a new local set was swapped in. Allocates when it (re)builds. A non-finite p_W
+  //! changes nothing (returns false; the planner rejects such a state).
   bool update(const Vec3& p_W);
-  //! Builds the local set around p_W now (waits for any background build first).
+  //! Builds the local set around p_W now (waits for any background build first). Throws
+  //! std::invalid_argument for a non-finite p_W.
   void rebuild(const Vec3& p_W);
 
   const DistanceQuery& local() const { return *local_; }

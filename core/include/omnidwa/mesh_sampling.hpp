@@ -1,6 +1,7 @@
 #pragma once
 // Static map construction, paper section II-B: recursive densification of an STL mesh by
 // bisection of triangle edges, then voxelisation to centroids (the set O_obs).
+#include <cstddef>
 #include <vector>
 
 #include "omnidwa/mesh.hpp"
@@ -19,6 +20,11 @@ namespace omnidwa {
 //! lies on the longest edge, within half that edge (<= s / 2 < s / sqrt(3)) of one of
 //! its end points or closer to the third vertex. See densification_bound().
 std::vector<Vec3> densify(const TriangleMesh& mesh, double spacing_m);
+
+//! The number of points densify() produces before removing duplicates (3 per final
+//! sub-triangle), counted without storing them (O(depth) memory) and stopping as soon as it
+//! exceeds `limit` (then returns limit + 1): the budget check before densify() allocates.
+std::size_t densified_point_count(const TriangleMesh& mesh, double spacing_m, std::size_t limit);
 
 //! The bound above: s / sqrt(3) [m].
 double densification_bound(double spacing_m);

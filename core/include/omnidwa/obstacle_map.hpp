@@ -16,6 +16,14 @@
 
 namespace omnidwa {
 
+//! Largest |coordinate| an obstacle point may have [m]: beyond it squared distances and the
+//! KD-tree's split values lose every digit (or overflow), so queries would silently be wrong.
+inline constexpr double kMaxObstacleCoordinate_m = 1e9;
+
+//! Throws std::invalid_argument naming `who`, the index and the value of the first point that
+//! is not finite or has a coordinate beyond kMaxObstacleCoordinate_m. O(N); for constructors.
+void check_obstacle_points(const std::vector<Vec3>& points_W, const char* who);
+
 inline double squared_distance(const Vec3& a, const Vec3& b) {
   const double dx = a.x() - b.x(), dy = a.y() - b.y(), dz = a.z() - b.z();
   return dx * dx + dy * dy + dz * dz;
@@ -77,6 +85,9 @@ class BruteForceMap final : public DistanceQuery {
 //! any_closer_than stops at the first point that decides the answer.
 class KdTreeMap final : public DistanceQuery {
  public:
+  //! Throws std::invalid_argument for a non-finite point or one beyond
+  //! kMaxObstacleCoordinate_m (check_obstacle_points): one NaN would break the tree's splits
+  //! and make queries miss points that are there.
   explicit KdTreeMap(std::vector<Vec3> points);
   ~KdTreeMap() override;
   KdTreeMap(const KdTreeMap&) = delete;

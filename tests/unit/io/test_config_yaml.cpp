@@ -45,7 +45,7 @@ void describe(Demo& c, V& v) {
   v.flag("on", c.on, "switch");
   v.choice("colour", c.colour, {{"red", Colour::Red}, {"green", Colour::Green}}, "colour");
   v.angle_deg("angle_deg", c.angle_rad, Range::non_negative(), "an angle");
-  v.vec3("offset", c.offset, "m", "offset");
+  v.vec3("offset", c.offset, config::Range::any(), "m", "offset");
   v.text("label", c.label, "label");
   v.string_map("tags", c.tags, "tags");
   v.group("inner", c.inner, "the inner block");

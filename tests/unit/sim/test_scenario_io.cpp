@@ -277,7 +277,7 @@ struct OutOfRangeProbe {
   void flag(const char*, bool&, const char*) {}
   template <class E>
   void choice(const char*, E&, std::initializer_list<config::Choice<E>>, const char*) {}
-  void vec3(const char*, Vec3&, const char*, const char*) {}
+  void vec3(const char*, Vec3&, config::Range, const char*, const char*) {}
   void text(const char*, std::string&, const char*) {}
   void string_map(const char*, std::map<std::string, std::string>&, const char*) {}
   void custom(const char*, const char*, const char*) {}

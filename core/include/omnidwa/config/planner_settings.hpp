@@ -7,11 +7,15 @@
 
 namespace omnidwa {
 
+//! The cap on planner.sampler.samples: each sample holds K poses of every buffer (about
+//! 0.6 kB at K = 10), so 1e5 samples are ~60 MB; 1e7 ran out of memory.
+inline constexpr int kMaxSamples = 100000;
+
 template <class V>
 void describe(SamplerConfig& c, V& v) {
   v.choice("kind", c.kind, {{"adaptive", SamplerKind::Adaptive}, {"uniform", SamplerKind::Uniform}},
            "adaptive (exploration / focused / boundary, paper II-A) or uniform (the baseline)");
-  v.integer("samples", c.samples, config::Range::at_least(1), "", "N, the sampled commands (2 fixed ones come on top)");
+  v.integer("samples", c.samples, config::Range::in(1, kMaxSamples), "", "N, the sampled commands (2 fixed ones come on top)");
   // The ratios and sigma only matter (and are only checked) for the adaptive sampler.
   const config::Range ratio = c.kind == SamplerKind::Adaptive ? config::Range::in(0.0, 1.0) : config::Range::none();
   v.number("exploration_ratio", c.exploration_ratio, ratio, "", "e_r (adaptive; e_r + f_r + b_r = 1)");
@@ -26,14 +30,14 @@ void describe(SamplerConfig& c, V& v) {
 
 template <class V>
 void describe(CostWeights& w, V& v) {
-  for (const auto& t : kCostTerms) v.number(t.name, w.*t.weight, config::Range::non_negative(), "", t.meaning);
+  for (const auto& t : kCostTerms) v.number(t.name, w.*t.weight, config::Range::in(0.0, 1e9), "", t.meaning);
 }
 
 template <class V>
 void describe(PathTrackingParams& c, V& v) {
-  v.number("goal_distance_m", c.goal_distance_m, config::Range::positive(), "m", "local goal: this far ahead of the progress point");
-  v.integer("lookahead_waypoints", c.lookahead_waypoints, config::Range::at_least(0), "", "p_look: waypoint index offset ahead");
-  v.number("search_ahead_m", c.search_ahead_m, config::Range::positive(), "m", "progress may advance at most this far per update");
+  v.number("goal_distance_m", c.goal_distance_m, config::Range::positive_at_most(1e4), "m", "local goal: this far ahead of the progress point");
+  v.integer("lookahead_waypoints", c.lookahead_waypoints, config::Range::in(0, 1e6), "", "p_look: waypoint index offset ahead");
+  v.number("search_ahead_m", c.search_ahead_m, config::Range::positive_at_most(1e4), "m", "progress may advance at most this far per update");
   v.number("goal_tolerance_m", c.goal_tolerance_m, config::Range::positive(), "m", "goal reached: position within this of the last waypoint");
   v.angle_deg("goal_tolerance_deg", c.goal_tolerance_rad, config::Range::positive(), "... and orientation within this angle");
 }
@@ -41,11 +45,11 @@ void describe(PathTrackingParams& c, V& v) {
 template <class V>
 void describe(PlannerConfig& c, V& v) {
   using config::Range;
-  v.number("period_s", c.period_s, Range::positive(), "s", "planning period = dynamic-window dt");
-  v.number("horizon_s", c.horizon_s, Range::positive(), "s", "rollout horizon H");
+  v.number("period_s", c.period_s, Range::in(1e-3, 1.0), "s", "planning period = dynamic-window dt");
+  v.number("horizon_s", c.horizon_s, Range::positive_at_most(60.0), "s", "rollout horizon H");
   v.integer("poses_per_rollout", c.poses_per_rollout, Range::in(1, 1000), "", "K evenly spaced poses per rollout");
-  v.integer("threads", c.threads, Range::at_least(1), "", "evaluation threads (results identical for any count)");
-  v.number("deadline_s", c.deadline_s, Range::non_negative(), "s", "anytime budget for evaluating rollouts (0 = none; not deterministic)");
+  v.integer("threads", c.threads, Range::in(1, 256), "", "evaluation threads (results identical for any count)");
+  v.number("deadline_s", c.deadline_s, Range::in(0.0, 10.0), "s", "anytime budget for evaluating rollouts (0 = none; not deterministic)");
   v.flag("agile_mode", c.agile_mode_enabled, "eq. 9: Agile weights while O_u is non-empty; false = always Standard");
   v.number("agile_trigger_radius_m", c.agile_trigger_radius_m, Range::non_negative(), "m",
            "Agile only while an O_u point lies within this distance (0 = any O_u point, the paper's rule)");
@@ -65,7 +69,7 @@ void describe(PlannerConfig& c, V& v) {
   v.angle_deg("tilt_max_agile_deg", c.tilt_max_agile_rad, Range::in(0.0, 180.0), "... the same in Agile mode");
   v.flag("braking_rule", c.braking_rule,
          "beyond the paper: reject a command whose stopping segment leaves the space the camera saw free");
-  v.number("braking_latency_s", c.braking_latency_s, Range::non_negative(), "s",
+  v.number("braking_latency_s", c.braking_latency_s, Range::in(0.0, 10.0), "s",
            "braking rule: travel at the end speed before braking starts");
   v.group("sampler", c.sampler, "the sampler (SamplerConfig)");
   v.section("weights", "the weights of eq. 2 (one key per cost term)", [&](auto& w) {

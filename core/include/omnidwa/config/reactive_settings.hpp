@@ -16,15 +16,15 @@ template <class V>
 void describe(UnknownObstacleParams& c, V& v) {
   using config::Range;
   v.number("range_min_m", c.range_min_m, Range::non_negative(), "m", "range of interest from the sensor origin: nearest");
-  v.number("range_max_m", c.range_max_m, Range::positive(), "m", "... farthest (>= range_min_m)");
-  v.number("voxel_size_m", c.voxel_size_m, Range::positive(), "m", "O_u voxel edge");
+  v.number("range_max_m", c.range_max_m, Range::positive_at_most(1e3), "m", "... farthest (>= range_min_m)");
+  v.number("voxel_size_m", c.voxel_size_m, Range::in(1e-3, 10.0), "m", "O_u voxel edge");
   v.number("static_detection_threshold_m", c.static_detection_threshold_m, Range::non_negative(), "m",
            "closer than this to O_obs = a known obstacle, dropped");
-  v.number("ttl_s", c.ttl_s, Range::positive(), "s", "a voxel not re-observed this long is removed");
-  v.integer("max_voxels", c.max_voxels, Range::at_least(1), "", "capacity of O_u");
+  v.number("ttl_s", c.ttl_s, Range::positive_at_most(1e5), "s", "a voxel not re-observed this long is removed");
+  v.integer("max_voxels", c.max_voxels, Range::in(1, 1e7), "", "capacity of O_u");
   v.choice("memory", c.memory, {{"ttl", ObstacleMemory::Ttl}, {"raycast", ObstacleMemory::Raycast}},
            "ttl: a voxel lives ttl_s after its last observation (the paper); raycast: kept until seen through or out of the local box");
-  v.number("local_box_half_extent_m", c.local_box_half_extent_m, Range::positive(), "m",
+  v.number("local_box_half_extent_m", c.local_box_half_extent_m, Range::positive_at_most(1e3), "m",
            "raycast: voxels farther than this from the vehicle on any world axis are forgotten");
   v.number("clear_margin_m", c.clear_margin_m, Range::non_negative(), "m",
            "raycast: a pixel clears a voxel only if its depth exceeds the voxel's far corner by this");
@@ -38,14 +38,14 @@ void describe(ThreatTrackerParams& c, V& v) {
   v.number("gate_chi2", c.gate_chi2, Range::positive(), "", "Mahalanobis gate (chi-square 3 DoF)");
   v.number("spawn_gate_chi2", c.spawn_gate_chi2, Range::any(), "",
            "no new track within this squared Mahalanobis distance of a confirmed one (>= gate_chi2)");
-  v.integer("confirm_hits", c.confirm_hits, Range::at_least(1), "", "confirmed after this many consecutive hits");
-  v.integer("max_misses", c.max_misses, Range::at_least(0), "", "a confirmed track is deleted after more misses than this");
+  v.integer("confirm_hits", c.confirm_hits, Range::in(1, 1e6), "", "confirmed after this many consecutive hits");
+  v.integer("max_misses", c.max_misses, Range::in(0, 1e6), "", "a confirmed track is deleted after more misses than this");
   v.number("speed_threshold_mps", c.speed_threshold_mps, Range::non_negative(), "m/s", "only tracks faster than this are threats");
   v.number("q_m2ps3", c.q_m2ps3, Range::non_negative(), "m^2/s^3", "process noise (white acceleration PSD)");
   v.number("sigma_m", c.sigma_m, Range::positive(), "m", "measurement noise std dev per axis");
   v.number("initial_velocity_std_mps", c.initial_velocity_std_mps, Range::positive(), "m/s", "velocity std dev of a new track");
   v.number("max_threat_age_s", c.max_threat_age_s, Range::non_negative(), "s", "threats skip tracks not updated for this long");
-  v.integer("max_tracks", c.max_tracks, Range::at_least(1), "", "clusters beyond this many tracks start none");
+  v.integer("max_tracks", c.max_tracks, Range::in(1, 1e5), "", "clusters beyond this many tracks start none");
 }
 
 template <class V>
@@ -53,10 +53,10 @@ void describe(EvasionParams& c, V& v) {
   using config::Range;
   v.number("t_cpa_threshold_s", c.t_cpa_threshold_s, Range::non_negative(), "s", "risk only if 0 <= t_cpa <= this");
   v.number("safety_margin_m", c.safety_margin_m, Range::non_negative(), "m", "added to r_bounding + r_obstacle");
-  v.angle_deg("candidate_step_deg", c.candidate_step_rad, Range::positive(), "rotation step of the candidates (<= 360)");
+  v.angle_deg("candidate_step_deg", c.candidate_step_rad, Range::at_least(0.1), "rotation step of the candidates (<= 360)");
   v.number("evasion_speed_mps", c.evasion_speed_mps, Range::positive(), "m/s", "speed cap of the manoeuvre");
-  v.number("evasion_duration_s", c.evasion_duration_s, Range::positive(), "s", "duration of the manoeuvre");
-  v.number("sample_dt_s", c.sample_dt_s, Range::positive(), "s", "collision-check sampling of the manoeuvre");
+  v.number("evasion_duration_s", c.evasion_duration_s, Range::positive_at_most(60.0), "s", "duration of the manoeuvre");
+  v.number("sample_dt_s", c.sample_dt_s, Range::in(1e-3, 1.0), "s", "collision-check sampling of the manoeuvre");
   v.flag("check_braking", c.check_braking, "also check the braking that must follow the manoeuvre");
   v.number("min_relative_speed_mps", c.min_relative_speed_mps, Range::positive(), "m/s", "below: t_cpa = 0");
   v.number("min_speed_mps", c.min_speed_mps, Range::positive(), "m/s", "|v_msg| below: the threat counts as not moving");
@@ -66,7 +66,7 @@ void describe(EvasionParams& c, V& v) {
 template <class V>
 void describe(SupervisorParams& c, V& v) {
   using config::Range;
-  v.number("stall_time_s", c.stall_time_s, Range::positive(), "s", "Stalled if progress grew less than stall_progress_m within this");
+  v.number("stall_time_s", c.stall_time_s, Range::positive_at_most(1e5), "s", "Stalled if progress grew less than stall_progress_m within this");
   v.number("stall_progress_m", c.stall_progress_m, Range::non_negative(), "m", "... see stall_time_s");
   v.number("evasion_min_duration_s", c.evasion_min_duration_s, Range::non_negative(), "s",
            "an evasion may end early once no threat is at risk, not before this");
@@ -81,9 +81,9 @@ void describe(SupervisorParams& c, V& v) {
 template <class V>
 void describe(ThreatMemoryParams& c, V& v) {
   using config::Range;
-  v.number("local_box_half_extent_m", c.local_box_half_extent_m, Range::positive(), "m",
+  v.number("local_box_half_extent_m", c.local_box_half_extent_m, Range::positive_at_most(1e3), "m",
            "a threat predicted farther than this from the vehicle on any axis is dropped");
-  v.number("point_spacing_m", c.point_spacing_m, Range::positive(), "m", "spacing of the avoidance volume's points");
+  v.number("point_spacing_m", c.point_spacing_m, Range::in(1e-3, 10.0), "m", "spacing of the avoidance volume's points");
   v.number("volume_margin_m", c.volume_margin_m, Range::non_negative(), "m", "added to the threat's radius");
   v.number("gone_margin_m", c.gone_margin_m, Range::non_negative(), "m",
            "a pixel must see this far past the threat's far side to call it gone");
@@ -109,12 +109,12 @@ void describe(FacingParams& c, V& v) {
 template <class V>
 void describe(LocalMapParams& c, V& v) {
   using config::Range;
-  v.number("local_radius_m", c.radius_m, Range::positive(), "m", "local map radius");
+  v.number("local_radius_m", c.radius_m, Range::positive_at_most(1e3), "m", "local map radius");
   v.number("local_refresh_m", c.refresh_distance_m, Range::non_negative(), "m", "rebuild after this much motion (< local_radius_m)");
   v.choice("backend", c.backend, {{"distance-field", StaticBackend::DistanceField}, {"kdtree", StaticBackend::KdTree}},
            "static distance queries: distance-field or kdtree (paper-faithful); identical decisions");
-  v.number("field_cell_m", c.field_cell_m, Range::positive(), "m", "distance-field cell edge");
-  v.number("field_half_extent_m", c.field_half_extent_m, Range::non_negative(), "m", "distance-field box half-extent (0 = local_radius_m)");
+  v.number("field_cell_m", c.field_cell_m, Range::in(1e-3, 10.0), "m", "distance-field cell edge");
+  v.number("field_half_extent_m", c.field_half_extent_m, Range::in(0.0, 100.0), "m", "distance-field box half-extent (0 = local_radius_m)");
   v.flag("background", c.background, "rebuild the local map in a background thread");
   v.number("background_slack_m", c.background_slack_m, c.background ? Range::non_negative() : Range::none(), "m",
            "background: motion beyond local_refresh_m before update() waits for the rebuild");

@@ -44,9 +44,9 @@ class SchemaCollector {
     }
     add(key, "choice", def, "", "one of {" + names + "}", doc);
   }
-  void vec3(const char* key, const Vec3& x, const char* unit, const char* doc) {
-    add(key, "[x, y, z]", "[" + format_number(x.x()) + ", " + format_number(x.y()) + ", " + format_number(x.z()) + "]", unit, "finite",
-        doc);
+  void vec3(const char* key, const Vec3& x, Range r, const char* unit, const char* doc) {
+    add(key, "[x, y, z]", "[" + format_number(x.x()) + ", " + format_number(x.y()) + ", " + format_number(x.z()) + "]", unit,
+        "each " + r.text(false), doc);
   }
   void text(const char* key, const std::string& x, const char* doc) { add(key, "string", x.empty() ? "\"\"" : x, "", "", doc); }
   void string_map(const char* key, const std::map<std::string, std::string>&, const char* doc) {

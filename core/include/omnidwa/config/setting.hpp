@@ -18,7 +18,8 @@
 // The visitors that walk a description: RangeCheck (below; the range part of validate()), the
 // YAML reader (io/config_yaml.hpp; strict, errors FILE:LINE), the reference table
 // (io/config_schema.hpp: `omnidwa config --schema`) and `--set KEY=VALUE`.
-// Visitor methods: number, integer, flag, choice, angle_deg, vec3, text, string_map, section,
+// Visitor methods: number, integer (a value outside the member's integer type is out of
+// range too), vec3 (the range applies to each component), flag, choice, angle_deg, vec3, text, string_map, section,
 // group (a member struct with its own describe() and validate()), custom (a key read by hand,
 // e.g. a scenario's `path:`; only the reference table lists it).
 #include <cmath>
@@ -49,6 +50,9 @@ struct Range {
   static constexpr Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
   static constexpr Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
   static constexpr Range in(double lo, double hi) { return {lo, hi, false, false}; }
+  //! (0, hi]: a positive quantity with an upper limit (ranges exclude values that would
+  //! overflow a count, a time step or an index later; docs/reliability.md).
+  static constexpr Range positive_at_most(double hi) { return {0.0, hi, true, false}; }
   static constexpr Range none() { return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), false, false, false}; }
 
   bool has_lo() const { return std::isfinite(lo); }
@@ -73,6 +77,13 @@ struct Range {
     return s.empty() ? "any integer" : s;
   }
 };
+
+//! True when v is a value of the integer type I (a negative number never fits an unsigned
+//! type: -5 would wrap to 18446744073709551611).
+template <class I>
+bool integer_fits(double v) {
+  return v >= static_cast<double>(std::numeric_limits<I>::min()) && v <= static_cast<double>(std::numeric_limits<I>::max());
+}
 
 //! One allowed word of a choice and the value it stands for.
 template <class E>
@@ -105,7 +116,7 @@ class RangeCheck {
   template <class I>
   void integer(const char* key, const I& x, Range r, const char*, const char*) {
     static_assert(std::is_integral_v<I>);
-    if (!r.contains(static_cast<double>(x))) out_->push_back(range_problem(join_path(prefix_, key), r, true, std::to_string(x)));
+    if (!r.contains(static_cast<double>(x)) || !integer_fits<I>(static_cast<double>(x))) out_->push_back(range_problem(join_path(prefix_, key), r, true, std::to_string(x)));
   }
   //! `rad` holds the value in radians; the key, the range and the message are in degrees.
   void angle_deg(const char* key, const double& rad, Range r_deg, const char*) {
@@ -115,8 +126,10 @@ class RangeCheck {
   void flag(const char*, const bool&, const char*) {}
   template <class E>
   void choice(const char*, const E&, std::initializer_list<Choice<E>>, const char*) {}
-  void vec3(const char* key, const Vec3& x, const char*, const char*) {
-    if (!x.allFinite()) out_->push_back(join_path(prefix_, key) + " must be finite, got " + format_vec(x));
+  //! Each component must be within r.
+  void vec3(const char* key, const Vec3& x, Range r, const char*, const char*) {
+    if (!r.contains(x.x()) || !r.contains(x.y()) || !r.contains(x.z()))
+      out_->push_back(join_path(prefix_, key) + " must have every component " + r.text(false) + ", got " + format_vec(x));
   }
   void text(const char*, const std::string&, const char*) {}
   void string_map(const char*, const std::map<std::string, std::string>&, const char*) {}

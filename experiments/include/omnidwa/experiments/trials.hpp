@@ -4,6 +4,8 @@
 // parallel execution (TBB) with results that do not depend on the thread count, and the
 // summary (success rate with its Wilson interval, mean / median / p95 of every metric).
 #include <array>
+#include <atomic>
+#include <optional>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -52,6 +54,9 @@ struct TrialRecord {
   sim::TrialResult result;          //!< trajectory only if TrialOptions::keep_trajectory
   double progress_m = 0.0;     //!< the planner's (monotonic) progress at the last cycle
   double path_length_m = 0.0;
+  //! run_trial_tasks stopped it (or never started it) because TrialsControl::stop was set:
+  //! the result is not a trial's outcome and is never summarised.
+  bool interrupted = false;
   //! progress_m / path_length_m clamped to [0, 1]; exactly 1 for a successful trial.
   double progress_ratio() const;
   //! The inputs of grade_trial().
@@ -99,7 +104,40 @@ struct TrialTask {
   const sim::ScenarioSpec* spec = nullptr;
   int index = 0;
   std::uint64_t seed = 0;
-  std::filesystem::path out_dir;  //!< this trial's log.jsonl, summary.json, scenario.json (empty: none)
+  std::filesystem::path out_dir;  //!< this trial's log.jsonl, summary.json, scenario.json, trial.json (empty: none)
+  std::uint64_t scenario_hash = 0;  //!< recorded in trial.json (scenario_hash())
+};
+
+//! The last file a trial writes into its folder (atomically): trial_record_json plus
+//! "scenario_hash" (16 hex digits). Its presence means the trial finished.
+inline constexpr const char* kTrialRecordFile = "trial.json";
+
+//! What a trial's outcome depends on besides its seed, as FNV-1a 64: every described setting
+//! (the values `omnidwa config` prints), the geometry (scenario_geometry_json: start, path,
+//! world), and the bytes of the vehicle file and of every mesh. `trials --resume` reuses a
+//! finished trial only when its seed and this hash match.
+std::uint64_t scenario_hash(const sim::ScenarioSpec& spec);
+
+//! The finished trial recorded in dir/trial.json when the file exists, parses, and holds this
+//! index, seed and scenario hash; nullopt otherwise (missing, partial, another scenario).
+std::optional<TrialRecord> read_finished_trial(const std::filesystem::path& dir, int index, std::uint64_t seed,
+                                               std::uint64_t scenario_hash);
+
+//! How run_trials_controlled() may be steered from outside.
+struct TrialsControl {
+  //! Reuse the finished trials of the output folder (read_finished_trial); run the rest.
+  bool resume = false;
+  //! When it becomes true (e.g. set by a SIGINT handler) no new trial starts and running
+  //! trials stop at their next planning cycle; finished ones are kept.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+struct TrialsRun {
+  TrialsSummary summary;        //!< of every trial when complete; of the finished ones otherwise
+  int reused = 0;               //!< finished trials taken from the folder (resume)
+  int ran = 0;                  //!< trials run now to the end
+  bool interrupted = false;     //!< stop was set before every trial finished
+  std::vector<int> unfinished;  //!< indices of the trials that did not finish
 };
 
 //! Runs the tasks on a tbb::task_arena of `jobs` threads (jobs >= 1), each trial on one
@@ -110,9 +148,11 @@ struct TrialTask {
 //! called after each trial, serialised under a lock, from a worker thread; it may be empty.
 //! `options.on_cycle` (if any) is called from worker threads concurrently; options.out_dir
 //! is ignored (each task names its own). Rethrows the first trial's setup error.
+//! With `stop` (see TrialsControl::stop) the records of the trials it cut short or never
+//! started have interrupted = true. A task with an out_dir writes trial.json last.
 std::vector<TrialRecord> run_trial_tasks(std::span<const TrialTask> tasks, int jobs,
                                          const std::function<void(int done, int n)>& progress,
-                                         const sim::TrialOptions& options = {});
+                                         const sim::TrialOptions& options = {}, const std::atomic<bool>* stop = nullptr);
 
 //! N trials of `spec`: trial i has seed trial_seed(base_seed, i) and the scenario randomised
 //! with it (randomized()). When per_trial_options_template.out_dir is set, trial i writes
@@ -120,6 +160,15 @@ std::vector<TrialRecord> run_trial_tasks(std::span<const TrialTask> tasks, int j
 TrialsSummary run_trials(const sim::ScenarioSpec& spec, int n, int jobs, std::uint64_t base_seed,
                          const std::function<void(int done, int n)>& progress = {},
                          const sim::TrialOptions& per_trial_options_template = {});
+
+//! run_trials with the output folder's trial folders managed for crash safety: each trial's
+//! folder is removed before it runs (no stale log beside a new one), trial folders with an
+//! index >= n are removed, and with control.resume finished trials whose seed and scenario
+//! hash match are reused instead. The same trials.json as an uninterrupted run (every
+//! deterministic field). Needs per_trial_options_template.out_dir for resume.
+TrialsRun run_trials_controlled(const sim::ScenarioSpec& spec, int n, int jobs, std::uint64_t base_seed,
+                                const std::function<void(int done, int n)>& progress,
+                                const sim::TrialOptions& per_trial_options_template, const TrialsControl& control);
 
 //! "trial_000", "trial_001", ... (at least three digits).
 std::string trial_dir_name(int index);

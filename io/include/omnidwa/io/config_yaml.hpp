@@ -41,7 +41,8 @@ class ConfigReader {
       std::int64_t i = 0;
       if constexpr (std::is_same_v<I, int>) i = v->as_int();
       else i = v->as_int64();
-      if (!r.contains(static_cast<double>(i))) v->fail_plain(config::range_problem(name(key), r, true, std::to_string(i)));
+      if (!r.contains(static_cast<double>(i)) || !config::integer_fits<I>(static_cast<double>(i)))
+        v->fail_plain(config::range_problem(name(key), r, true, std::to_string(i)));
       x = static_cast<I>(i);
     }
   }
@@ -65,8 +66,13 @@ class ConfigReader {
         if (s == c.name) x = c.value;
     }
   }
-  void vec3(const char* key, Vec3& x, const char*, const char*) {
-    if (auto v = map_.optional(key)) x = v->as_vec3();
+  void vec3(const char* key, Vec3& x, config::Range r, const char*, const char*) {
+    if (auto v = map_.optional(key)) {
+      const Vec3 d = v->as_vec3();
+      if (!r.contains(d.x()) || !r.contains(d.y()) || !r.contains(d.z()))
+        v->fail_plain(name(key) + " must have every component " + r.text(false) + ", got " + format_vec(d));
+      x = d;
+    }
   }
   void text(const char* key, std::string& x, const char*) {
     if (auto v = map_.optional(key)) x = v->as_string();

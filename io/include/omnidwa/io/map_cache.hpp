@@ -16,6 +16,9 @@ struct StaticMapParams {
   double spacing_m = 0.05;                //!< densify(): longest sub-triangle edge [m], > 0
   double voxel_size_m = 0.1;              //!< voxelize(): voxel edge [m], > 0
   Vec3 voxel_origin_W = Vec3::Zero();     //!< voxelize(): grid origin [m], finite
+  //! Budget: densified points (before de-duplication) of all meshes; checked before densify()
+  //! allocates (io::check_densify_budget). Not part of the cache key (it changes no point).
+  std::size_t max_points = 20'000'000;
 
   //! Every problem, naming the field and its value; empty when valid.
   std::vector<std::string> validate() const;

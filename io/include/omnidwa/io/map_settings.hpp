@@ -8,9 +8,13 @@ namespace omnidwa::io {
 
 template <class V>
 void describe(StaticMapParams& c, V& v) {
-  v.number("spacing_m", c.spacing_m, config::Range::positive(), "m", "densification: longest sub-triangle edge");
-  v.number("voxel_size_m", c.voxel_size_m, config::Range::positive(), "m", "voxelisation: voxel edge");
-  v.vec3("voxel_origin", c.voxel_origin_W, "m", "voxel grid origin (world frame)");
+  // Lower limits: finer than 1 mm multiplies the points past any budget; voxel keys are
+  // (p - origin) / voxel_size as int64, so |origin| and 1 / voxel_size stay small.
+  v.number("spacing_m", c.spacing_m, config::Range::in(1e-3, 10.0), "m", "densification: longest sub-triangle edge");
+  v.number("voxel_size_m", c.voxel_size_m, config::Range::in(1e-3, 10.0), "m", "voxelisation: voxel edge");
+  v.vec3("voxel_origin", c.voxel_origin_W, config::Range::in(-1e6, 1e6), "m", "voxel grid origin (world frame)");
+  v.integer("max_points", c.max_points, config::Range::in(1, 1e9), "",
+            "budget: densified points of all known meshes (before de-duplication, 24 bytes each), checked before allocating");
 }
 
 }  // namespace omnidwa::io

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "omnidwa/io/mesh_budget.hpp"
 #include "omnidwa/mesh.hpp"
 
 namespace omnidwa::io {
@@ -38,7 +39,9 @@ struct MeshLoadStats {
 //! triangle count vs file size, truncated data, non-finite vertices (triangle index given),
 //! malformed ASCII. Throws MeshFileError naming the file and the problem for those, for
 //! files assimp cannot read, and for meshes without a single non-degenerate triangle.
-TriangleMesh load_mesh(const std::filesystem::path& file, MeshLoadStats* stats = nullptr);
+//! Before reading, check_mesh_file (regular file, size, a PLY header's counts against the
+//! file size) and after, check_mesh_extent (mesh_budget.hpp), both with `budget`.
+TriangleMesh load_mesh(const std::filesystem::path& file, MeshLoadStats* stats = nullptr, const MeshBudget& budget = {});
 
 //! Writes `mesh` as binary STL: 80-byte header (header_text, zero padded), uint32 count,
 //! per triangle the unit normal from the winding (right hand; zero when degenerate), three

@@ -107,6 +107,7 @@ struct ScenarioSpec {
   std::map<std::string, std::string> labels;  //!< free-form labels for reports ("geometry": "centred")
   std::filesystem::path file;  //!< where it was loaded from (empty if built in code)
   std::uint64_t seed = 1;
+  std::filesystem::path vehicle_file;  //!< the vehicle file it was read from (empty if built in code)
   VehicleModel vehicle;        //!< the planner's model
   BodyGeometry body;           //!< true geometry (ground truth)
   VehicleSimParams dynamics = VehicleSimParams::omnicopter_default();

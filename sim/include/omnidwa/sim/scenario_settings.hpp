@@ -16,18 +16,18 @@ void describe(DepthCameraParams& c, V& v) {
   v.integer("width_px", c.width_px, Range::in(1, 16384), "px", "image width");
   v.integer("height_px", c.height_px, Range::in(1, 16384), "px", "image height");
   v.number("horizontal_fov_deg", c.horizontal_fov_deg, Range{0.0, 180.0, true, true}, "deg", "horizontal field of view");
-  v.number("min_range_m", c.min_range_m, Range::positive(), "m", "nearest depth (along the optical axis)");
-  v.number("max_range_m", c.max_range_m, Range::any(), "m", "farthest depth (> min_range_m)");
-  v.number("rate_hz", c.rate_hz, Range::positive(), "Hz", "frame rate");
+  v.number("min_range_m", c.min_range_m, Range::positive_at_most(1e3), "m", "nearest depth (along the optical axis)");
+  v.number("max_range_m", c.max_range_m, Range::positive_at_most(1e3), "m", "farthest depth (> min_range_m)");
+  v.number("rate_hz", c.rate_hz, Range::in(0.1, 1000.0), "Hz", "frame rate");
   v.number("noise_stddev_m", c.noise_stddev_m, Range::non_negative(), "m", "constant part of the depth noise std dev");
   v.number("noise_per_m2", c.noise_per_m2, Range::non_negative(), "1/m", "depth^2 part: sigma += noise_per_m2 * z^2");
-  v.integer("pixel_stride", c.pixel_stride, Range::at_least(1), "", "cast every stride-th column and row");
+  v.integer("pixel_stride", c.pixel_stride, Range::in(1, 16384), "", "cast every stride-th column and row");
 }
 
 template <class V>
 void describe(SimulationSpec& s, V& v) {
   using config::Range;
-  v.number("timeout_s", s.timeout_s, Range::positive(), "s", "simulated time limit -> Timeout");
+  v.number("timeout_s", s.timeout_s, Range::positive_at_most(1e5), "s", "simulated time limit -> Timeout");
   v.number("ground_truth_cap_m", s.ground_truth_cap_m, Range::positive(), "m", "clearance above this is reported as this");
   v.flag("ground_truth_skip", s.ground_truth.enabled, "skip exact ground-truth checks where a bound proves clearance (same contacts)");
   v.number("ground_truth_tolerance_m", s.ground_truth.tolerance_m, Range::non_negative(), "m",
@@ -35,11 +35,11 @@ void describe(SimulationSpec& s, V& v) {
   v.number("ground_truth_tolerance_fraction", s.ground_truth.tolerance_fraction, Range{0.0, 1.0, false, true}, "",
            "relative part of the min-clearance tolerance");
   v.number("ground_truth_contact_band_m", s.ground_truth.contact_band_m, Range::positive(), "m", "exact check whenever the bound is below this");
-  v.number("ground_truth_max_interval_s", s.ground_truth.max_interval_s, Range::positive(), "s", "exact check at least this often");
+  v.number("ground_truth_max_interval_s", s.ground_truth.max_interval_s, Range::positive_at_most(1e5), "s", "exact check at least this often");
   v.section("latency", "when a command takes effect", [&](auto& l) {
     l.choice("mode", s.latency.mode, {{"fixed", LatencySpec::Fixed}, {"measured", LatencySpec::Measured}},
              "fixed: from t + fixed_s; measured: from t + the measured planning time");
-    l.number("fixed_s", s.latency.fixed_s, Range::non_negative(), "s", "fixed: the command computed at t applies from t + this");
+    l.number("fixed_s", s.latency.fixed_s, Range::in(0.0, 10.0), "s", "fixed: the command computed at t applies from t + this");
   });
 }
 
@@ -59,28 +59,28 @@ void describe(ThreatSpec& t, V& v) {
   using config::Range;
   v.choice("source", t.source, {{"none", ThreatSpec::None}, {"artificial", ThreatSpec::Artificial}, {"tracker", ThreatSpec::Tracker}},
            "threat messages: none, artificial (ground truth, the paper's) or tracker (needs perception.camera)");
-  v.number("latency_s", t.latency_s, Range::non_negative(), "s", "artificial: the message describes the state this long ago");
+  v.number("latency_s", t.latency_s, Range::in(0.0, 10.0), "s", "artificial: the message describes the state this long ago");
   v.number("position_noise_m", t.position_noise_m, Range::non_negative(), "m", "artificial: Gaussian noise std dev per axis");
   v.number("velocity_noise_mps", t.velocity_noise_mps, Range::non_negative(), "m/s", "artificial: Gaussian velocity noise std dev");
   v.number("cluster_tolerance_m", t.cluster_tolerance_m, Range::positive(), "m", "tracker: Euclidean clustering distance");
-  v.integer("cluster_min_points", t.cluster_min_points, Range::at_least(1), "", "tracker: smallest cluster");
+  v.integer("cluster_min_points", t.cluster_min_points, Range::in(1, 1e7), "", "tracker: smallest cluster");
   v.group("tracker", t.tracker, "the constant-velocity Kalman tracker (ThreatTrackerParams)");
 }
 
 template <class V>
 void describe(RandomizationSpec& r, V& v) {
-  v.vec3("start_position_m", r.start_position_m, "m", "uniform jitter half-width of the start position per axis");
-  v.number("start_yaw_deg", r.start_yaw_deg, config::Range::any(), "deg", "uniform jitter half-width of the start yaw");
-  v.vec3("obstacle_position_m", r.obstacle_position_m, "m", "jitter of unknown boxes and moving obstacles");
+  v.vec3("start_position_m", r.start_position_m, config::Range::in(0.0, 1e3), "m", "uniform jitter half-width of the start position per axis");
+  v.number("start_yaw_deg", r.start_yaw_deg, config::Range::in(0.0, 180.0), "deg", "uniform jitter half-width of the start yaw");
+  v.vec3("obstacle_position_m", r.obstacle_position_m, config::Range::in(0.0, 1e3), "m", "jitter of unknown boxes and moving obstacles");
 }
 
 template <class V>
 void describe(ScenarioSpec& s, V& v) {
   using config::Range;
-  v.text("name", s.name, "used in output folders and summaries");
+  v.text("name", s.name, "used in output folders and summaries: letters, digits and -_.+=,@, not starting with . (no /, no ..)");
   v.text("experiment", s.experiment, "the experiment this scenario belongs to (reports group by it), e.g. e6");
   v.string_map("labels", s.labels, "free-form labels for reports, e.g. {geometry: centred}");
-  v.integer("seed", s.seed, Range::any(), "", "default seed (run/trials --seed override it)");
+  v.integer("seed", s.seed, Range::at_least(0), "", "default seed (run/trials --seed override it)");
   v.custom("vehicle", "file", "required: the vehicle file (planner model, `simulation:`, `body:`; docs/vehicle.md)");
   v.custom("world", "mapping", "known_meshes, unknown_meshes, unknown_boxes, moving_obstacles (see the example)");
   v.custom("path", "mapping", "required: exactly one of waypoints, file or spline (see the example)");

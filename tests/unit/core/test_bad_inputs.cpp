@@ -1,0 +1,75 @@
+// Bad inputs at the core library's boundaries (docs/reliability.md): each is refused where it
+// enters, with a message naming the problem, instead of giving a silently wrong answer.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "omnidwa/distance_field.hpp"
+#include "omnidwa/local_map.hpp"
+#include "omnidwa/obstacle_map.hpp"
+#include "omnidwa_test_support.hpp"
+
+using namespace omnidwa;
+using ::testing::HasSubstr;
+
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::vector<Vec3> cloud_with(const Vec3& bad, std::size_t at) {
+  std::mt19937_64 rng(7);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 200; ++i) pts.push_back(test::random_vec(rng, -2, 2));
+  pts[at] = bad;
+  return pts;
+}
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no exception)";
+}
+
+}  // namespace
+
+// Issue #15, silent result 1: one NaN in the cloud broke the KD-tree (a third of the hits
+// missed against brute force). Now every backend refuses it, naming the point.
+TEST(BadInputs, KdTreeMapRefusesNonFinitePoints) {
+  EXPECT_THAT(error_of([] { KdTreeMap m(cloud_with(Vec3(kNan, 0, 0), 17)); }),
+              HasSubstr("KdTreeMap: obstacle point 17 of 200 is not finite: (nan, 0, 0)"));
+  EXPECT_THAT(error_of([] { KdTreeMap m(cloud_with(Vec3(0, -kInf, 0), 3)); }), HasSubstr("point 3 of 200"));
+  EXPECT_THAT(error_of([] { KdTreeMap m(cloud_with(Vec3(0, 0, 1e300), 5)); }), HasSubstr("beyond the largest coordinate"));
+  EXPECT_NO_THROW(KdTreeMap m(cloud_with(Vec3(0, 0, 1e9), 5)));
+}
+
+TEST(BadInputs, FieldBackedMapRefusesNonFinitePointsAndCentre) {
+  DistanceFieldParams p;
+  p.half_extent_m = 1.0;
+  EXPECT_THAT(error_of([&] { FieldBackedMap m(cloud_with(Vec3(kNan, 0, 0), 0), Vec3::Zero(), p); }),
+              HasSubstr("not finite"));
+  EXPECT_THAT(error_of([&] { FieldBackedMap m(cloud_with(Vec3(1, 0, 0), 0), Vec3(kNan, 0, 0), p); }),
+              HasSubstr("DistanceField: centre (nan, 0, 0)"));
+}
+
+TEST(BadInputs, LocalMapRefusesNonFinitePointsAndIgnoresANonFiniteCentre) {
+  EXPECT_THAT(error_of([] { LocalMap m(cloud_with(Vec3(0, kNan, 0), 42), LocalMapParams{}); }),
+              HasSubstr("LocalMap: obstacle point 42 of 200 is not finite"));
+  LocalMapParams params;
+  params.background = false;
+  LocalMap m(cloud_with(Vec3(0.5, 0, 0), 0), params);
+  ASSERT_TRUE(m.update(Vec3::Zero()));
+  const std::size_t local_points = m.local().size();
+  EXPECT_FALSE(m.update(Vec3(kNan, 0, 0)));  // nothing moves
+  EXPECT_EQ(m.center_W(), Vec3::Zero());
+  EXPECT_EQ(m.local().size(), local_points);
+  EXPECT_THROW(m.rebuild(Vec3(0, 0, kInf)), std::invalid_argument);
+}
