@@ -19,6 +19,13 @@ constexpr std::size_t kHeadBytes = 64 * 1024;
 
 std::string count_text(std::uint64_t n) { return std::to_string(n); }
 
+std::string three_digits(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
+}
+
 std::string extent_text(const Vec3& lo, const Vec3& hi) {
   const Vec3 e = hi - lo;
   return format_number(e.x()) + " x " + format_number(e.y()) + " x " + format_number(e.z()) + " m (from " +
@@ -116,7 +123,7 @@ void check_ply_header(const std::filesystem::path& file, std::string_view head, 
   for (const auto& e : elements) {
     const bool vertex = e.name == "vertex", face = e.name == "face";
     if ((vertex && e.count > budget.max_vertices) || (face && e.count > budget.max_faces))
-      throw MeshFileError(file, "PLY header claims " + count_text(e.count) + " " + e.name + "s, more than the budget of " +
+      throw MeshFileError(file, "PLY header claims " + count_text(e.count) + " " + e.name + " elements, more than the budget of " +
                                     count_text(vertex ? budget.max_vertices : budget.max_faces));
     need += static_cast<long double>(e.count) * static_cast<long double>(e.min_bytes);
   }
@@ -167,7 +174,7 @@ void check_densify_budget(const std::vector<const TriangleMesh*>& meshes, const 
       throw std::invalid_argument(
           "static map: " + names + ": extent " + extent_text(lo, hi) + ", surface " + format_number(area) +
           " m^2: densifying at map.spacing_m " + format_number(spacing_m) + " m gives more than map.max_points = " +
-          std::to_string(max_points) + " points (about " + format_number(static_cast<double>(static_cast<float>(estimate))) +
+          std::to_string(max_points) + " points (about " + three_digits(estimate) +
           "): check the mesh units (a mesh in millimetres is 1000 x too large; scale it to metres), raise map.spacing_m, or "
           "raise map.max_points");
     }

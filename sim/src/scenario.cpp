@@ -56,6 +56,9 @@ std::vector<std::string> ScenarioSpec::validate() const {
     for (auto& e : v) p.push_back(prefix + e);
   };
   if (const std::string why = io::output_name_problem(name); !why.empty()) p.push_back("name " + why);
+  if (const double poses = static_cast<double>(planner.sampler.samples) * planner.poses_per_rollout; poses > kMaxRolloutPoses)
+    p.push_back("planner.sampler.samples x planner.poses_per_rollout = " + format_number(poses) +
+                " rollout poses, more than the budget of " + format_number(kMaxRolloutPoses) + " (~0.6 GB): lower one of them");
   add(vehicle.validate(), "vehicle.");
   add(body.validate(), "body.");
   add(dynamics.validate(), "dynamics.");

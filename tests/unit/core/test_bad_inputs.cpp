@@ -8,7 +8,9 @@
 #include <random>
 #include <stdexcept>
 
+#include "omnidwa/cost_weights.hpp"
 #include "omnidwa/distance_field.hpp"
+#include "omnidwa/mesh_sampling.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/obstacle_map.hpp"
 #include "omnidwa_test_support.hpp"
@@ -72,4 +74,33 @@ TEST(BadInputs, LocalMapRefusesNonFinitePointsAndIgnoresANonFiniteCentre) {
   EXPECT_EQ(m.center_W(), Vec3::Zero());
   EXPECT_EQ(m.local().size(), local_points);
   EXPECT_THROW(m.rebuild(Vec3(0, 0, kInf)), std::invalid_argument);
+}
+
+// The map budget counts what densify() would produce without storing it.
+TEST(BadInputs, DensifiedPointCountMatchesDensifyAndStopsAtTheLimit) {
+  TriangleMesh m;
+  m.vertices_W = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0.3)};
+  m.triangles = {{0, 1, 2}, {1, 3, 2}};
+  // densify() returns the distinct points; count them with duplicates by densifying each
+  // triangle alone: every final sub-triangle has three vertices.
+  const std::size_t n = densified_point_count(m, 0.1, std::numeric_limits<std::size_t>::max());
+  EXPECT_EQ(n % 3, 0u);
+  EXPECT_GT(n, densify(m, 0.1).size());  // shared vertices are counted once per sub-triangle
+  EXPECT_EQ(densified_point_count(m, 0.1, 100), 101u);  // stopped early
+  // A 1e6 m triangle would need ~1e15 points: the count stops at the limit at once.
+  TriangleMesh huge;
+  huge.vertices_W = {Vec3(0, 0, 0), Vec3(1e6, 0, 0), Vec3(0, 1e6, 0)};
+  huge.triangles = {{0, 1, 2}};
+  EXPECT_EQ(densified_point_count(huge, 0.05, 1000000), 1000001u);
+}
+
+TEST(BadInputs, AllZeroWeightsAreRefused) {
+  CostWeights w{0, 0, 0, 0, 0, 0};
+  const auto p = w.validate("planner.weights.standard");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_THAT(p[0], HasSubstr("planner.weights.standard: every weight is 0"));
+  w.look = 1e-3;
+  EXPECT_TRUE(w.validate("w").empty());
+  w.look = 1e10;  // beyond the range
+  EXPECT_THAT(w.validate("w").at(0), HasSubstr("w.look must be in [0, 1e+09], got 1e+10"));
 }

@@ -323,7 +323,7 @@ TEST(Evasion, NoThreatAndInvalidInput) {
   p.sample_dt_s = 0.0;
   EvasionPlanner broken(test::omnicopter(), p);
   ASSERT_FALSE(broken.problems().empty());
-  EXPECT_NE(broken.problems()[0].find("evasion.sample_dt_s must be finite and > 0, got 0"), std::string::npos);
+  EXPECT_NE(broken.problems()[0].find("evasion.sample_dt_s must be in [0.001, 1], got 0"), std::string::npos);
   EXPECT_EQ(broken.plan(Pose{}, Twist{}, threat({3, 0, 0}, {-3, 0, 0}), 0.0, nullptr, nullptr).status,
             EvasionPlan::Status::InvalidInput);
 }

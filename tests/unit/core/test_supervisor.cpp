@@ -270,7 +270,7 @@ TEST(Supervisor, InvalidInputAndInvalidThreats) {
   sp.stall_time_s = 0.0;
   Supervisor broken(test::omnicopter(), small_planner(), EvasionParams{}, sp);
   ASSERT_FALSE(broken.problems().empty());
-  EXPECT_NE(broken.problems()[0].find("supervisor.stall_time_s must be finite and > 0, got 0"), std::string::npos);
+  EXPECT_NE(broken.problems()[0].find("supervisor.stall_time_s must be in (0, 1e+05], got 0"), std::string::npos);
   out = broken.step(0.0, s, path, {}, {}, rng);
   EXPECT_FALSE(out.message.empty());
   EXPECT_FALSE(out.planned);

@@ -170,8 +170,8 @@ TEST(UnknownObstacles, ValidateNamesFieldAndValue) {
   p.ttl_s = -1.0;
   p.range_max_m = 0.1;  // < range_min_m = 0.2
   const auto e = p.validate();
-  EXPECT_TRUE(contains_text(e, "voxel_size_m must be finite and > 0, got 0"));
-  EXPECT_TRUE(contains_text(e, "ttl_s must be finite and > 0, got -1"));
+  EXPECT_TRUE(contains_text(e, "voxel_size_m must be in [0.001, 10], got 0"));
+  EXPECT_TRUE(contains_text(e, "ttl_s must be in (0, 1e+05], got -1"));
   EXPECT_TRUE(contains_text(e, "range_max_m must be >= range_min_m"));
   UnknownObstacleMap map(p);
   EXPECT_FALSE(map.problems().empty());

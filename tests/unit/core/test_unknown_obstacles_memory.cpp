@@ -383,7 +383,7 @@ TEST(UnknownObstacleMemory, InvalidFramesAndParams) {
   p.clear_margin_per_m2 = NAN;
   const auto e = p.validate();
   EXPECT_EQ(e.size(), 3u);
-  EXPECT_NE(std::find(e.begin(), e.end(), "unknown_obstacles.local_box_half_extent_m must be finite and > 0, got 0"),
+  EXPECT_NE(std::find(e.begin(), e.end(), "unknown_obstacles.local_box_half_extent_m must be in (0, 1000], got 0"),
             e.end());
   EXPECT_NE(std::find(e.begin(), e.end(), "unknown_obstacles.clear_margin_m must be finite and >= 0, got -0.1"),
             e.end());

@@ -255,9 +255,9 @@ TEST(MapCache, ParamsValidation) {
   p.voxel_origin_W.y() = std::nan("");
   const auto problems = p.validate();
   ASSERT_EQ(problems.size(), 3u);
-  EXPECT_THAT(problems[0], HasSubstr("spacing_m must be finite and > 0, got 0"));
-  EXPECT_THAT(problems[1], HasSubstr("voxel_size_m must be finite and > 0, got -0.1"));
-  EXPECT_THAT(problems[2], HasSubstr("voxel_origin must be finite"));
+  EXPECT_THAT(problems[0], HasSubstr("spacing_m must be in [0.001, 10], got 0"));
+  EXPECT_THAT(problems[1], HasSubstr("voxel_size_m must be in [0.001, 10], got -0.1"));
+  EXPECT_THAT(problems[2], HasSubstr("voxel_origin must have every component in [-1e+06, 1e+06], got (0, nan, 0)"));
   Fixture f;
   EXPECT_THROW(build_static_map({f.cube}, p, f.cache), std::invalid_argument);
   EXPECT_THROW(build_static_map({}, coarse(), f.cache), std::invalid_argument);

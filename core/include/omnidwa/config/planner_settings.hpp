@@ -7,9 +7,11 @@
 
 namespace omnidwa {
 
-//! The cap on planner.sampler.samples: each sample holds K poses of every buffer (about
-//! 0.6 kB at K = 10), so 1e5 samples are ~60 MB; 1e7 ran out of memory.
-inline constexpr int kMaxSamples = 100000;
+//! The cap on planner.sampler.samples (1e7 ran out of memory). A scenario also caps
+//! samples x poses_per_rollout at kMaxRolloutPoses (sim::ScenarioSpec::validate).
+inline constexpr int kMaxSamples = 1000000;
+//! Each rollout pose costs about 60 bytes in the planner's buffers: 1e7 poses ~ 0.6 GB.
+inline constexpr double kMaxRolloutPoses = 1e7;
 
 template <class V>
 void describe(SamplerConfig& c, V& v) {

@@ -68,12 +68,16 @@ struct Range {
   //! What a value must be: "finite and > 0", "in [0, 1]", ">= 1" (integers), "finite".
   std::string text(bool integer) const {
     if (!checked) return "";
+    // Integers' bounds in full ("1000000", not "1e+06").
+    const auto num = [integer](double v) {
+      return integer && v == std::floor(v) && std::abs(v) < 9e15 ? std::to_string(static_cast<long long>(v)) : format_number(v);
+    };
     if (has_lo() && has_hi())
-      return std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + (hi_open ? ")" : "]");
+      return std::string("in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
     std::string s = integer ? "" : "finite";
     auto add = [&](const std::string& t) { s += (s.empty() ? "" : " and ") + t; };
-    if (has_lo()) add((lo_open ? "> " : ">= ") + format_number(lo));
-    if (has_hi()) add((hi_open ? "< " : "<= ") + format_number(hi));
+    if (has_lo()) add((lo_open ? "> " : ">= ") + num(lo));
+    if (has_hi()) add((hi_open ? "< " : "<= ") + num(hi));
     return s.empty() ? "any integer" : s;
   }
 };

@@ -1,0 +1,161 @@
+// Mesh inputs that used to blow up (docs/reliability.md, issue #15 "Unbounded work"): each is
+// refused by the mesh budget (io/mesh_budget.hpp) before anything large is allocated, with a
+// message naming the file, the value found and the limit; result folders take one writer.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "omnidwa/io/map_cache.hpp"
+#include "omnidwa/io/mesh_budget.hpp"
+#include "omnidwa/io/mesh_io.hpp"
+#include "omnidwa/io/result_folder.hpp"
+#include "omnidwa_test_support.hpp"
+
+using namespace omnidwa;
+using namespace omnidwa::io;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+namespace {
+
+void write_bytes(const fs::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+TriangleMesh square(double half_m, double z = 0.0) {
+  TriangleMesh m;
+  m.vertices_W = {Vec3(-half_m, -half_m, z), Vec3(half_m, -half_m, z), Vec3(half_m, half_m, z), Vec3(-half_m, half_m, z)};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no exception)";
+}
+
+}  // namespace
+
+// /dev/zero as a mesh used to hang (an endless read); a directory or a FIFO is no mesh either.
+TEST(BadInputs, NonRegularMeshFilesAreRefused) {
+  EXPECT_THAT(error_of([] { load_mesh("/dev/zero"); }), HasSubstr("/dev/zero: not a regular file"));
+  EXPECT_THAT(error_of([] { load_mesh("/dev/zero.stl"); }), HasSubstr("does not exist"));
+  test::ScopedTempDir dir;
+  fs::create_directories(dir / "a.stl");
+  EXPECT_THAT(error_of([&] { load_mesh(dir / "a.stl"); }), HasSubstr("is a directory"));
+  // The static map's cache key reads the files too: the same refusal, no hang.
+  EXPECT_THAT(error_of([] { static_map_cache_key({"/dev/zero"}, StaticMapParams{}); }), HasSubstr("not a regular file"));
+}
+
+// A 223-byte PLY header claiming 1e8 vertices made assimp allocate 1.2 GB.
+TEST(BadInputs, PlyHeaderClaimingMoreThanTheFileHoldsIsRefused) {
+  test::ScopedTempDir dir;
+  const std::string header =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 100000000\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  write_bytes(dir / "bomb.ply", header + std::string(40, '\0'));
+  EXPECT_THAT(error_of([&] { load_mesh(dir / "bomb.ply"); }),
+              AllOf(HasSubstr("bomb.ply: PLY header claims 100000000 vertex elements, more than the budget of 50000000")));
+  write_bytes(dir / "short.ply", "ply\nformat ascii 1.0\nelement vertex 1000\nproperty float x\nproperty float y\n"
+                                 "property float z\nend_header\n0 0 0\n");
+  EXPECT_THAT(error_of([&] { load_mesh(dir / "short.ply"); }),
+              HasSubstr("PLY header claims 1000 vertex, which needs at least 6000 bytes, but the file has 6 bytes"));
+  // An honest PLY loads.
+  write_bytes(dir / "ok.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                              "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(load_mesh(dir / "ok.ply").triangles.size(), 1u);
+}
+
+TEST(BadInputs, MeshFilesBeyondTheSizeBudgetAreRefusedUnread) {
+  test::ScopedTempDir dir;
+  write_stl_binary(square(1.0), dir / "sq.stl");
+  MeshBudget b;
+  b.max_file_bytes = 100;
+  EXPECT_THAT(error_of([&] { load_mesh(dir / "sq.stl", nullptr, b); }),
+              HasSubstr("is 184 bytes, more than the mesh file budget of 100 bytes"));
+}
+
+// A mesh with 1e9 m coordinates grew memory ~100 MB/s and ended in std::bad_alloc.
+TEST(BadInputs, MeshBeyondTheCoordinateBudgetNamesItsExtentAndTheUnits) {
+  test::ScopedTempDir dir;
+  write_stl_binary(square(1e9), dir / "km.stl");
+  EXPECT_THAT(error_of([&] { load_mesh(dir / "km.stl"); }),
+              AllOf(HasSubstr("km.stl: mesh extent 2e+09 x 2e+09 x 0 m"), HasSubstr("beyond 1e+05 m"),
+                    HasSubstr("check its units (a mesh in millimetres is 1000 x too large")));
+}
+
+// A 2 km x 2 km mesh (within the coordinate budget) at 5 cm spacing: ~2e10 points. The map
+// budget refuses it before densify() allocates, naming the extent, the count and the cap.
+TEST(BadInputs, StaticMapBeyondThePointBudgetIsRefusedBeforeAllocating) {
+  test::ScopedTempDir dir;
+  write_stl_binary(square(1e3), dir / "field.stl");
+  StaticMapParams p;
+  MapCacheOptions no_cache;
+  no_cache.enabled = false;
+  EXPECT_THAT(error_of([&] { build_static_map({dir / "field.stl"}, p, no_cache); }),
+              AllOf(HasSubstr("field.stl: extent 2000 x 2000 x 0 m"), HasSubstr("surface 4e+06 m^2"),
+                    HasSubstr("more than map.max_points = 20000000 points (about 1.92e+10)"),
+                    HasSubstr("check the mesh units")));
+  p.max_points = 100;
+  write_stl_binary(square(1.0), dir / "small.stl");
+  EXPECT_THAT(error_of([&] { build_static_map({dir / "small.stl"}, p, no_cache); }),
+              HasSubstr("more than map.max_points = 100 points"));
+}
+
+// The same mesh listed many times (1,001 copies ran for minutes): read and densified once.
+TEST(BadInputs, StaticMapReadsAMeshListedManyTimesOnce) {
+  test::ScopedTempDir dir;
+  write_stl_binary(square(1.0), dir / "sq.stl");
+  MapCacheOptions no_cache;
+  no_cache.enabled = false;
+  MapBuildInfo once, many;
+  const auto a = build_static_map({dir / "sq.stl"}, StaticMapParams{}, no_cache, &once);
+  std::vector<fs::path> list(1001, dir / "sq.stl");
+  list.push_back(dir / "." / "sq.stl");
+  const auto b = build_static_map(list, StaticMapParams{}, no_cache, &many);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(many.files, 1u);
+  EXPECT_EQ(many.densified_points, once.densified_points);
+  EXPECT_EQ(static_map_cache_key(list, StaticMapParams{}), static_map_cache_key({dir / "sq.stl"}, StaticMapParams{}));
+}
+
+// Issue #15, silent result 6: two writers into one folder interleaved their logs.
+TEST(BadInputs, AResultFolderTakesOneWriterAndIsMarkedUntilComplete) {
+  test::ScopedTempDir dir;
+  const fs::path out = dir / "run";
+  {
+    ResultFolder first(out, "test writer");
+    EXPECT_TRUE(is_incomplete(out));
+    EXPECT_THAT(error_of([&] { ResultFolder second(out, "second"); }),
+                HasSubstr("another process is writing into this folder"));
+    first.complete();
+    EXPECT_FALSE(is_incomplete(out));
+  }
+  {
+    ResultFolder again(out, "after the first");  // the lock went with the first
+    again.mark_incomplete("interrupted by signal 2");
+  }
+  EXPECT_TRUE(is_incomplete(out));  // not completed: the marker stays
+  std::ifstream in(out / kIncompleteMarker);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(text, HasSubstr("interrupted by signal 2"));
+}
+
+TEST(BadInputs, OutputNamesStayInsideTheirFolder) {
+  EXPECT_EQ(output_name_problem("e6_centred-wc1.v2"), "");
+  EXPECT_THAT(output_name_problem("../../../x"), HasSubstr("must not start with '.'"));
+  EXPECT_THAT(output_name_problem("/abs"), HasSubstr("without path separators"));
+  EXPECT_THAT(output_name_problem("a\\b"), HasSubstr("without path separators"));
+  EXPECT_THAT(output_name_problem(""), HasSubstr("must not be empty"));
+  EXPECT_THAT(output_name_problem("a\nb"), HasSubstr("may only hold"));
+}
