@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package omnidwa needs, and only those that are missing.
 # Idempotent and non-interactive; runs `apt-get update` at most once, and only when
-# something is missing. Needs root (or sudo). Usage: scripts/install-deps.sh [--ros]
+# something is missing. Needs root (or sudo). Usage: scripts/install-deps.sh [--ros] [--fuzz]
 set -euo pipefail
 
 # The one list of the project's Debian packages (see docs/architecture.md).
@@ -25,7 +25,15 @@ ros_packages=(
   catkin libroscpp-dev libtf2-ros-dev libnav-msgs-dev libsensor-msgs-dev
   libgeometry-msgs-dev libvisualization-msgs-dev python3-rostest rosout python3-rosmaster
 )
-if [[ "${1:-}" == "--ros" ]]; then packages+=("${ros_packages[@]}"); fi
+# --fuzz: clang and its runtime (libFuzzer, ASan, UBSan) for scripts/fuzz.sh; the runtime is
+# only a Recommends of clang, so it is named here.
+fuzz_packages=(clang libclang-rt-14-dev)
+for arg in "$@"; do
+  case "$arg" in
+    --ros) packages+=("${ros_packages[@]}") ;;
+    --fuzz) packages+=("${fuzz_packages[@]}") ;;
+  esac
+done
 
 sudo_cmd=()
 if [[ "$(id -u)" != 0 ]]; then

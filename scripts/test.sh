@@ -3,13 +3,16 @@
 #   installs missing Debian packages, configures a Release build in build/ (Ninja), builds,
 #   runs the whole test suite. Extra arguments go to ctest, e.g. scripts/test.sh -R Geometry
 #   JOBS=N overrides the build/test parallelism (default 2).
+#   OMNIDWA_FUZZ_SECONDS=N adds a last stage: every libFuzzer target for N s under ASan + UBSan
+#   (scripts/fuzz.sh; clang from install-deps.sh --fuzz; its own build in build-fuzz/).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 jobs="${JOBS:-2}"
 stage() { printf '\n==== %s ====\n' "$*"; }
 
+fuzz_seconds="${OMNIDWA_FUZZ_SECONDS:-0}"
 stage "1/4 Debian packages (scripts/install-deps.sh)"
-bash scripts/install-deps.sh
+if [[ "${fuzz_seconds}" != 0 ]]; then bash scripts/install-deps.sh --fuzz; else bash scripts/install-deps.sh; fi
 
 stage "2/4 configure: build/ (Release, Ninja)"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
@@ -19,5 +22,10 @@ cmake --build build -j "${jobs}"
 
 stage "4/4 tests: ctest --test-dir build -j${jobs} $*"
 ctest --test-dir build --output-on-failure -j "${jobs}" "$@"
+
+if [[ "${fuzz_seconds}" != 0 ]]; then
+  stage "fuzz: each target ${fuzz_seconds} s (scripts/fuzz.sh)"
+  FUZZ_JOBS="${jobs}" bash scripts/fuzz.sh "${fuzz_seconds}"
+fi
 
 stage "test.sh: all tests passed"

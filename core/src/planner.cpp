@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "omnidwa/validation.hpp"
 #include "planner/cycle_context.hpp"
 
 namespace omnidwa {
@@ -33,10 +34,28 @@ using planner_detail::SampleBuffers;
 namespace {
 
 // Step 1's checks of the cycle's input: why it cannot be planned for, or empty.
+// The first point of `q` that is not finite or is beyond kMaxObstacleCoordinate_m, as text; ""
+// when all are fine. The library's backends refuse such points at construction; this guards a
+// caller's own DistanceQuery (one NaN point makes a KD-tree miss real obstacles). O(N), no
+// allocation unless it finds one.
+std::string obstacle_problem(const DistanceQuery* q, const char* which) {
+  if (q == nullptr) return {};
+  const auto& pts = q->points();
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!all_finite(pts[i]) || pts[i].cwiseAbs().maxCoeff() > kMaxObstacleCoordinate_m)
+      return std::string(which) + " point " + std::to_string(i) + " of " + std::to_string(pts.size()) +
+             " is not finite or beyond 1e9 m: " + format_vec(pts[i]);
+  return {};
+}
+
 std::string input_problem(const std::vector<std::string>& problems, const PlannerConfig& config,
-                          const VehicleState& state, const GlobalPath& path) {
+                          const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles) {
   if (!problems.empty()) return "invalid planner configuration: " + problems.front();
   if (!all_finite(state.T_W_B) || !all_finite(state.twist_B)) return "state is not finite";
+  if (state.T_W_B.p_W.cwiseAbs().maxCoeff() > kMaxObstacleCoordinate_m) return "state position is beyond 1e9 m";
+  for (const auto& [q, which] : {std::pair{obstacles.static_map, "static map"}, std::pair{obstacles.unknown, "unknown obstacles"},
+                                 std::pair{obstacles.unknown_costs, "unknown obstacles (costs)"}})
+    if (std::string why = obstacle_problem(q, which); !why.empty()) return why;
   const double qn = state.T_W_B.q_W_B.norm();
   if (std::abs(qn - 1.0) > config.max_quaternion_norm_error)
     return "state quaternion norm " + std::to_string(qn) + " is not 1";
@@ -273,7 +292,7 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   m.recorded = false;
 
   // 1. Input checks.
-  if (std::string why = input_problem(problems_, config_, state_in, path); !why.empty()) {
+  if (std::string why = input_problem(problems_, config_, state_in, path, obstacles); !why.empty()) {
     out.status = PlanStatus::InvalidInput;
     out.message = std::move(why);
     out.command = Twist{};

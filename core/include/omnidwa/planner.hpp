@@ -101,7 +101,8 @@ class Planner {
   Planner& operator=(const Planner&) = delete;
 
   //! One planning cycle. Never throws; checks its input and returns InvalidInput with a
-  //! message for non-finite or inconsistent input. After the first call (or reserve()) it
+  //! message (and a zero command) for non-finite or inconsistent input: the state, the path,
+  //! and every obstacle point (finite, within kMaxObstacleCoordinate_m; O(N), no allocation). After the first call (or reserve()) it
   //! does not allocate unless the sample count grows or all rollouts are recorded.
   PlanResult plan(const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles, Rng& rng);
   //! The same, writing into `out` and reusing its buffers: no allocation per cycle.

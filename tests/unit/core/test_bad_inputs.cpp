@@ -13,6 +13,8 @@
 #include "omnidwa/mesh_sampling.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/obstacle_map.hpp"
+#include "omnidwa/planner.hpp"
+#include "omnidwa_test_vehicle.hpp"
 #include "omnidwa_test_support.hpp"
 
 using namespace omnidwa;
@@ -103,4 +105,32 @@ TEST(BadInputs, AllZeroWeightsAreRefused) {
   EXPECT_TRUE(w.validate("w").empty());
   w.look = 1e10;  // beyond the range
   EXPECT_THAT(w.validate("w").at(0), HasSubstr("w.look must be in [0, 1e+09], got 1e+10"));
+}
+
+// A caller's own DistanceQuery (here the unchecked oracle) with a NaN point: plan() answers
+// InvalidInput and a zero command instead of planning against a broken set (never throws).
+TEST(BadInputs, PlanRefusesNonFiniteObstaclePoints) {
+  Planner planner(test::omnicopter(), PlannerConfig{});
+  std::vector<Waypoint> w;
+  for (int i = 0; i <= 20; ++i) w.push_back({Vec3(0.1 * i, 0, 1.5), Quat::Identity()});
+  const GlobalPath path(std::move(w));
+  VehicleState s;
+  s.T_W_B.p_W = Vec3(0, 0, 1.5);
+  s.twist_B.v_B = Vec3(0.3, 0, 0);
+  const BruteForceMap bad(cloud_with(Vec3(kNan, 0, 0), 9));
+  const BruteForceMap good(cloud_with(Vec3(5, 5, 5), 9));
+  Rng rng(1);
+  for (const bool as_unknown : {false, true}) {
+    Obstacles o;
+    (as_unknown ? o.unknown : o.static_map) = &bad;
+    PlanResult r;
+    EXPECT_NO_THROW(r = planner.plan(s, path, o, rng));
+    EXPECT_EQ(r.status, PlanStatus::InvalidInput);
+    EXPECT_THAT(r.message, HasSubstr("point 9 of 200 is not finite"));
+    EXPECT_EQ(r.command.v_B, Vec3::Zero());
+    EXPECT_EQ(r.command.omega_B, Vec3::Zero());
+  }
+  Obstacles ok;
+  ok.static_map = &good;
+  EXPECT_NE(planner.plan(s, path, ok, rng).status, PlanStatus::InvalidInput);
 }
