@@ -54,7 +54,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (int q = 0; q < 4; ++q) {
       const Vec3 p = vec(in);
       const double r = value(in);
-      if (!p.allFinite() || !std::isfinite(r)) continue;
+      // A radius must be finite and > 0 (the backends answer false otherwise; the oracle has
+      // no such guard).
+      if (!p.allFinite() || !std::isfinite(r) || !(r > 0.0)) continue;
       if (kd->any_closer_than(p, r) != oracle.any_closer_than(p, r)) __builtin_trap();
       if (kd->nearest_squared(p) != oracle.nearest_squared(p)) __builtin_trap();
     }

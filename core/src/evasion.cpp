@@ -27,18 +27,21 @@ Vec3 perpendicular_closest_to_up(const Vec3& a) {
 
 std::vector<std::string> ThreatMessage::validate() const {
   std::vector<std::string> p;
-  if (!all_finite(p_W)) p.push_back("threat.p_W must be finite, got " + vec(p_W));
-  if (!all_finite(v_W)) p.push_back("threat.v_W must be finite, got " + vec(v_W));
+  if (!all_finite(p_W) || p_W.cwiseAbs().maxCoeff() > kMaxThreatPosition_m)
+    p.push_back("threat.p_W must be finite and within 1e9 m, got " + vec(p_W));
+  if (!all_finite(v_W) || v_W.norm() > kMaxThreatSpeed_mps)
+    p.push_back("threat.v_W must be finite with |v| <= 1000 m/s, got " + vec(v_W));
   if (!std::isfinite(stamp_s)) p.push_back("threat.stamp_s must be finite, got " + format_number(stamp_s));
-  if (!std::isfinite(radius_m) || radius_m < 0.0)
-    p.push_back("threat.radius_m must be finite and >= 0, got " + format_number(radius_m));
+  if (!std::isfinite(radius_m) || radius_m < 0.0 || radius_m > kMaxThreatRadius_m)
+    p.push_back("threat.radius_m must be in [0, 1000], got " + format_number(radius_m));
   if (!covariance.allFinite()) p.push_back("threat.covariance must be finite");
   return p;
 }
 
 bool ThreatMessage::is_valid() const {
-  return all_finite(p_W) && all_finite(v_W) && std::isfinite(stamp_s) && std::isfinite(radius_m) &&
-         radius_m >= 0.0 && covariance.allFinite();
+  return all_finite(p_W) && p_W.cwiseAbs().maxCoeff() <= kMaxThreatPosition_m && all_finite(v_W) &&
+         v_W.norm() <= kMaxThreatSpeed_mps && std::isfinite(stamp_s) && std::isfinite(radius_m) && radius_m >= 0.0 &&
+         radius_m <= kMaxThreatRadius_m && covariance.allFinite();
 }
 
 std::vector<std::string> EvasionParams::validate() const {

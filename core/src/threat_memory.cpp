@@ -106,11 +106,17 @@ std::size_t ThreatMemory::observe(const DepthFrame& frame, double stamp_s) {
 
 void ThreatMemory::volume_points(double now_s, double horizon_s, std::vector<Vec3>& out) const {
   if (!std::isfinite(now_s) || !std::isfinite(horizon_s) || horizon_s < 0.0) return;
-  const double s = params_.point_spacing_m;
   for (const auto& e : entries_) {
     const double R = e.last.radius_m + params_.volume_margin_m;
     if (!(R > 0.0)) continue;
     const double travel = e.last.v_W.norm() * horizon_s;
+    // Budget (issue #15, found by fuzz_cloud_threat): at most kMaxVolumePoints per threat; a
+    // larger volume (a huge radius or travel) is drawn with a coarser spacing, never overflows.
+    constexpr double kMaxVolumePoints = 2e5;
+    if (!std::isfinite(travel) || !std::isfinite(R * R)) continue;
+    double s = params_.point_spacing_m;
+    if (!(s > 0.0) || !std::isfinite(s)) return;
+    while ((travel / s + 1.0) * std::max(8.0, 4.0 * kPi * R * R / (s * s)) > kMaxVolumePoints) s *= 1.5;
     const int n = std::max(0, static_cast<int>(std::ceil(travel / s - 1e-9)));  // n + 1 centres
     const int m = std::max(8, static_cast<int>(std::ceil(4.0 * kPi * R * R / (s * s))));
     const double golden = kPi * (3.0 - std::sqrt(5.0));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <optional>
@@ -53,6 +54,14 @@ GradingWeights grading_from_json(const io::Json& j) {
   g.lookahead_ref_deg = j.get_double("lookahead_ref_deg");
   g.collision_penalty = j.get_double("collision_penalty");
   return g;
+}
+
+// An int-sized integer (a larger one must not wrap into a valid-looking value).
+int int_of(const io::Json& j, std::string_view key) {
+  const std::int64_t v = j.get_int(key);
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    throw std::runtime_error("'" + std::string(key) + "' = " + std::to_string(v) + " is out of range");
+  return static_cast<int>(v);
 }
 
 std::string num(double v) {
@@ -199,16 +208,17 @@ SweepResult sweep_from_json(const io::Json& j, std::string_view source) {
     r.grid = j.get_string("grid");
     const io::Json axes = j.get("axes");
     for (std::size_t i = 0; i < axes.size(); ++i) r.axes.push_back(axes.at(i).get_string("key"));
-    r.trials_per_config = static_cast<int>(j.get_int("trials_per_config"));
+    r.trials_per_config = int_of(j, "trials_per_config");
+    if (j.get_int("base_seed") < 0) throw std::runtime_error("base_seed must be >= 0, got " + std::to_string(j.get_int("base_seed")));
     r.base_seed = static_cast<std::uint64_t>(j.get_int("base_seed"));
-    r.shard = {static_cast<int>(j.get_int("shard.index")), static_cast<int>(j.get_int("shard.count"))};
-    r.total_configs = static_cast<int>(j.get_int("total_configs"));
+    r.shard = {int_of(j, "shard.index"), int_of(j, "shard.count")};
+    r.total_configs = int_of(j, "total_configs");
     r.top_fraction = j.get_double("top_fraction");
     const io::Json configs = j.get("configs");
     for (std::size_t i = 0; i < configs.size(); ++i) {
       const io::Json e = configs.at(i);
       ConfigResult c;
-      c.config.index = static_cast<int>(e.get_int("index"));
+      c.config.index = int_of(e, "index");
       c.config.standard = weights_from_json(e.get("weights.standard"));
       c.config.agile = weights_from_json(e.get("weights.agile"));
       // The axis values are the weights themselves (io::Json reads no bare array elements).

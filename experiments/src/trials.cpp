@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <random>
 #include <stdexcept>
@@ -375,7 +376,11 @@ Outcome outcome_from_string(std::string_view name) {
 
 TrialRecord trial_record_from_json(const io::Json& j) {
   TrialRecord r;
-  r.index = static_cast<int>(j.get_int("index"));
+  const std::int64_t index = j.get_int("index");
+  if (index < 0 || index > std::numeric_limits<int>::max())
+    throw std::runtime_error("trial record: index " + std::to_string(index) + " is out of range");
+  r.index = static_cast<int>(index);
+  if (j.get_int("seed") < 0) throw std::runtime_error("trial record: seed must be >= 0, got " + std::to_string(j.get_int("seed")));
   r.seed = static_cast<std::uint64_t>(j.get_int("seed"));
   try {
     r.result.outcome = outcome_from_string(j.get_string("outcome"));
@@ -383,7 +388,12 @@ TrialRecord trial_record_from_json(const io::Json& j) {
     throw std::runtime_error(std::string("trial record: ") + e.what());
   }
   r.result.seed = r.seed;
-  if (j.has("collisions")) r.result.collisions = static_cast<int>(j.get_int("collisions"));
+  if (j.has("collisions")) {
+    const std::int64_t c = j.get_int("collisions");
+    if (c < 0 || c > std::numeric_limits<int>::max())
+      throw std::runtime_error("trial record: collisions must be in [0, 2147483647], got " + std::to_string(c));
+    r.result.collisions = static_cast<int>(c);
+  }
   const io::Json m = j.get("metrics");
   for (const auto& f : trial_metric_fields())
     if (m.has(f.name)) f.set(r, m.get_double(f.name));

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <atomic>
 #include <fstream>
+#include <limits>
 
 #include <unistd.h>
 #include <nlohmann/json.hpp>
@@ -74,7 +75,7 @@ Json Json::parse(std::string_view text, std::string_view source) {
   Json j;
   try {
     j.impl_->v = nj::parse(text.begin(), text.end());
-  } catch (const nj::parse_error& e) {
+  } catch (const nj::exception& e) {  // syntax errors and numbers out of range (1e400): fuzz_sweep_json
     throw std::runtime_error(std::string(source) + ": invalid JSON: " + e.what());
   }
   return j;
@@ -128,6 +129,8 @@ double Json::get_double(std::string_view k) const {
 std::int64_t Json::get_int(std::string_view k) const {
   const nj& v = require(impl_->v, k);
   if (!v.is_number_integer()) throw std::runtime_error("json: '" + std::string(k) + "' is not an integer");
+  if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+    throw std::runtime_error("json: '" + std::string(k) + "' is beyond the 64-bit signed integers");
   return v.get<std::int64_t>();
 }
 std::string Json::get_string(std::string_view k) const {

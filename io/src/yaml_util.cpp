@@ -360,10 +360,50 @@ std::vector<std::string> StrictMap::keys() const {
 
 // ---- documents -----------------------------------------------------------------------------
 
+namespace {
+
+// The 1-based line of a second document's marker ("---" after content, or content after
+// "..."), 0 when the text holds one document. Document markers are only markers at column 0.
+int second_document_line(std::string_view text) {
+  bool content = false, ended = false;
+  int line = 0;
+  for (std::size_t pos = 0; pos <= text.size();) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view l = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line;
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    const bool start = l.substr(0, 3) == "---" && (l.size() == 3 || l[3] == ' ' || l[3] == '\t');
+    const bool stop = l.substr(0, 3) == "..." && (l.size() == 3 || l[3] == ' ' || l[3] == '\t');
+    if (start) {
+      if (content || ended) return line;
+      continue;
+    }
+    if (stop) {
+      ended = true;
+      continue;
+    }
+    const std::size_t first = l.find_first_not_of(" \t");
+    if (first == std::string_view::npos || l[first] == '#') continue;
+    if (ended) return line;
+    content = true;
+    if (end == text.size()) break;
+  }
+  return 0;
+}
+
+}  // namespace
+
 Value parse_document(std::string_view text, std::string_view source, std::string root) {
   std::vector<YAML::Node> docs;
+  // One document only, read with YAML::Load: yaml-cpp 0.7's LoadAll loops for ever, allocating,
+  // on a stray ',' at the top level (yaml-cpp issue #1040, fixed upstream by PR #1319; found by
+  // fuzz_vehicle_yaml), so the second document is found by its marker line instead.
+  if (const int line = second_document_line(text); line > 0)
+    throw ConfigError(std::string(source), line, "expected one YAML document, found 2 or more (a second one begins at this '---' or '...' line)");
   try {
-    docs = YAML::LoadAll(std::string(text));
+    docs = {YAML::Load(std::string(text))};
   } catch (const YAML::Exception& e) {
     throw ConfigError(std::string(source), e.mark.line >= 0 ? e.mark.line + 1 : 0,
                       "YAML syntax error" +

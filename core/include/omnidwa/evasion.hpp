@@ -52,6 +52,11 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 //! A threat as sent by perception: position and velocity at stamp_s (world frame), a size
 //! estimate and the [p, v] covariance (diagnostic; not used by the risk test).
+//! Bounds of a valid threat message (beyond them its volume and CPA arithmetic overflow).
+inline constexpr double kMaxThreatPosition_m = 1e9;
+inline constexpr double kMaxThreatSpeed_mps = 1e3;
+inline constexpr double kMaxThreatRadius_m = 1e3;
+
 struct ThreatMessage {
   Vec3 p_W = Vec3::Zero();
   Vec3 v_W = Vec3::Zero();
@@ -59,7 +64,8 @@ struct ThreatMessage {
   double radius_m = 0.0;  //!< r_obstacle
   Mat6 covariance = Mat6::Zero();
   int id = -1;            //!< track id; the supervisor treats equal ids as the same threat
-  //! Every problem, naming the field and value: non-finite fields, radius_m < 0.
+  //! Every problem, naming the field and value: non-finite fields, radius_m outside
+  //! [0, kMaxThreatRadius_m], |p_W| beyond kMaxThreatPosition_m, |v_W| > kMaxThreatSpeed_mps.
   std::vector<std::string> validate() const;
   //! The same test, without allocating.
   bool is_valid() const;

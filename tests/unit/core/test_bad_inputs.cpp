@@ -13,7 +13,9 @@
 #include "omnidwa/mesh_sampling.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/obstacle_map.hpp"
+#include "omnidwa/evasion.hpp"
 #include "omnidwa/planner.hpp"
+#include "omnidwa/threat_memory.hpp"
 #include "omnidwa_test_vehicle.hpp"
 #include "omnidwa_test_support.hpp"
 
@@ -133,4 +135,35 @@ TEST(BadInputs, PlanRefusesNonFiniteObstaclePoints) {
   Obstacles ok;
   ok.static_map = &good;
   EXPECT_NE(planner.plan(s, path, ok, rng).status, PlanStatus::InvalidInput);
+}
+
+// Found by fuzz_cloud_threat: a threat with a huge radius (or speed) overflowed the avoidance
+// volume's point counts (float-to-int UB, then a gigantic allocation). Now such a message is
+// invalid (bounded radius, speed, position) and a valid volume is capped at 2e5 points.
+TEST(BadInputs, ThreatVolumeIsBounded) {
+  ThreatMessage huge;
+  huge.radius_m = 1e300;
+  EXPECT_FALSE(huge.is_valid());
+  EXPECT_THAT(huge.validate().at(0), HasSubstr("threat.radius_m must be in [0, 1000], got 1e+300"));
+  ThreatMessage fast;
+  fast.v_W = Vec3(1e6, 0, 0);
+  EXPECT_FALSE(fast.is_valid());
+  ThreatMessage far;
+  far.p_W = Vec3(0, 0, 1e12);
+  EXPECT_FALSE(far.is_valid());
+
+  ThreatMemoryParams p;
+  p.local_box_half_extent_m = 1000;
+  ThreatMemory memory(p);
+  ThreatMessage big;  // the largest valid one: 1000 m radius, 1000 m/s
+  big.radius_m = kMaxThreatRadius_m;
+  big.v_W = Vec3(kMaxThreatSpeed_mps, 0, 0);
+  big.id = 1;
+  std::vector<ThreatMessage> out;
+  memory.update(0.0, {big}, Vec3::Zero(), out);
+  ASSERT_EQ(memory.size(), 1u);
+  std::vector<Vec3> volume;
+  memory.volume_points(0.0, 3.0, volume);
+  EXPECT_GT(volume.size(), 0u);
+  EXPECT_LE(volume.size(), 200000u);
 }

@@ -8,10 +8,13 @@
 #include <fstream>
 #include <string>
 
+#include "omnidwa/io/json.hpp"
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/io/mesh_budget.hpp"
 #include "omnidwa/io/mesh_io.hpp"
 #include "omnidwa/io/result_folder.hpp"
+#include "omnidwa/io/vehicle_io.hpp"
+#include "omnidwa/io/yaml_util.hpp"
 #include "omnidwa_test_support.hpp"
 
 using namespace omnidwa;
@@ -158,4 +161,25 @@ TEST(BadInputs, OutputNamesStayInsideTheirFolder) {
   EXPECT_THAT(output_name_problem("a\\b"), HasSubstr("without path separators"));
   EXPECT_THAT(output_name_problem(""), HasSubstr("must not be empty"));
   EXPECT_THAT(output_name_problem("a\nb"), HasSubstr("may only hold"));
+}
+
+// Found by fuzz_sweep_json: a number beyond double ("1e400") escaped Json::parse as
+// nlohmann's out_of_range (not a runtime_error naming the file): the CLI printed no source.
+TEST(BadInputs, JsonNumberOutOfRangeNamesTheSource) {
+  EXPECT_THAT(error_of([] { Json::parse("{\"a\": 0.0801e308727272727}", "f.json"); }), HasSubstr("f.json: invalid JSON"));
+  EXPECT_THROW(Json::parse("[1e400]", "f.json"), std::runtime_error);
+  // An integer beyond int64 is refused, not wrapped.
+  EXPECT_THAT(error_of([] { Json::parse("{\"n\": 18446744073709551611}", "f.json").get_int("n"); }),
+              HasSubstr("beyond the 64-bit signed integers"));
+}
+
+// Found by fuzz_vehicle_yaml: a stray ',' at the top level made yaml-cpp 0.7's LoadAll loop for
+// ever, allocating (yaml-cpp issue #1040). Now a ConfigError at once; one document only.
+TEST(BadInputs, StrayCommaInYamlIsAnErrorNotAHang) {
+  for (const char* text : {",\n", "\"a\",\n", ", platform\nname: x\n"}) {
+    EXPECT_THROW(parse_vehicle_yaml(text, "v.yaml"), ConfigError) << text;
+  }
+  EXPECT_THAT(error_of([] { parse_vehicle_yaml("name: a\n---\nname: b\n", "v.yaml"); }),
+              HasSubstr("v.yaml:2: expected one YAML document, found 2 or more"));
+  EXPECT_THAT(error_of([] { parse_vehicle_yaml("name: a\n...\nname: b\n", "v.yaml"); }), HasSubstr("v.yaml:3: expected one YAML document"));
 }
