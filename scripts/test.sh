@@ -4,7 +4,9 @@
 #   runs the whole test suite. Extra arguments go to ctest, e.g. scripts/test.sh -R Geometry
 #   JOBS=N overrides the build/test parallelism (default 2).
 #   OMNIDWA_FUZZ_SECONDS=N adds a last stage: every libFuzzer target for N s under ASan + UBSan
-#   (scripts/fuzz.sh; clang from install-deps.sh --fuzz; its own build in build-fuzz/).
+#   (scripts/fuzz.sh; clang from install-deps.sh --fuzz; its own build in build-fuzz/);
+#   OMNIDWA_FUZZ_TARGETS="fuzz_mesh_loader fuzz_vehicle_yaml fuzz_cloud_threat" limits it to
+#   those (they need only omnidwa::core and ::io: a much smaller clang build).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 jobs="${JOBS:-2}"
@@ -25,7 +27,8 @@ ctest --test-dir build --output-on-failure -j "${jobs}" "$@"
 
 if [[ "${fuzz_seconds}" != 0 ]]; then
   stage "fuzz: each target ${fuzz_seconds} s (scripts/fuzz.sh)"
-  FUZZ_JOBS="${jobs}" bash scripts/fuzz.sh "${fuzz_seconds}"
+  # shellcheck disable=SC2086  # OMNIDWA_FUZZ_TARGETS: a space-separated subset (default: all)
+  FUZZ_JOBS="${jobs}" bash scripts/fuzz.sh "${fuzz_seconds}" ${OMNIDWA_FUZZ_TARGETS:-}
 fi
 
 stage "test.sh: all tests passed"

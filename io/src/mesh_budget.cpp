@@ -117,7 +117,10 @@ void check_ply_header(const std::filesystem::path& file, std::string_view head, 
       elements.back().min_bytes += ascii ? 2 : std::max<std::uint64_t>(b, 1);
     }
   }
-  if (!ended) return;  // a malformed header: the reader reports it
+  // Found by fuzz_mesh_loader: assimp's PLY reader hangs on a header without end_header.
+  if (!ended)
+    throw MeshFileError(file, "malformed PLY header: no 'end_header' line in the first " + std::to_string(head.size()) +
+                                  " bytes");
   const std::uint64_t body = file_bytes > header_bytes ? file_bytes - header_bytes : 0;
   long double need = 0;
   for (const auto& e : elements) {

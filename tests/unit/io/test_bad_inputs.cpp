@@ -183,3 +183,12 @@ TEST(BadInputs, StrayCommaInYamlIsAnErrorNotAHang) {
               HasSubstr("v.yaml:2: expected one YAML document, found 2 or more"));
   EXPECT_THAT(error_of([] { parse_vehicle_yaml("name: a\n...\nname: b\n", "v.yaml"); }), HasSubstr("v.yaml:3: expected one YAML document"));
 }
+
+// Found by fuzz_mesh_loader: assimp's PLY reader hung (over 100 s) on a header without
+// end_header. Refused before assimp sees it.
+TEST(BadInputs, PlyHeaderWithoutEndHeaderIsRefused) {
+  test::ScopedTempDir dir;
+  write_bytes(dir / "open.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float xement vertex 3\nproperty float x\n"
+                                "property float y\nproperty float z\nelement face 1\nproperty list uchar int vert 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_THAT(error_of([&] { load_mesh(dir / "open.ply"); }), HasSubstr("open.ply: malformed PLY header: no 'end_header' line"));
+}

@@ -30,7 +30,7 @@ struct MeshBudget {
 std::uint64_t check_mesh_file(const std::filesystem::path& file, const MeshBudget& budget = {});
 
 //! The PLY part of check_mesh_file on the file's bytes (or its first part), for tests and
-//! fuzzing; `file_bytes` is the whole file's size. Not a PLY (no "ply" line): no check.
+//! fuzzing; `file_bytes` is the whole file's size. Not a PLY (no "ply" line): no check; a PLY header without end_header is refused.
 void check_ply_header(const std::filesystem::path& file, std::string_view head, std::uint64_t file_bytes,
                       const MeshBudget& budget = {});
 
