@@ -32,8 +32,10 @@ std::vector<std::string> ThreatMessage::validate() const {
   if (!all_finite(v_W) || v_W.norm() > kMaxThreatSpeed_mps)
     p.push_back("threat.v_W must be finite with |v| <= 1000 m/s, got " + vec(v_W));
   if (!std::isfinite(stamp_s)) p.push_back("threat.stamp_s must be finite, got " + format_number(stamp_s));
-  if (!std::isfinite(radius_m) || radius_m < 0.0 || radius_m > kMaxThreatRadius_m)
-    p.push_back("threat.radius_m must be in [0, 1000], got " + format_number(radius_m));
+  if (!std::isfinite(radius_m) || radius_m < 0.0)
+    p.push_back("threat.radius_m must be finite and >= 0, got " + format_number(radius_m));
+  else if (radius_m > kMaxThreatRadius_m)
+    p.push_back("threat.radius_m must be <= 1000, got " + format_number(radius_m));
   if (!covariance.allFinite()) p.push_back("threat.covariance must be finite");
   return p;
 }

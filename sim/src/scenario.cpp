@@ -59,6 +59,7 @@ std::vector<std::string> ScenarioSpec::validate() const {
   if (const double poses = static_cast<double>(planner.sampler.samples) * planner.poses_per_rollout; poses > kMaxRolloutPoses)
     p.push_back("planner.sampler.samples x planner.poses_per_rollout = " + format_number(poses) +
                 " rollout poses, more than the budget of " + format_number(kMaxRolloutPoses) + " (~0.6 GB): lower one of them");
+  add(config::range_problems(randomization, "randomization"), "");  // no validate() of its own
   add(vehicle.validate(), "vehicle.");
   add(body.validate(), "body.");
   add(dynamics.validate(), "dynamics.");

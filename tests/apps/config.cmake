@@ -7,7 +7,7 @@ if(TARGET omnidwa::sim)
   add_test(NAME config.set_out_of_range
     COMMAND $<TARGET_FILE:omnidwa_cli> run ${PROJECT_SOURCE_DIR}/scenarios/default.yaml --no-cache --set planner.sampler.samples=0)
   set_tests_properties(config.set_out_of_range PROPERTIES
-    PASS_REGULAR_EXPRESSION "--set planner.sampler.samples=0: planner.sampler.samples must be >= 1, got 0")
+    PASS_REGULAR_EXPRESSION "--set planner.sampler.samples=0: planner.sampler.samples must be in \\[1, 1000000\\], got 0")
   add_test(NAME config.set_unknown_key
     COMMAND $<TARGET_FILE:omnidwa_cli> run ${PROJECT_SOURCE_DIR}/scenarios/default.yaml --no-cache --set planner.sampler.sample=10)
   set_tests_properties(config.set_unknown_key PROPERTIES

@@ -144,7 +144,7 @@ TEST(BadInputs, ThreatVolumeIsBounded) {
   ThreatMessage huge;
   huge.radius_m = 1e300;
   EXPECT_FALSE(huge.is_valid());
-  EXPECT_THAT(huge.validate().at(0), HasSubstr("threat.radius_m must be in [0, 1000], got 1e+300"));
+  EXPECT_THAT(huge.validate().at(0), HasSubstr("threat.radius_m must be <= 1000, got 1e+300"));
   ThreatMessage fast;
   fast.v_W = Vec3(1e6, 0, 0);
   EXPECT_FALSE(fast.is_valid());

@@ -49,8 +49,8 @@ TEST(BadInputs, OverflowingNumbersAreOutOfRange) {
   EXPECT_THAT(error_with("planner.period_s=1e6"), HasSubstr("planner.period_s must be in [0.001, 1], got 1e+06"));
   EXPECT_THAT(error_with("planner.sampler.samples=10000000"),
               HasSubstr("planner.sampler.samples must be in [1, 1000000], got 10000000"));
-  EXPECT_THAT(error_with({"planner.sampler.samples=1000000", "planner.poses_per_rollout=20"}),
-              HasSubstr("planner.sampler.samples x planner.poses_per_rollout = 20000000 rollout poses"));
+  EXPECT_THAT(error_with(std::vector<std::string>{"planner.sampler.samples=1000000", "planner.poses_per_rollout=20"}),
+              HasSubstr("planner.sampler.samples x planner.poses_per_rollout = 2e+07 rollout poses, more than the budget of 1e+07"));
   // The values the ranges still allow load.
   EXPECT_EQ(error_with("simulation.timeout_s=3600"), "");
   EXPECT_EQ(error_with("planner.sampler.samples=100000"), "");  // 1e6 poses

@@ -182,9 +182,9 @@ TEST(ScenarioIo, SupervisorExperimentAndLabelsAreRead) {
 TEST(ScenarioIo, OutOfRangeValuesNameFileLineKeyAndRange) {
   // 'planner' is on line 7, 'sampler' on 8.
   EXPECT_THAT(error_of(base_text() + "planner:\n  sampler:\n    samples: 0\n"),
-              HasSubstr("bad.yaml:9: planner.sampler.samples must be >= 1, got 0"));
+              HasSubstr("bad.yaml:9: planner.sampler.samples must be in [1, 1000000], got 0"));
   EXPECT_THAT(error_of(base_text() + "supervisor: {stall_time_s: 0}\n"),
-              HasSubstr("bad.yaml:7: supervisor.stall_time_s must be finite and > 0, got 0"));
+              HasSubstr("bad.yaml:7: supervisor.stall_time_s must be in (0, 1e+05], got 0"));
   EXPECT_THAT(error_of(base_text() + "perception: {camera_params: {horizontal_fov_deg: 180}}\n"),
               HasSubstr("perception.camera_params.horizontal_fov_deg must be in (0, 180), got 180"));
   // stall_time_s moved to supervisor: (held once, in SupervisorParams).
@@ -204,7 +204,7 @@ TEST(ScenarioIo, SetOverridesUseTheSameChecks) {
     sim::parse_scenario_yaml(base_text(), "t.yaml", ".", {"planner.sampler.samples=0"});
     FAIL();
   } catch (const io::ConfigError& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr("--set planner.sampler.samples=0: planner.sampler.samples must be >= 1, got 0"));
+    EXPECT_THAT(std::string(e.what()), HasSubstr("--set planner.sampler.samples=0: planner.sampler.samples must be in [1, 1000000], got 0"));
   }
 }
 
