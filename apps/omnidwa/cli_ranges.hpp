@@ -21,6 +21,8 @@ inline CLI::Validator integer_in(std::string what, long long lo, long long hi = 
         if (r.ec == std::errc::result_out_of_range) return what + " is out of range, got " + s;
         if (r.ec != std::errc() || r.ptr != e) return what + " must be an integer, got '" + s + "'";
         if (v < lo || v > hi) {
+          // Only a lower limit shown when the upper one is just the type's (int, long long).
+          if (v < lo && hi >= std::numeric_limits<int>::max()) return what + " must be >= " + std::to_string(lo) + ", got " + s;
           if (hi == std::numeric_limits<long long>::max()) return what + " must be >= " + std::to_string(lo) + ", got " + s;
           return what + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + s;
         }

@@ -93,7 +93,7 @@ Registrar reg{{"sweep", "Grid search over the cost weights (paper III-C): grade 
                  sub.add_option("--grid", a->grid, "Weights to sweep: KEY=start:stop:step or KEY=value, comma-separated; "
                                                    "KEY = goal|path|head|look|clear|face or agile.KEY")->required();
                  add_set_option(sub, a->sets);
-                 sub.add_option("-n,--trials", a->n, "Trials per configuration (default 1)")->check(integer_in("-n", 1, 1000000));
+                 sub.add_option("-n,--trials", a->n, "Trials per configuration (default 1)")->check(integer_in("-n", 1, 2147483647));
                  sub.add_option("-j,--jobs", a->jobs, "Parallel trials (default: the number of cores)")->check(integer_in("-j", 1, 1024));
                  sub.add_option("--seed", a->seed, "Base seed: trial t of every configuration uses splitmix64(seed + t)")
                      ->check(integer_in("--seed", 0));

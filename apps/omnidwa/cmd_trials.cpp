@@ -135,7 +135,7 @@ Registrar reg{{"trials", "Run N randomised closed-loop trials of a scenario in p
                  auto a = std::make_shared<TrialsArgs>();
                  sub.add_option("scenario", a->scenario, "Scenario YAML file")->required();
                  add_set_option(sub, a->sets);
-                 sub.add_option("-n,--trials", a->n, "Number of trials")->required()->check(integer_in("-n", 1, 1000000));
+                 sub.add_option("-n,--trials", a->n, "Number of trials")->required()->check(integer_in("-n", 1, 2147483647));
                  sub.add_option("-j,--jobs", a->jobs, "Parallel trials (default: the number of cores)")->check(integer_in("-j", 1, 1024));
                  sub.add_option("--seed", a->seed, "Base seed; trial i uses splitmix64(seed + i) (default: the scenario's)")
                      ->check(integer_in("--seed", 0));
