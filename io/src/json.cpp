@@ -1,7 +1,11 @@
 #include "omnidwa/io/json.hpp"
 
 #include <cmath>
+#include <atomic>
 #include <fstream>
+#include <limits>
+
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -71,7 +75,7 @@ Json Json::parse(std::string_view text, std::string_view source) {
   Json j;
   try {
     j.impl_->v = nj::parse(text.begin(), text.end());
-  } catch (const nj::parse_error& e) {
+  } catch (const nj::exception& e) {  // syntax errors and numbers out of range (1e400): fuzz_sweep_json
     throw std::runtime_error(std::string(source) + ": invalid JSON: " + e.what());
   }
   return j;
@@ -125,6 +129,8 @@ double Json::get_double(std::string_view k) const {
 std::int64_t Json::get_int(std::string_view k) const {
   const nj& v = require(impl_->v, k);
   if (!v.is_number_integer()) throw std::runtime_error("json: '" + std::string(k) + "' is not an integer");
+  if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+    throw std::runtime_error("json: '" + std::string(k) + "' is beyond the 64-bit signed integers");
   return v.get<std::int64_t>();
 }
 std::string Json::get_string(std::string_view k) const {
@@ -170,14 +176,25 @@ void JsonLinesWriter::write(const Json& r) {
 }
 
 void write_text_file(const std::filesystem::path& file, std::string_view text) {
-  const auto tmp = file.string() + ".tmp";
+  // A temporary name of this process and call, so two writers never share one; readers see
+  // the old file or the whole new one, never a part.
+  static std::atomic<unsigned> counter{0};
+  const auto tmp = file.string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  const auto fail = [&](const std::string& why) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error(file.string() + ": " + why);
+  };
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
+    if (!out) fail("cannot open for writing");
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!out) throw std::runtime_error(file.string() + ": write failed");
+    out.close();
+    if (!out) fail("write failed (disk full?)");
   }
-  std::filesystem::rename(tmp, file);
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) fail("cannot rename the temporary file into place: " + ec.message());
 }
 
 }  // namespace omnidwa::io
