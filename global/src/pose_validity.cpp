@@ -81,7 +81,9 @@ void PoseValidity::ramp_margin_from(const Pose& start) {
   }
   ramp_ = true;
   ramp_origin_W_ = start.p_W;
-  ramp_m0_ = std::max(0.0, m0 - 1e-9);
+  // m0 < 0: the start is inside the inflation margin of O_u (the planner's margin recovery lets
+  // the vehicle be there); the start still passes, down to the bare spheres.
+  ramp_m0_ = std::max(-vehicle_.inflation_m, m0 - 1e-9);
 }
 
 double PoseValidity::max_sphere_displacement_m(const Pose& a, const Pose& b) const {

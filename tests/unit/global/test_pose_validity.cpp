@@ -86,4 +86,26 @@ TEST(PoseValidity, MotionCheckFindsAThinWallBetweenValidEnds) {
 }
 
 }  // namespace
+// A stalled start inside the inflation margin of O_u (margin recovery can leave the vehicle
+// there): with the margin ramp it is valid, and poses farther away need the full margin.
+TEST(PoseValidity, RampAdmitsAStartInsideTheInflationMarginOfUnknown) {
+  const VehicleModel v = test::omnicopter();
+  const KdTreeMap stat({Vec3(50, 50, 0)});
+  const Pose start(Vec3(0, 0, 1.5), Quat::Identity());
+  // An O_u point 1 cm inside sphere 0's inflated radius.
+  const Vec3 c0 = start.transform(v.spheres[0].center_B);
+  const KdTreeMap unk({c0 + Vec3(v.inflated_radius(0) - 0.01, 0, 0)});
+  PoseValidity pv(v, &stat, &unk, 0.25);
+  EXPECT_FALSE(pv.valid(start));
+  pv.ramp_margin_from(start);
+  EXPECT_TRUE(pv.valid(start));
+  // Moving towards the point is not valid (the margin grows with the distance from the start).
+  EXPECT_FALSE(pv.valid(Pose(Vec3(0.05, 0, 1.5), Quat::Identity())));
+  // The bare spheres still bound it: a start whose bare sphere holds the point stays invalid.
+  const KdTreeMap inside({c0 + Vec3(v.spheres[0].radius_m - 0.01, 0, 0)});
+  PoseValidity pv2(v, &stat, &inside, 0.25);
+  pv2.ramp_margin_from(start);
+  EXPECT_FALSE(pv2.valid(start));
+}
+
 }  // namespace omnidwa::global

@@ -43,8 +43,9 @@ class PoseValidity {
   //! The contact that makes T_W_B invalid, or none when valid.
   std::optional<Contact> first_contact(const Pose& T_W_B) const;
   //! With a margin: from now on the margin at a pose is min(margin, m0 + |p - start|), m0 the
-  //! largest margin (>= 0) the start pose itself has, so a start nearer than the margin (but
-  //! valid by eq. 1) can leave. No-op without a margin.
+  //! largest margin the start pose itself has (down to -inflation_m: a start inside the
+  //! inflation margin of O_u, where margin recovery may have left the vehicle), so a start
+  //! nearer than the margin can leave. No-op without a margin.
   void ramp_margin_from(const Pose& start);
   //! An upper bound of how far any sphere centre moves from a to b: |dp| + angle(qa, qb) max|c_i|.
   double max_sphere_displacement_m(const Pose& a, const Pose& b) const;
