@@ -26,6 +26,12 @@ add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 if(OMNIDWA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen's Memory.h assumes glibc malloc is 16-byte aligned only when __SANITIZE_ADDRESS__ is
+  # not defined; under ASan it switches to its own offset ("handmade") aligned malloc. libompl.so
+  # (not sanitized) then frees with plain free() an Eigen buffer that our instrumented code
+  # allocated (ProjectionMatrix::ComputeRandom): a bad-free that exists only in this build. ASan's
+  # malloc is 16-byte aligned on x86-64, so keep Eigen on plain malloc as in every other build.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 if(OMNIDWA_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -33,6 +39,7 @@ if(OMNIDWA_FUZZ)
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)  # see OMNIDWA_SANITIZE above
 endif()
 if(OMNIDWA_NATIVE)
   add_compile_options(-march=native)

@@ -31,6 +31,7 @@ add_library(omnidwa_core
   src/unknown_obstacles.cpp
   src/evasion.cpp
   src/supervisor.cpp
+  src/blockage.cpp
   src/autonomy_stack.cpp
   src/tracking.cpp
   src/config/schema.cpp

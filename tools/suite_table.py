@@ -4,7 +4,7 @@
     /usr/bin/python3 tools/suite_table.py DIR [DIR ...]
 
 Each DIR is an `omnidwa trials --out DIR` folder (trials.json + trial_NNN/log.jsonl). Columns:
-successes / trials, collisions, stalled, the 95 % Wilson lower bound of the success rate, the
+successes / trials, collisions, stalled / blocked / timeout, the 95 % Wilson lower bound of the success rate, the
 smallest ground-truth clearance over all trials, the mean of the trials' mean heading errors,
 the largest tilt (body z from world z, from pose.q of every cycle of log.jsonl) and the p99 of
 the Agile cycles' planning time (cycles whose mode is agile, over all trials; '-' if none).
@@ -47,7 +47,8 @@ def row(folder):
     a = p99(agile_ms)
     return {
         "name": t["scenario"], "n": t["trials"], "ok": t["successes"], "coll": outcomes.get("collision", 0),
-        "stall": outcomes.get("stalled", 0), "wilson": t["wilson_low"], "clear": clear, "heading": heading,
+        "stall": outcomes.get("stalled", 0), "blocked": outcomes.get("blocked", 0),
+        "timeout": outcomes.get("timeout", 0), "wilson": t["wilson_low"], "clear": clear, "heading": heading,
         "tilt": tilt, "agile_p99": a, "agile_n": len(agile_ms),
     }
 
@@ -57,11 +58,11 @@ def main(argv):
         print(__doc__, file=sys.stderr)
         return 2
     rows = [row(Path(d)) for d in argv[1:]]
-    print("| scenario | success | collisions | stalled | Wilson low | min clearance [m] | mean heading [deg] | max tilt [deg] | Agile p99 [ms] |")
+    print("| scenario | success | collisions | stalled / blocked / timeout | Wilson low | min clearance [m] | mean heading [deg] | max tilt [deg] | Agile p99 [ms] |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
         a = "-" if r["agile_p99"] is None else f"{r['agile_p99']:.2f}"
-        print(f"| {r['name']} | {r['ok']}/{r['n']} | {r['coll']} | {r['stall']} | {100 * r['wilson']:.1f} % | "
+        print(f"| {r['name']} | {r['ok']}/{r['n']} | {r['coll']} | {r['stall']} / {r['blocked']} / {r['timeout']} | {100 * r['wilson']:.1f} % | "
               f"{r['clear']:.3f} | {r['heading']:.1f} | {r['tilt']:.1f} | {a} |")
     n = sum(r["n"] for r in rows)
     c = sum(r["coll"] for r in rows)

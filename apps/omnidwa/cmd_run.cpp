@@ -129,6 +129,7 @@ int run(const RunArgs& a) {
   } else {
     const auto& m = r.metrics;
     fmt::print("\n  {:<28} {}\n", "outcome", to_string(r.outcome));
+    if (r.has_stop) fmt::print("  {:<28} {}\n", "stopped by", r.stop.text());
     fmt::print("  {:<28} {}\n", "ground-truth collisions", r.collisions);
     fmt::print("  {:<28} {:.3f} m (max {:.3f} m)\n", "mean cross-track error", m.cross_track_mean_m, m.cross_track_max_m);
     fmt::print("  {:<28} {:.2f} deg\n", "mean heading error", m.heading_error_mean_deg);

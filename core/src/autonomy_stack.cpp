@@ -118,6 +118,8 @@ CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& odometry) {
   else if (config_.threat_source == ThreatSource::Tracker)
     threats_ = tracker_.threats(t_s);
   Obstacles obstacles{&map_->local(), config_.unknown_obstacles ? &unknown_.query() : nullptr};
+  record_.relevant_unknown_points.reset();
+  record_.facing_axis_W = Vec3::Zero();
   if (config_.planner.braking_rule && config_.unknown_obstacles) {
     observed_.expire(t_s);
     obstacles.observed = &observed_;
@@ -165,7 +167,11 @@ CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& odometry) {
     if (const DistanceQuery* sub = relevant_.update(unknown_.query(), test)) {
       obstacles.unknown_costs = sub;
       last_costs_ = sub;
+      record_.relevant_unknown_points = sub->size();
+    } else {
+      record_.relevant_unknown_points = unknown_.size();
     }
+    record_.facing_axis_W = d;
   }
   const auto c0 = std::chrono::steady_clock::now();
   supervisor_.step(t_s, odometry, path_, obstacles, evasion_obstacles, threats_, rng_, record_.out);

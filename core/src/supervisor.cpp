@@ -95,7 +95,10 @@ void Supervisor::reset() {
 // issue 14: stall recovery gave up.
 void Supervisor::block(double now_s, const VehicleState& state, std::string detail, SupervisorOutput& out) {
   active_ = EvasionPlan{};
-  transition(out, SupervisorState::Stalled, TransitionReason::Blocked, std::move(detail), now_s);
+  Transition& tr = transition(out, SupervisorState::Stalled, TransitionReason::Blocked, std::move(detail), now_s);
+  tr.has_blockage = true;
+  tr.blockage = stall_window_.report(state.T_W_B.p_W);
+  tr.detail += "; blocked by " + tr.blockage.text();
   out.command = brake(state);
   out.state = state_;
 }
@@ -328,16 +331,23 @@ void Supervisor::step(double now_s, const VehicleState& state, const GlobalPath&
   }
   // Stall detection on the planner's (monotonic) path progress.
   const double p = out.plan.progress_m;
-  if (!stall_ref_valid_ || p >= stall_ref_progress_m_ + params_.stall_progress_m) {
+  const bool progressed = !stall_ref_valid_ || p >= stall_ref_progress_m_ + params_.stall_progress_m;
+  if (progressed) {
     stall_ref_valid_ = true;
     stall_ref_progress_m_ = p;
     stall_ref_time_s_ = now_s;
-  } else if (now_s - stall_ref_time_s_ >= params_.stall_time_s) {
-    transition(out, SupervisorState::Stalled, TransitionReason::Stalled,
+    stall_window_.reset();
+  }
+  stall_window_.add(out.plan.counts, p);
+  if (!progressed && now_s - stall_ref_time_s_ >= params_.stall_time_s) {
+    Transition& tr = transition(out, SupervisorState::Stalled, TransitionReason::Stalled,
                "stalled: progress grew " + fmt("%.3f", p - stall_ref_progress_m_) + " m in " +
                    fmt("%.1f", now_s - stall_ref_time_s_) + " s (needs " + fmt("%.3f", params_.stall_progress_m) +
                    " m)",
                now_s);
+    tr.has_blockage = true;
+    tr.blockage = stall_window_.report(state.T_W_B.p_W);
+    tr.detail += "; blocked by " + tr.blockage.text();
     out.command = brake(state);
   }
   finish();

@@ -29,8 +29,40 @@ RecoveryResult DetourPlanner::plan_detour(const RecoveryRequest& rq) {
   const GlobalPath& path = *rq.path;
   const RecoveryParams& P = *rq.params;
   const double scale = rq.attempt + 1.0;
+  // The search is over level poses. Its start: the stalled pose's level pose, or (a tilted
+  // vehicle wedged between obstacles, whose level pose collides, or from which no motion is
+  // free) the nearest level pose within 0.5 m, yaw within 45 deg, that the vehicle reaches from
+  // its true pose by a straight motion valid by eq. 1 with both maps' inflation ramped in from
+  // what the true pose has (the DWA's margin recovery may have left it inside either inflation
+  // margin). Preferred: a start clear of both inflations and of the detour's margin from O_u
+  // (out of the wedge); else the nearest reachable one. The detour's margin applies from there.
+  const Pose actual = rq.T_W_B;
+  const double res_m = base_.motion_resolution_m > 0 ? base_.motion_resolution_m : vehicle_.inflation_m;
+  PoseValidity leave(vehicle_, rq.static_map, rq.unknown, 0.0);
+  leave.ramp_margin_from(actual, 1.0, true);
+  const PoseValidity clear(vehicle_, rq.static_map, rq.unknown, P.unknown_margin_m);
+  const Pose level = level_pose(actual);
+  Pose start = level;
+  bool start_ok = false;
+  for (int pass = 0; pass < 2 && !start_ok; ++pass)
+    for (double r = 0.0; !start_ok && r <= 0.5 + 1e-9; r += 0.05)
+      for (double dyaw_deg : {0.0, 20.0, -20.0, 45.0, -45.0})
+        for (int dx = -1; dx <= 1 && !start_ok; ++dx)
+          for (int dy = -1; dy <= 1 && !start_ok; ++dy)
+            for (int dz = -1; dz <= 1 && !start_ok; ++dz) {
+              if ((dx == 0 && dy == 0 && dz == 0) != (r == 0.0)) continue;
+              const Quat q = Quat(Eigen::AngleAxisd(dyaw_deg * kPi / 180.0, Vec3::UnitZ())) * level.q_W_B;
+              const Vec3 off = r == 0.0 ? Vec3::Zero() : Vec3(r * Vec3(dx, dy, dz).normalized());
+              const Pose c{level.p_W + off, q.normalized()};
+              if ((pass == 0 ? clear.valid(c) : leave.valid(c)) && leave.motion_valid(actual, c, res_m)) start = c, start_ok = true;
+            }
+  if (!start_ok) {
+    const auto c = leave.first_contact(level);
+    out.reason = "no level pose within 0.5 m of the stalled pose reachable from it" + (c ? " (level pose: " + c->text() + ")" : std::string());
+    return out;
+  }
   PoseValidity validity(vehicle_, rq.static_map, rq.unknown, P.unknown_margin_m);
-  validity.ramp_margin_from(level_pose(rq.T_W_B));
+  validity.ramp_margin_from(start, P.unknown_margin_ramp_per_m, true, P.margin_hold_m);
 
   // Rejoin point: the first valid level pose at or beyond s + ahead.
   double s = std::min(path.length(), rq.stalled_at_m + P.rejoin_ahead_m * scale);
@@ -51,12 +83,25 @@ RecoveryResult DetourPlanner::plan_detour(const RecoveryRequest& rq) {
   s = std::min(s, path.length());
 
   GlobalPlannerParams gp = base_;
+  switch (P.planner) {
+    case DetourSearch::RrtConnect: gp.planner = PlannerKind::RrtConnect; break;
+    case DetourSearch::BitStar: gp.planner = PlannerKind::BitStar; break;
+    case DetourSearch::RrtStar: gp.planner = PlannerKind::RrtStar; break;
+    case DetourSearch::InformedRrtStar: gp.planner = PlannerKind::InformedRrtStar; break;
+  }
   gp.iterations = P.iterations;
   gp.time_s = P.time_budget_s;
   gp.unknown_margin_m = P.unknown_margin_m;
-  gp.goal_yaw = rq.unknown != nullptr;  // O_u on: keep looking the way the mission goes
+  gp.unknown_margin_ramp_per_m = P.unknown_margin_ramp_per_m;
+  gp.margin_hold_m = P.margin_hold_m;
+  gp.admit_start_in_inflation = true;  // ramps from `start`, as `validity` above
+  // O_u on: keep looking the way the mission goes, from the start on (no blend from the current
+  // yaw: a detour re-planned from a yaw the face term turned would otherwise carry that yaw on,
+  // turn the facing rule's "ahead" axis towards the obstacle beside, and the face term further).
+  gp.goal_yaw = rq.unknown != nullptr;
+  if (gp.goal_yaw) gp.blend_m = 0.0;
   gp.seed = base_.seed * 1000003ull + static_cast<std::uint64_t>(calls_);
-  Vec3 lo = rq.T_W_B.p_W.cwiseMin(rejoin.p_W), hi = rq.T_W_B.p_W.cwiseMax(rejoin.p_W);
+  Vec3 lo = start.p_W.cwiseMin(rejoin.p_W), hi = start.p_W.cwiseMax(rejoin.p_W);
   for (std::size_t i = 0; i < path.size(); ++i) {
     const double a = path.arc_length_at(i);
     if (a >= rq.stalled_at_m && a <= s) lo = lo.cwiseMin(path.waypoints()[i].p_W), hi = hi.cwiseMax(path.waypoints()[i].p_W);
@@ -65,12 +110,20 @@ RecoveryResult DetourPlanner::plan_detour(const RecoveryRequest& rq) {
   gp.bounds_lo_W = lo - Vec3::Constant(margin);
   gp.bounds_hi_W = hi + Vec3::Constant(margin);
 
-  const PathPlanResult r = plan_path(vehicle_, *rq.static_map, rq.unknown, rq.T_W_B, rejoin, gp);
+  const PathPlanResult r = plan_path(vehicle_, *rq.static_map, rq.unknown, start, rejoin, gp);
   if (!r.ok()) {
     out.reason = "rejoin s=" + num(s) + " m, box +-" + num(margin) + " m: " + std::string(to_string(r.status)) + ": " + r.message;
     return out;
   }
-  out.detour = r.waypoints;
+  // From the true pose to the level start (checked above), then the planned path.
+  if ((start.p_W - actual.p_W).norm() > 1e-9 || start.q_W_B.angularDistance(actual.q_W_B) > 1e-9) {
+    const int n = std::max(1, static_cast<int>(std::ceil((start.p_W - actual.p_W).norm() / gp.spacing_m)));
+    for (int i = 0; i < n; ++i) {
+      const Pose T = interpolate(actual, start, static_cast<double>(i) / n);
+      out.detour.push_back({T.p_W, T.q_W_B});
+    }
+  }
+  out.detour.insert(out.detour.end(), r.waypoints.begin(), r.waypoints.end());
   out.rejoin_arc_m = s;
   // What the camera saw of it (O_u on).
   double len = 0.0, seen = 0.0;
@@ -81,7 +134,7 @@ RecoveryResult DetourPlanner::plan_detour(const RecoveryRequest& rq) {
     len += (out.detour[i].p_W - out.detour[i - 1].p_W).norm();
     if (!all_seen || rq.observed == nullptr) continue;
     const Vec3& p = out.detour[i].p_W;
-    if ((p - rq.T_W_B.p_W).norm() <= reach || rq.observed->observed_free(p, margin_obs)) seen = len;
+    if ((p - actual.p_W).norm() <= reach || rq.observed->observed_free(p, margin_obs)) seen = len;
     else all_seen = false;
   }
   out.observed_m = rq.observed == nullptr ? len : seen;

@@ -18,6 +18,7 @@
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 
@@ -49,9 +50,10 @@ Quat yaw_quat(double yaw) { return Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())); 
 // a seed gives the same samples whatever else OMPL's global RNG has been asked for.
 class SeededSampler final : public ob::StateSampler {
  public:
-  SeededSampler(const ob::StateSpace* space, std::uint64_t seed, Vec3 lo, Vec3 hi, double yaw_w)
-      : ob::StateSampler(space), gen_(seed), lo_(lo), hi_(hi), yaw_w_(yaw_w) {}
+  SeededSampler(const ob::StateSpace* space, std::uint64_t seed, Vec3 lo, Vec3 hi, double yaw_w, std::uint64_t* draws)
+      : ob::StateSampler(space), gen_(seed), lo_(lo), hi_(hi), yaw_w_(yaw_w), draws_(draws) {}
   void sampleUniform(ob::State* s) override {
+    ++*draws_;
     double* r = pos(s);
     for (int i = 0; i < 3; ++i) r[i] = uniform(lo_[i], hi_[i]);
     yaw(s) = uniform(-kPi, kPi);
@@ -80,6 +82,7 @@ class SeededSampler final : public ob::StateSampler {
   std::mt19937_64 gen_;
   Vec3 lo_, hi_;
   double yaw_w_;
+  std::uint64_t* draws_;  // the space's count of uniform draws (RRT-Connect's iterations)
 };
 
 // R^3 x SO(2) whose default sampler is seeded: every sampler it hands out (the planners', the
@@ -98,14 +101,17 @@ class PoseYawSpace final : public ob::CompoundStateSpace {
     setName("R3xSO2");
   }
   ob::StateSamplerPtr allocDefaultStateSampler() const override {
-    return std::make_shared<SeededSampler>(this, seed_ * 0x9E3779B97F4A7C15ull + count_++, lo_, hi_, yaw_w_);
+    return std::make_shared<SeededSampler>(this, seed_ * 0x9E3779B97F4A7C15ull + count_++, lo_, hi_, yaw_w_, &draws_);
   }
+  //! Uniform samples drawn so far by every sampler of this space.
+  std::uint64_t draws() const { return draws_; }
 
  private:
   Vec3 lo_, hi_;
   double yaw_w_;
   std::uint64_t seed_;
   mutable std::uint64_t count_ = 0;
+  mutable std::uint64_t draws_ = 0;
 };
 
 Pose to_pose(const ob::State* s) {
@@ -249,12 +255,13 @@ const char* to_string(PlannerKind k) {
     case PlannerKind::RrtStar: return "rrtstar";
     case PlannerKind::InformedRrtStar: return "informed_rrtstar";
     case PlannerKind::BitStar: return "bitstar";
+    case PlannerKind::RrtConnect: return "rrtconnect";
   }
   return "?";
 }
 
 bool parse_planner_kind(std::string_view name, PlannerKind* kind) {
-  for (PlannerKind k : {PlannerKind::RrtStar, PlannerKind::InformedRrtStar, PlannerKind::BitStar})
+  for (PlannerKind k : {PlannerKind::RrtStar, PlannerKind::InformedRrtStar, PlannerKind::BitStar, PlannerKind::RrtConnect})
     if (name == to_string(k)) {
       *kind = k;
       return true;
@@ -287,7 +294,12 @@ std::vector<std::string> GlobalPlannerParams::validate(const std::string& prefix
   if (!(std::isfinite(range_m) && range_m >= 0)) bad("range_m", "must be >= 0, got " + format_number(range_m));
   if (!(std::isfinite(unknown_margin_m) && unknown_margin_m >= 0))
     bad("unknown_margin_m", "must be >= 0, got " + format_number(unknown_margin_m));
+  if (!(std::isfinite(unknown_margin_ramp_per_m) && unknown_margin_ramp_per_m > 0))
+    bad("unknown_margin_ramp_per_m", "must be > 0, got " + format_number(unknown_margin_ramp_per_m));
+  if (!(std::isfinite(margin_hold_m) && margin_hold_m >= 0)) bad("margin_hold_m", "must be >= 0, got " + format_number(margin_hold_m));
   if (!(std::isfinite(blend_m) && blend_m >= 0)) bad("blend_m", "must be >= 0, got " + format_number(blend_m));
+  if (has_ramp_origin && (!all_finite(ramp_origin_W.p_W) || !ramp_origin_W.q_W_B.coeffs().allFinite()))
+    bad("ramp_origin_W", "must be finite");
   if (!all_finite(bounds_lo_W) || !all_finite(bounds_hi_W) || !(bounds_lo_W.array() < bounds_hi_W.array()).all())
     bad("bounds", "must be finite with lo < hi on every axis, got " + vec_text(bounds_lo_W) + " .. " + vec_text(bounds_hi_W));
   return p;
@@ -311,7 +323,8 @@ PathPlanResult plan_path(const VehicleModel& vehicle, const DistanceQuery& stati
   PoseValidity validity(vehicle, &static_map, unknown, params.unknown_margin_m);
   const double res_m = params.motion_resolution_m > 0 ? params.motion_resolution_m : vehicle.inflation_m;
   const Pose start = level_pose(start_W), goal = level_pose(goal_W);
-  validity.ramp_margin_from(start);
+  validity.ramp_margin_from(params.has_ramp_origin ? params.ramp_origin_W : start, params.unknown_margin_ramp_per_m,
+                           params.admit_start_in_inflation, params.margin_hold_m);
   auto inside = [&](const Vec3& p) { return (p.array() >= params.bounds_lo_W.array()).all() && (p.array() <= params.bounds_hi_W.array()).all(); };
   for (const auto& [T, what] : {std::pair{start, "start"}, std::pair{goal, "goal"}}) {
     if (!inside(T.p_W)) {
@@ -349,6 +362,12 @@ PathPlanResult plan_path(const VehicleModel& vehicle, const DistanceQuery& stati
   if (params.planner == PlannerKind::BitStar) {
     auto p = std::make_shared<og::BITstar>(si);
     iterations = [p] { return p->numIterations(); };
+    planner = p;
+  } else if (params.planner == PlannerKind::RrtConnect) {
+    auto p = std::make_shared<Seeded<og::RRTConnect>>(si, rng_seed);
+    if (params.range_m > 0) p->setRange(params.range_m);
+    const PoseYawSpace* sp = space.get();
+    iterations = [sp] { return static_cast<unsigned>(std::min<std::uint64_t>(sp->draws(), ~0u)); };
     planner = p;
   } else {
     std::shared_ptr<og::RRTstar> p;
@@ -417,14 +436,18 @@ PathPlanResult plan_path(const VehicleModel& vehicle, const DistanceQuery& stati
     }
     res.waypoints = std::move(dense);
   }
-  if (params.tangent_yaw || params.goal_yaw) {
-    std::vector<Waypoint> t =
-        params.goal_yaw ? with_goal_yaw(res.waypoints, params.blend_m) : with_tangent_yaw(res.waypoints, params.blend_m);
-    if (dense_path_valid(t, validity, res_m)) {
-      res.waypoints = std::move(t);
-      res.tangent_yaw = true;
-    }
+  // Orientation: the goal's yaw (goal_yaw), else the tangent's (tangent_yaw, or goal_yaw's
+  // fallback), else the planned yaw; each kept only if the dense path still passes the check.
+  bool reyawed = false;
+  if (params.goal_yaw) {
+    std::vector<Waypoint> t = with_goal_yaw(res.waypoints, params.blend_m);
+    if (dense_path_valid(t, validity, res_m)) res.waypoints = std::move(t), reyawed = true;
   }
+  if (!reyawed && (params.tangent_yaw || params.goal_yaw)) {
+    std::vector<Waypoint> t = with_tangent_yaw(res.waypoints, params.blend_m);
+    if (dense_path_valid(t, validity, res_m)) res.waypoints = std::move(t), reyawed = true;
+  }
+  res.tangent_yaw = reyawed;
   std::vector<Pose> out;
   for (const auto& w : res.waypoints) out.push_back({w.p_W, w.q_W_B});
   res.length_m = length_of(out);

@@ -42,9 +42,15 @@ PoseValidity::PoseValidity(const VehicleModel& vehicle, const DistanceQuery* sta
 }
 
 bool PoseValidity::valid(const Pose& T) const {
-  if (checker_.pose_collides(T, *static_map_)) return false;
+  const double ms = static_margin_at(T.p_W);
+  if (ms == 0.0) {
+    if (checker_.pose_collides(T, *static_map_)) return false;
+  } else {
+    for (std::size_t i = 0; i < vehicle_.spheres.size(); ++i)
+      if (static_map_->any_closer_than(T.transform(vehicle_.spheres[i].center_B), vehicle_.inflated_radius(i) + ms)) return false;
+  }
   if (unknown_ == nullptr) return true;
-  if (unknown_margin_m_ == 0.0) return !checker_.pose_collides(T, *unknown_);
+  if (unknown_margin_m_ == 0.0 && !ramp_) return !checker_.pose_collides(T, *unknown_);
   const double m = margin_at(T.p_W);
   if (!unknown_->any_closer_than(T.transform(bound_.center_B), bound_.radius_m + vehicle_.inflation_m + m)) return true;
   for (std::size_t i = 0; i < vehicle_.spheres.size(); ++i)
@@ -56,7 +62,7 @@ std::optional<Contact> PoseValidity::first_contact(const Pose& T) const {
   for (std::size_t i = 0; i < vehicle_.spheres.size(); ++i) {
     const Vec3 c = T.p_W + T.q_W_B * vehicle_.spheres[i].center_B;
     for (const DistanceQuery* m : {static_map_, unknown_}) {
-      const double r = vehicle_.inflated_radius(i) + (m == unknown_ ? margin_at(T.p_W) : 0.0);
+      const double r = vehicle_.inflated_radius(i) + (m == unknown_ ? margin_at(T.p_W) : static_margin_at(T.p_W));
       if (m == nullptr || !m->any_closer_than(c, r)) continue;
       std::size_t idx = 0;
       m->nearest_squared(c, &idx);
@@ -72,18 +78,31 @@ std::optional<Contact> PoseValidity::first_contact(const Pose& T) const {
   return std::nullopt;
 }
 
-void PoseValidity::ramp_margin_from(const Pose& start) {
-  if (unknown_ == nullptr || unknown_margin_m_ == 0.0) return;
-  double m0 = unknown_margin_m_;
-  for (std::size_t i = 0; i < vehicle_.spheres.size(); ++i) {
-    const double d2 = unknown_->nearest_squared(start.transform(vehicle_.spheres[i].center_B));
-    m0 = std::min(m0, std::sqrt(d2) - vehicle_.inflated_radius(i));
+double PoseValidity::largest_margin(const VehicleModel& v, const DistanceQuery& m, const Pose& T, double cap) {
+  double m0 = cap;
+  for (std::size_t i = 0; i < v.spheres.size(); ++i) {
+    const double d2 = m.nearest_squared(T.transform(v.spheres[i].center_B));
+    m0 = std::min(m0, std::sqrt(d2) - v.inflated_radius(i));
   }
-  ramp_ = true;
+  return m0;
+}
+
+void PoseValidity::ramp_margin_from(const Pose& start, double rate_per_m, bool static_too, double hold_m) {
+  if (!(rate_per_m > 0.0) || !std::isfinite(rate_per_m))
+    throw std::invalid_argument("PoseValidity::ramp_margin_from: rate_per_m must be > 0");
+  if (!(hold_m >= 0.0) || !std::isfinite(hold_m)) throw std::invalid_argument("PoseValidity::ramp_margin_from: hold_m must be >= 0");
+  ramp_rate_ = rate_per_m;
+  ramp_hold_m_ = hold_m;
   ramp_origin_W_ = start.p_W;
-  // m0 < 0: the start is inside the inflation margin of O_u (the planner's margin recovery lets
-  // the vehicle be there); the start still passes, down to the bare spheres.
-  ramp_m0_ = std::max(-vehicle_.inflation_m, m0 - 1e-9);
+  // m0 < 0: the start is inside the inflation margin (the planner's margin recovery lets the
+  // vehicle be there); the start still passes, down to the bare spheres.
+  if (static_too) {
+    ramp_static_ = true;
+    ramp_s0_ = std::max(-vehicle_.inflation_m, largest_margin(vehicle_, *static_map_, start, 0.0) - 1e-9);
+  }
+  if (unknown_ == nullptr) return;
+  ramp_ = true;
+  ramp_m0_ = std::max(-vehicle_.inflation_m, largest_margin(vehicle_, *unknown_, start, unknown_margin_m_) - 1e-9);
 }
 
 double PoseValidity::max_sphere_displacement_m(const Pose& a, const Pose& b) const {

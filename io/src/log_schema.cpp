@@ -82,6 +82,23 @@ Json transition_json(const Transition& tr) {
     j.set("transition.candidate_angle_deg", tr.candidate_angle_deg);
   }
   if (tr.candidates >= 0) j.set("transition.candidates", tr.candidates);
+  if (tr.has_blockage) j.set("transition.blockage", blockage_json(tr.blockage));
+  return j;
+}
+
+Json blockage_json(const Blockage& b) {
+  Json j;
+  j.set("blocked_by", to_string(b.blocked_by));
+  j.set("position", std::vector<double>{b.p_W.x(), b.p_W.y(), b.p_W.z()});
+  j.set("arc_length_m", b.arc_length_m);
+  j.set("cycles", b.cycles);
+  j.set("sampled", b.sampled);
+  j.set("feasible", b.feasible);
+  j.set("rejected_static", b.rejected_static);
+  j.set("rejected_unknown", b.rejected_unknown);
+  j.set("rejected_tilt", b.rejected_tilt);
+  j.set("rejected_unobserved", b.rejected_unobserved);
+  j.set("text", b.text());
   return j;
 }
 
@@ -97,6 +114,10 @@ Json cycle_json(const CycleRecord& c) {
   r.set("pose", pose_json(c.state.T_W_B));
   r.set("twist", twist_vec(c.state.twist_B));
   r.set("command", twist_vec(out.command));
+  if (c.relevant_unknown_points) {
+    r.set("facing.relevant_points", *c.relevant_unknown_points);
+    r.set("facing.axis", std::vector<double>{c.facing_axis_W.x(), c.facing_axis_W.y(), c.facing_axis_W.z()});
+  }
   r.set("state", to_string(out.state));
   r.set("mode", to_string(out.mode));
   r.set("status", out.planned ? to_string(plan.status) : "not_planned");

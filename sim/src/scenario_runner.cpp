@@ -53,6 +53,7 @@ io::Json summary_json(const TrialResult& r) {
   io::Json ev = io::Json::array();
   for (const auto& e : r.events) ev.push(io::Json().set("t", e.time_s).set("what", e.what));
   j.set("events", ev);
+  if (r.has_stop) j.set("stop", io::blockage_json(r.stop));
   return j;
 }
 
@@ -227,6 +228,9 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
         res.events.push_back({t, "goal reached"});
         break;
       }
+      if (out.state == SupervisorState::Stalled)  // issue 17: say why it stopped
+        for (const auto& tr : out.transitions_this_step)
+          if (tr.has_blockage) res.has_stop = true, res.stop = tr.blockage;
       if (out.state == SupervisorState::Stalled && stack.recovery().blocked()) {  // issue 14
         res.outcome = Outcome::Blocked;
         res.events.push_back({t, stack.recovery().blocked_reason()});

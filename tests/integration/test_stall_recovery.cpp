@@ -30,6 +30,12 @@ TEST(StallRecovery, BoxCentredOnThePathStallsWithoutAndDetoursWith) {
   const auto off = fly("scenarios/escape/box_centred.yaml", 21, {"recovery.enabled=false"});
   EXPECT_EQ(off.outcome, sim::Outcome::Stalled);  // the paper's local minimum
   EXPECT_EQ(count_events(off, "detour"), 0);
+  // Why it stopped (issue 17): the box ahead, which is in the static map, where it stood.
+  ASSERT_TRUE(off.has_stop);
+  EXPECT_EQ(off.stop.blocked_by, BlockedBy::StaticMap);
+  EXPECT_GT(off.stop.rejected_static, 0u);
+  EXPECT_EQ(sim::summary_json(off).get("stop").get_string("blocked_by"), "static_map");
+  EXPECT_LT(off.stop.p_W.x(), 5.0);
   const auto on = fly("scenarios/escape/box_centred.yaml", 21);
   EXPECT_EQ(on.outcome, sim::Outcome::Success);
   EXPECT_EQ(on.collisions, 0);
@@ -42,6 +48,8 @@ TEST(StallRecovery, ClosedRoomEndsBlockedNotTimeout) {
   EXPECT_EQ(r.collisions, 0);
   EXPECT_GE(count_events(r, "-> stalled: blocked: no way past s="), 1);
   EXPECT_GE(count_events(r, "attempt 3: "), 1);  // every attempt was made
+  ASSERT_TRUE(r.has_stop);
+  EXPECT_EQ(r.stop.blocked_by, BlockedBy::StaticMap);  // the walls are in the map
 }
 
 TEST(StallRecovery, FreeFlightIsUnchangedWithRecoveryOn) {

@@ -101,7 +101,7 @@ def main(argv):
         lines.append(f"| {exp} | {what} | {paper} | {ours} |")
     if res.trial_sets:
         lines += ["", "## Trial sets", "",
-                  "| scenario | trials | success (95 % Wilson) | outcomes s/c/t/st | cross-track mean [m] | heading [deg] | look-ahead [deg] | min clearance [m] |",
+                  "| scenario | trials | success (95 % Wilson) | outcomes s/c/t/st/b | cross-track mean [m] | heading [deg] | look-ahead [deg] | min clearance [m] |",
                   "| --- | --- | --- | --- | --- | --- | --- | --- |"]
         for t in res.trial_sets:
             d = t["data"]
@@ -109,7 +109,7 @@ def main(argv):
             lines.append(
                 f"| {name_of_set(t)} | {d.get('trials')} | {100 * float(d.get('success_rate', 0)):.1f} % "
                 f"[{100 * float(d.get('wilson_low', 0)):.1f}, {100 * float(d.get('wilson_high', 1)):.1f}] | "
-                f"{o.get('success', 0)}/{o.get('collision', 0)}/{o.get('timeout', 0)}/{o.get('stalled', 0)} | "
+                f"{o.get('success', 0)}/{o.get('collision', 0)}/{o.get('timeout', 0)}/{o.get('stalled', 0)}/{o.get('blocked', 0)} | "
                 f"{fmt(metric(t, 'cross_track_mean_m'), 4)} | {fmt(metric(t, 'heading_error_mean_deg'), 2)} | "
                 f"{fmt(metric(t, 'lookahead_error_mean_deg'), 2)} | {fmt(metric(t, 'min_clearance_m', 'median'), 3)} |")
     if res.trial_sets:

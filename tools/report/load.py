@@ -170,7 +170,7 @@ def run_as_set(run):
     metrics = {k: {"mean": v, "median": v, "p95": v} for k, v in s.items() if isinstance(v, (int, float))}
     data = {"scenario": s.get("scenario", os.path.basename(run["dir"])), "trials": 1,
             "successes": int(outcome == "success"), "success_rate": float(outcome == "success"),
-            "outcomes": {k: int(outcome == k) for k in ("success", "collision", "timeout", "stalled")},
+            "outcomes": {k: int(outcome == k) for k in ("success", "collision", "timeout", "stalled", "blocked")},
             "metrics": metrics, "per_trial": [{"outcome": outcome, "metrics": s}], "single_run": True,
             "experiment": s.get("experiment", ""), "labels": s.get("labels") or {}}
     return {"dir": run["dir"], "data": data, "scenario": run["scenario"],

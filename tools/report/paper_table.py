@@ -180,7 +180,7 @@ def table_rows(res, figures=None):
         t = wall[0]
         o = t["data"].get("outcomes", {})
         row("e5.wall", f"{o.get('collision', 0)} collisions in {t['data'].get('trials')} trials; halted in front: "
-            f"{o.get('stalled', 0) + o.get('timeout', 0)}; min clearance {fmt(metric(t, 'min_clearance_m', 'median'), 3, ' m')} (median)")
+            f"{o.get('stalled', 0) + o.get('timeout', 0) + o.get('blocked', 0)}; min clearance {fmt(metric(t, 'min_clearance_m', 'median'), 3, ' m')} (median)")
     else:
         row("e5.wall", NOT_RUN)
     det = res.experiment_sets("e5", obstacle="detour")

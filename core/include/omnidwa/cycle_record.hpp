@@ -23,6 +23,10 @@ struct CycleRecord {
   std::size_t unknown_points = 0;    //!< |O_u| (voxels) after this cycle's expiry
   std::size_t local_map_points = 0;  //!< points of the local static map used this cycle
   double planning_time_s = 0.0; //!< wall time of Supervisor::step (diagnostic, not deterministic)
+  //! facing.rule relevant ran this cycle (O_u not empty): the number of relevant O_u points
+  //! (the ones eqs. 7-9 see) and the "ahead" axis d (W, unit; zero when undefined). Written when set.
+  std::optional<std::size_t> relevant_unknown_points;
+  Vec3 facing_axis_W = Vec3::Zero();
   //! Known to a simulator only (the stack leaves them empty; written when set):
   std::optional<double> cross_track_m;  //!< distance of the vehicle to the path [m]
   std::optional<double> clearance_m;    //!< ground-truth minimum clearance since the last cycle [m]

@@ -34,8 +34,14 @@ struct SupervisorOutput;
 struct Transition;
 struct VehicleState;
 
+//! The search of a detour (omnidwa::global's PlannerKind of the same names).
+enum class DetourSearch { RrtConnect, BitStar, RrtStar, InformedRrtStar };
+
 struct RecoveryParams {
   bool enabled = true;               //!< off: the paper (a stall ends the flight)
+  //! RrtConnect: a feasible way found fast through clutter (then shortcut and smoothed);
+  //! BitStar / RrtStar / InformedRrtStar: asymptotically optimal, slower to a first path.
+  DetourSearch planner = DetourSearch::RrtConnect;
   double trigger_time_s = 4.0;       //!< recover if progress grew less than ...
   double trigger_progress_m = 0.15;  //!< ... this within trigger_time_s
   int max_attempts = 3;              //!< attempts (farther rejoin, wider search) before blocked
@@ -50,6 +56,12 @@ struct RecoveryParams {
   //! A detour keeps this much more than eq. 1's r_inf from O_u points (what the camera saw of an
   //! unknown obstacle is its near surface, and the DWA cuts corners towards its local goal).
   double unknown_margin_m = 0.25;
+  //! ... reached from the margin the stalled pose has at this rate per metre travelled (< 1: a
+  //! vehicle wedged in a corner can leave sideways).
+  double unknown_margin_ramp_per_m = 0.3;
+  //! ... after the stalled pose's margins held unchanged for this distance (a vehicle wedged
+  //! between two obstacles gains clearance in no direction at first, only sliding along them).
+  double margin_hold_m = 0.3;
   std::vector<std::string> validate() const;
 };
 

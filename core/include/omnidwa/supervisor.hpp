@@ -62,6 +62,7 @@
 #include <string>
 #include <vector>
 
+#include "omnidwa/blockage.hpp"
 #include "omnidwa/evasion.hpp"
 #include "omnidwa/planner.hpp"
 #include "omnidwa/threat_memory.hpp"
@@ -120,6 +121,10 @@ struct Transition {
   int candidates = -1;        //!< candidate count (ThreatAtRisk, NewThreat: of the rotation set;
                               //!< EvasionAborted: evaluated), else -1
   double candidate_angle_deg = 0.0;  //!< rotation of the flown candidate [deg] (when candidate >= 0)
+  //! Stalled, Blocked: where, and what the rejected samples hit since progress last grew
+  //! (blockage.hpp); has_blockage false for every other reason.
+  bool has_blockage = false;
+  Blockage blockage;
 };
 
 struct SupervisorOutput {
@@ -157,7 +162,8 @@ class Supervisor {
   //! Back to FollowPath with a fresh planner; forgets any evasion and the stall clock.
   void reset();
   //! Stall recovery gave up (issue 14): -> Stalled with reason Blocked and `detail`, and the
-  //! braking command into out (appends the transition; out.state updated). Never throws.
+  //! braking command into out (appends the transition with the blockage since progress last
+  //! grew; out.state updated). Never throws.
   void block(double now_s, const VehicleState& state, std::string detail, SupervisorOutput& out);
 
   SupervisorState state() const { return state_; }
@@ -166,6 +172,8 @@ class Supervisor {
   const Planner& planner() const { return planner_; }
   const EvasionPlanner& evasion_planner() const { return evasion_; }
   const SupervisorParams& params() const { return params_; }
+  //! What blocked the vehicle since its path progress last grew (blockage.hpp), at p_W.
+  Blockage blockage(const Vec3& p_W) const { return stall_window_.report(p_W); }
   //! Problems of the vehicle, planner config, evasion params and supervisor params.
   const std::vector<std::string>& problems() const { return problems_; }
 
@@ -182,6 +190,7 @@ class Supervisor {
   EvasionPlan active_;
   double evade_start_s_ = 0.0;
   bool stall_ref_valid_ = false;
+  BlockageWindow stall_window_;  // the DWA cycles since progress last grew
   double stall_ref_progress_m_ = 0.0;
   double stall_ref_time_s_ = 0.0;
   std::uint64_t path_id_ = 0;

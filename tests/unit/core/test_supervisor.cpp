@@ -240,8 +240,16 @@ TEST(Supervisor, StallsWithoutProgressUntilANewPath) {
   sup.step(1.0, s, path, {}, {}, rng, out);
   ASSERT_EQ(out.transitions_this_step.size(), 1u);
   EXPECT_EQ(out.transitions_this_step[0].to, SupervisorState::Stalled);
-  EXPECT_EQ(out.transitions_this_step[0].detail, "stalled: progress grew 0.000 m in 1.0 s (needs 0.100 m)");
-  EXPECT_EQ(out.transitions_this_step[0].reason, TransitionReason::Stalled);
+  const Transition& st = out.transitions_this_step[0];
+  EXPECT_EQ(st.detail.rfind("stalled: progress grew 0.000 m in 1.0 s (needs 0.100 m); blocked by ", 0), 0u) << st.detail;
+  EXPECT_EQ(st.reason, TransitionReason::Stalled);
+  // What blocked it: nothing in the way (no obstacles), six DWA cycles (t = 0 ... 1.0) summed.
+  ASSERT_TRUE(st.has_blockage);
+  EXPECT_EQ(st.blockage.blocked_by, BlockedBy::None);
+  EXPECT_EQ(st.blockage.cycles, 6u);
+  EXPECT_GT(st.blockage.feasible, 0u);
+  EXPECT_EQ(st.blockage.rejected_static + st.blockage.rejected_unknown, 0u);
+  EXPECT_EQ(st.blockage.p_W, s.T_W_B.p_W);
   EXPECT_EQ(out.command.v_B, compute_dynamic_window(s.twist_B, v.limits, 0.2).closest_to_zero().v_B);
   sup.step(1.2, s, path, {}, {}, rng, out);
   EXPECT_EQ(out.state, SupervisorState::Stalled);

@@ -57,7 +57,8 @@ TEST_P(EachPlanner, FindsTheSideDoorDenseValidAndReproducible) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Planners, EachPlanner,
-                         ::testing::Values(PlannerKind::RrtStar, PlannerKind::InformedRrtStar, PlannerKind::BitStar),
+                         ::testing::Values(PlannerKind::RrtStar, PlannerKind::InformedRrtStar, PlannerKind::BitStar,
+                                           PlannerKind::RrtConnect),
                          [](const auto& i) { return std::string(to_string(i.param)); });
 
 TEST(PlanPath, NamedErrors) {
@@ -94,6 +95,8 @@ TEST(PlanPath, PlannerNames) {
   PlannerKind k{};
   EXPECT_TRUE(parse_planner_kind("informed_rrtstar", &k));
   EXPECT_EQ(k, PlannerKind::InformedRrtStar);
+  EXPECT_TRUE(parse_planner_kind("rrtconnect", &k));
+  EXPECT_EQ(k, PlannerKind::RrtConnect);
   EXPECT_FALSE(parse_planner_kind("prm", &k));
 }
 

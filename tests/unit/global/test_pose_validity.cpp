@@ -108,4 +108,77 @@ TEST(PoseValidity, RampAdmitsAStartInsideTheInflationMarginOfUnknown) {
   EXPECT_FALSE(pv2.valid(start));
 }
 
+
+// Margin 0 (only the inflation): the ramp still admits a start inside the inflation of O_u, and
+// the full eq. 1 holds again a few cm away.
+TEST(PoseValidity, RampWithoutMarginAdmitsTheStartOnly) {
+  const VehicleModel v = test::omnicopter();
+  const KdTreeMap stat({Vec3(50, 50, 0)});
+  const Pose start(Vec3(0, 0, 1.5), Quat::Identity());
+  const Vec3 c0 = start.transform(v.spheres[0].center_B);
+  const KdTreeMap unk({c0 + Vec3(v.inflated_radius(0) - 0.01, 0, 0)});
+  PoseValidity pv(v, &stat, &unk, 0.0);
+  EXPECT_FALSE(pv.valid(start));
+  pv.ramp_margin_from(start);
+  EXPECT_TRUE(pv.valid(start));
+  EXPECT_FALSE(pv.valid(Pose(Vec3(0.02, 0, 1.5), Quat::Identity())));  // nearer: eq. 1 violated more
+  // Straight away by 5 cm: clear of the full inflation (the ramp reached 0 after 1 cm).
+  EXPECT_TRUE(pv.valid(Pose(Vec3(-0.05, 0, 1.5), Quat::Identity())));
+}
+
+// Wedged: leaving sideways gains clearance from the point at only ~0.45 m per m. With the
+// default rate 1 the margin grows faster than that (every sideways pose invalid); at 0.3 it does
+// not, and the full margin applies once the vehicle is clear.
+TEST(PoseValidity, RampRateLetsAWedgedStartLeaveSideways) {
+  const VehicleModel v = test::omnicopter();
+  const KdTreeMap stat({Vec3(50, 50, 0)});
+  const Pose start(Vec3(0, 0, 1.5), Quat::Identity());
+  const Vec3 c0 = start.transform(v.spheres[0].center_B);
+  // A point ahead of sphere 0, a little to its -y side, 1 cm inside the inflated radius.
+  const Vec3 dir = Vec3(1.0, -0.5, 0).normalized();
+  const KdTreeMap unk({c0 + dir * (v.inflated_radius(0) - 0.01)});
+  const Pose side(Vec3(0, 0.1, 1.5), Quat::Identity());  // 10 cm to +y
+  PoseValidity fast(v, &stat, &unk, 0.25);
+  fast.ramp_margin_from(start, 1.0);
+  EXPECT_TRUE(fast.valid(start));
+  EXPECT_FALSE(fast.valid(side));
+  PoseValidity slow(v, &stat, &unk, 0.25);
+  slow.ramp_margin_from(start, 0.3);
+  EXPECT_TRUE(slow.valid(start));
+  EXPECT_TRUE(slow.valid(side));
+  // Far from the start (> 0.26 / 0.3 m): the full 0.25 m margin is required again. Sphere 4
+  // (the rear one) 2 cm inside r_inf + 0.25 of the point: invalid, though clear by eq. 1.
+  const Vec3 q = c0 + dir * (v.inflated_radius(0) - 0.01);
+  const double need = v.inflated_radius(4) + 0.25;
+  const Pose far(q - v.spheres[4].center_B + Vec3(need - 0.02, 0, 0), Quat::Identity());
+  ASSERT_GT((far.p_W - start.p_W).norm(), 0.26 / 0.3);
+  EXPECT_FALSE(slow.valid(far));
+  EXPECT_TRUE(PoseValidity(v, &stat, &unk, 0.0).valid(far));
+  EXPECT_THROW(slow.ramp_margin_from(start, 0.0), std::invalid_argument);
+}
+
+// Wedged between two points (1 cm inside r_inf of sphere 0 ahead and sphere 4 behind): a slide
+// upwards gains clearance only to second order. Ramped at once (hold 0, rate 0.3) it is invalid;
+// with the start's margin held for 0.3 m it is valid, and moving into either point is not.
+TEST(PoseValidity, HeldMarginLetsAWedgedStartSlideOut) {
+  const VehicleModel v = test::omnicopter();
+  const KdTreeMap stat({Vec3(50, 50, 0)});
+  const Pose start(Vec3(0, 0, 1.5), Quat::Identity());
+  const Vec3 c0 = start.transform(v.spheres[0].center_B), c4 = start.transform(v.spheres[4].center_B);
+  const KdTreeMap unk({c0 + Vec3(v.inflated_radius(0) - 0.01, 0, 0), c4 - Vec3(v.inflated_radius(4) - 0.01, 0, 0)});
+  const Pose up(Vec3(0, 0, 1.58), Quat::Identity());
+  PoseValidity at_once(v, &stat, &unk, 0.25);
+  at_once.ramp_margin_from(start, 0.3, false, 0.0);
+  EXPECT_TRUE(at_once.valid(start));
+  EXPECT_FALSE(at_once.valid(up));
+  PoseValidity held(v, &stat, &unk, 0.25);
+  held.ramp_margin_from(start, 0.3, false, 0.3);
+  EXPECT_TRUE(held.valid(start));
+  EXPECT_TRUE(held.valid(up));
+  EXPECT_TRUE(held.motion_valid(start, up, v.inflation_m));
+  EXPECT_FALSE(held.valid(Pose(Vec3(0.02, 0, 1.5), Quat::Identity())));   // deeper into the one ahead
+  EXPECT_FALSE(held.valid(Pose(Vec3(-0.02, 0, 1.5), Quat::Identity())));  // ... or the one behind
+  EXPECT_THROW(held.ramp_margin_from(start, 0.3, false, -1.0), std::invalid_argument);
+}
+
 }  // namespace omnidwa::global

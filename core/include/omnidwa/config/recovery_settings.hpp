@@ -11,6 +11,10 @@ void describe(RecoveryParams& c, V& v) {
   using config::Range;
   v.flag("enabled", c.enabled,
          "beyond the paper: on a stall, plan a detour to the path beyond the blockage (off: a stall ends the flight)");
+  v.choice("planner", c.planner,
+           {{"rrtconnect", DetourSearch::RrtConnect}, {"bitstar", DetourSearch::BitStar}, {"rrtstar", DetourSearch::RrtStar},
+            {"informed_rrtstar", DetourSearch::InformedRrtStar}},
+           "the detour's search (rrtconnect: a feasible way fast; the others asymptotically optimal, slower)");
   v.number("trigger_time_s", c.trigger_time_s, Range::positive(), "s",
            "recover when progress grew less than trigger_progress_m within this (< supervisor.stall_time_s)");
   v.number("trigger_progress_m", c.trigger_progress_m, Range::non_negative(), "m", "... see trigger_time_s");
@@ -24,6 +28,10 @@ void describe(RecoveryParams& c, V& v) {
            "unknown obstacles on: the detour is flown as far as the camera saw it free, at least this far");
   v.number("unknown_margin_m", c.unknown_margin_m, Range::non_negative(), "m",
            "a detour keeps this much more than r_inf from O_u points (eq. 1 against the static map)");
+  v.number("unknown_margin_ramp_per_m", c.unknown_margin_ramp_per_m, Range::in(1e-3, 100.0), "m/m",
+           "the margin grows from what the stalled pose has at this rate per metre travelled (< 1: leave a corner sideways)");
+  v.number("margin_hold_m", c.margin_hold_m, Range::in(0.0, 10.0), "m",
+           "... after the stalled pose's margins held for this distance (wedged between two obstacles: slide out)");
 }
 
 }  // namespace omnidwa

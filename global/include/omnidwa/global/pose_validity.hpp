@@ -42,11 +42,19 @@ class PoseValidity {
   bool valid(const Pose& T_W_B) const;
   //! The contact that makes T_W_B invalid, or none when valid.
   std::optional<Contact> first_contact(const Pose& T_W_B) const;
-  //! With a margin: from now on the margin at a pose is min(margin, m0 + |p - start|), m0 the
-  //! largest margin the start pose itself has (down to -inflation_m: a start inside the
-  //! inflation margin of O_u, where margin recovery may have left the vehicle), so a start
-  //! nearer than the margin can leave. No-op without a margin.
-  void ramp_margin_from(const Pose& start);
+  //! From now on the margin against `unknown` at a pose is min(margin, m0 + rate |p - start|),
+  //! m0 the largest margin the start pose itself has (down to -inflation_m: a start inside the
+  //! inflation margin of O_u, where margin recovery may have left the vehicle, or wedged between
+  //! obstacles), so a start nearer than the margin can leave: rate < 1 lets it leave in a
+  //! direction that gains clearance slower than it moves (sideways out of a corner). Also with
+  //! margin 0 (then only the inflation is ramped); no-op for O_u without an unknown set.
+  //! static_too: the same for the static map with margin 0 (its inflation ramped in from what
+  //! the start has, >= -inflation_m): a stalled vehicle inside the static inflation (the DWA's
+  //! margin recovery) can leave; eq. 1 exactly everywhere farther. rate > 0.
+  //! hold_m >= 0: the start's margins hold unchanged within this distance of it, and the ramp
+  //! starts there (a vehicle wedged between two obstacles whose clearance grows in no direction
+  //! at first, only when it slides along them, can leave).
+  void ramp_margin_from(const Pose& start, double rate_per_m = 1.0, bool static_too = false, double hold_m = 0.0);
   //! An upper bound of how far any sphere centre moves from a to b: |dp| + angle(qa, qb) max|c_i|.
   double max_sphere_displacement_m(const Pose& a, const Pose& b) const;
   //! Every pose of the straight motion a -> b at a resolution res_m (see the file comment),
@@ -64,9 +72,18 @@ class PoseValidity {
   bool ramp_ = false;
   Vec3 ramp_origin_W_ = Vec3::Zero();
   double ramp_m0_ = 0.0;
+  double ramp_rate_ = 1.0;
+  double ramp_hold_m_ = 0.0;
+  bool ramp_static_ = false;
+  double ramp_s0_ = 0.0;  // <= 0
   double margin_at(const Vec3& p_W) const {
-    return ramp_ ? std::min(unknown_margin_m_, ramp_m0_ + (p_W - ramp_origin_W_).norm()) : unknown_margin_m_;
+    return ramp_ ? std::min(unknown_margin_m_, ramp_m0_ + ramp_rate_ * ramp_distance(p_W)) : unknown_margin_m_;
   }
+  double static_margin_at(const Vec3& p_W) const {
+    return ramp_static_ ? std::min(0.0, ramp_s0_ + ramp_rate_ * ramp_distance(p_W)) : 0.0;
+  }
+  double ramp_distance(const Vec3& p_W) const { return std::max(0.0, (p_W - ramp_origin_W_).norm() - ramp_hold_m_); }
+  static double largest_margin(const VehicleModel& v, const DistanceQuery& m, const Pose& T, double cap);
   Sphere bound_;  // the vehicle's bounding sphere (un-inflated)
 };
 

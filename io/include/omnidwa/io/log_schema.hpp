@@ -12,8 +12,11 @@
 namespace omnidwa::io {
 
 //! An event record: {t, transition: {from, to, reason, detail[, threat_id][, candidate,
-//! candidate_angle_deg][, candidates]}}.
+//! candidate_angle_deg][, candidates][, blockage]}}.
 Json transition_json(const Transition& tr);
+//! {blocked_by, position, arc_length_m, cycles, sampled, feasible, rejected_static,
+//! rejected_unknown, rejected_tilt, rejected_unobserved, text} (blockage.hpp; summary.json "stop").
+Json blockage_json(const Blockage& b);
 //! A cycle record: {t, pose, twist, command, state, mode, status, costs..., evasion..., ...}.
 Json cycle_json(const CycleRecord& c);
 //! "from -> to: detail" (the trial summary's event text).

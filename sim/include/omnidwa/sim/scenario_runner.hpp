@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "omnidwa/blockage.hpp"
 #include "omnidwa/io/json.hpp"
 #include "omnidwa/sim/metrics.hpp"
 #include "omnidwa/sim/scenario.hpp"
@@ -47,6 +48,10 @@ struct TrialResult {
   std::map<std::string, std::string> labels;  //!< ScenarioSpec::labels
   std::size_t static_points = 0;  //!< |O_obs| of the whole map
   std::vector<TrialEvent> events;
+  //! Outcome stalled or blocked: where, and what blocked it (the Stalled / Blocked transition's
+  //! blockage); has_stop false otherwise.
+  bool has_stop = false;
+  Blockage stop;
   std::vector<Pose> trajectory;
   std::vector<double> trajectory_time_s;
   std::vector<PlannerMode> trajectory_mode;
