@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package omnidwa needs, and only those that are missing.
 # Idempotent and non-interactive; runs `apt-get update` at most once, and only when
-# something is missing. Needs root (or sudo). Usage: scripts/install-deps.sh [--ros] [--fuzz] [--no-browser]
+# something is missing. Needs root (or sudo). Usage: scripts/install-deps.sh [--ros] [--rviz] [--fuzz] [--no-browser]
 set -euo pipefail
 
 # The one list of the project's Debian packages (see docs/architecture.md).
@@ -27,19 +27,31 @@ packages=(
   # leaves it out and the test is then skipped with a message)
   libjs-three chromium
 )
+# --ros: the ROS 1 nodes and rostests (-DOMNIDWA_BUILD_ROS=ON, docs/ros.md): roscpp, tf2, the
+# message headers and definitions, gencpp/genpy, dynamic_reconfigure, rostest/roslaunch/rosbag
+# and the Python messages the test nodes import (~1.7 min to install here).
 ros_packages=(
-  catkin libroscpp-dev libtf2-ros-dev libnav-msgs-dev libsensor-msgs-dev
-  libgeometry-msgs-dev libvisualization-msgs-dev python3-rostest rosout python3-rosmaster
+  libroscpp-dev librostest-dev libtf2-ros-dev libstd-msgs-dev libnav-msgs-dev libsensor-msgs-dev
+  libgeometry-msgs-dev libvisualization-msgs-dev libstd-srvs-dev
+  ros-std-msgs ros-geometry-msgs ros-nav-msgs ros-sensor-msgs ros-visualization-msgs
+  libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
+  python3-genmsg python3-gencpp python3-genpy
+  rosout python3-rosmaster python3-rostest python3-roslaunch python3-rosbag python3-rostopic
+  python3-rosnode python3-rospy python3-std-msgs python3-geometry-msgs python3-nav-msgs
+  python3-sensor-msgs python3-visualization-msgs python3-std-srvs
 )
+# --rviz: rviz under a virtual X server, for scripts/ros-screenshot.sh (~0.5 min more)
+rviz_packages=(rviz xvfb xauth)
 # --fuzz: clang and its runtime (libFuzzer, ASan, UBSan) for scripts/fuzz.sh; the runtime is
 # only a Recommends of clang, so it is named here.
 fuzz_packages=(clang libclang-rt-14-dev)
 for arg in "$@"; do
   case "$arg" in
     --ros) packages+=("${ros_packages[@]}") ;;
+    --rviz) packages+=("${ros_packages[@]}" "${rviz_packages[@]}") ;;
     --fuzz) packages+=("${fuzz_packages[@]}") ;;
     --no-browser) packages=("${packages[@]/chromium}") ;;
-    *) echo "install-deps: unknown option $arg (use --ros, --fuzz, --no-browser)" >&2; exit 2 ;;
+    *) echo "install-deps: unknown option $arg (use --ros, --rviz, --fuzz, --no-browser)" >&2; exit 2 ;;
   esac
 done
 packages=(${packages[@]})  # drop the emptied entry

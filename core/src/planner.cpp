@@ -304,6 +304,16 @@ void Planner::reset() {
   tracker_ = PathTracker{};
 }
 
+std::vector<std::string> Planner::set_weights(const CostWeights& standard, const CostWeights& agile) {
+  std::vector<std::string> p = standard.validate("planner.weights.standard");
+  for (auto& e : agile.validate("planner.weights.agile")) p.push_back(std::move(e));
+  if (p.empty()) {
+    config_.standard = standard;
+    config_.agile = agile;
+  }
+  return p;
+}
+
 PlanResult Planner::plan(const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles, Rng& rng) {
   PlanResult r;
   plan(state, path, obstacles, rng, r);

@@ -128,6 +128,11 @@ class AutonomyStack {
   CycleRecord& plan(double t_s, const VehicleState& odometry);
 
   const Supervisor& supervisor() const { return supervisor_; }
+  //! The DWA's weights of both modes from the next plan() on (Planner::set_weights: every
+  //! problem returned, nothing changed then).
+  std::vector<std::string> set_weights(const CostWeights& standard, const CostWeights& agile) {
+    return supervisor_.set_weights(standard, agile);
+  }
   const UnknownObstacleMap& unknown_obstacles() const { return unknown_; }
   const ThreatTracker& tracker() const { return tracker_; }
   const LocalMap& static_map() const { return *map_; }

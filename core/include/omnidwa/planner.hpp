@@ -121,6 +121,10 @@ class Planner {
   void reserve();
   //! Forgets the previous best command and the path progress.
   void reset();
+  //! Replaces the weights of both modes (eq. 2) from the next plan() on (e.g. a ROS
+  //! dynamic_reconfigure server). Returns every problem, naming the field and value (and
+  //! changes nothing then); empty when set. Not during plan().
+  std::vector<std::string> set_weights(const CostWeights& standard, const CostWeights& agile);
 
   const VehicleModel& vehicle() const { return vehicle_; }
   const PlannerConfig& config() const { return config_; }

@@ -164,6 +164,10 @@ class Supervisor {
   //! The evasion being executed (status Evade while in Evade).
   const EvasionPlan& active_evasion() const { return active_; }
   const Planner& planner() const { return planner_; }
+  //! Planner::set_weights (the DWA's weights of both modes).
+  std::vector<std::string> set_weights(const CostWeights& standard, const CostWeights& agile) {
+    return planner_.set_weights(standard, agile);
+  }
   const EvasionPlanner& evasion_planner() const { return evasion_; }
   const SupervisorParams& params() const { return params_; }
   //! Problems of the vehicle, planner config, evasion params and supervisor params.

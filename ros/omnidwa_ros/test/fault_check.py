@@ -1,0 +1,174 @@
+#!/usr/bin/env python3
+"""rostest node: each fault of issue 18 point 2 injected at omnidwa_planner's boundary. For
+each: the node keeps running, a zero twist (brake) comes within one cycle, the status names
+the reason, and good data brings the planner's own (non-zero) commands back.
+The test owns /clock (simulated time) and plays the vehicle: it hovers at the path's start."""
+import math
+import sys
+import time
+import unittest
+
+import rosgraph
+import rospy
+import rostest
+from geometry_msgs.msg import PoseStamped, TwistStamped
+from nav_msgs.msg import Odometry, Path
+from rosgraph_msgs.msg import Clock
+from sensor_msgs import point_cloud2
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import Header
+from omnidwa_ros.msg import PlannerStatus
+
+PERIOD = 0.2  # scenarios/default.yaml's planner.period_s
+NAN = float("nan")
+
+
+def is_zero(t):
+    v = [t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z]
+    return all(x == 0.0 for x in v)
+
+
+class FaultCheck(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.clock = rospy.Publisher("/clock", Clock, queue_size=10)
+        cls.odom = rospy.Publisher("odometry", Odometry, queue_size=10)
+        cls.path = rospy.Publisher("path", Path, queue_size=1, latch=True)
+        cls.cloud = rospy.Publisher("cloud", PointCloud2, queue_size=4)
+        cls.cmds = {}
+        cls.statuses = {}
+        rospy.Subscriber("cmd_twist", TwistStamped, lambda m: cls.cmds.__setitem__(m.header.stamp.to_nsec(), m), queue_size=100)
+        rospy.Subscriber("status", PlannerStatus, lambda m: cls.statuses.setdefault(m.header.stamp.to_nsec(), []).append(m),
+                         queue_size=100)
+        cls.t = 0.0
+        cls.step = 0
+        deadline = time.time() + 60
+        while time.time() < deadline and (cls.odom.get_num_connections() == 0 or cls.path.get_num_connections() == 0
+                                          or cls.cloud.get_num_connections() == 0):
+            cls.publish_clock(0.0)
+            time.sleep(0.1)
+        cls.good_path()
+
+    # ---- the vehicle and the clock
+    @classmethod
+    def publish_clock(cls, t):
+        cls.clock.publish(Clock(clock=rospy.Time.from_sec(t)))
+
+    @classmethod
+    def good_path(cls, poses=None):
+        p = Path(header=Header(frame_id="world"))
+        for i in range(41) if poses is None else []:
+            ps = PoseStamped()
+            ps.pose.position.x, ps.pose.position.y, ps.pose.position.z = 1.0 + 0.1 * i, 0.0, 1.5
+            ps.pose.orientation.w = 1.0
+            p.poses.append(ps)
+        for (x, y, z, w) in poses or []:
+            ps = PoseStamped()
+            ps.pose.position.x, ps.pose.position.y, ps.pose.position.z = x, y, z
+            ps.pose.orientation.w = w
+            p.poses.append(ps)
+        cls.path.publish(p)
+        time.sleep(0.3)  # the path before the next cycle
+
+    def odometry(self, x=1.0, vx=0.0, qw=1.0):
+        o = Odometry(header=Header(stamp=rospy.Time.from_sec(self.t), frame_id="world"), child_frame_id="base_link")
+        o.pose.pose.position.x, o.pose.pose.position.y, o.pose.pose.position.z = x, 0.0, 1.5
+        o.pose.pose.orientation.w = qw
+        o.twist.twist.linear.x = vx
+        return o
+
+    def cycle(self, odom=None, send_odom=True):
+        """Advances the clock one period, sends odometry (unless told not to) and returns the
+        command and statuses stamped with this cycle's time (waits up to 10 s wall)."""
+        self.step += 1
+        self.t = round(self.step * PERIOD, 9)
+        self.publish_clock(self.t)
+        if send_odom:
+            self.odom.publish(odom if odom is not None else self.odometry())
+        key = rospy.Time.from_sec(self.t).to_nsec()
+        deadline = time.time() + 10
+        while time.time() < deadline:
+            if key in self.cmds and key in self.statuses:
+                return self.cmds[key], self.statuses[key][-1]
+            time.sleep(0.005)
+        return None, None
+
+    def flying(self, n=2):
+        """n good cycles: the planner's own, non-zero commands and no reason."""
+        for _ in range(n):
+            cmd, st = self.cycle()
+            self.assertIsNotNone(cmd, "no command at t=%.1f" % self.t)
+            self.assertFalse(is_zero(cmd.twist), "zero command in a good cycle at t=%.1f: %s %s" % (self.t, st.state, st.reason))
+            self.assertEqual(st.reason, "")
+            self.assertFalse(st.braking)
+            self.assertIn(st.state, ("follow_path",))
+
+    def expect_brake(self, cmd, st, reason_part):
+        self.assertIsNotNone(cmd, "no command within one cycle at t=%.1f" % self.t)
+        self.assertTrue(is_zero(cmd.twist), "not a brake at t=%.1f: %s" % (self.t, cmd.twist))
+        self.assertTrue(st.braking)
+        self.assertIn(reason_part, st.reason)
+        self.assertTrue(any(reason_part in f for f in st.faults) or st.state != "fault")
+        self.assertTrue(rosgraph.Master("/fault_check").lookupNode("/omnidwa_planner"), "the planner node is gone")
+
+    def cloud_msg(self, points, frame="world"):
+        return point_cloud2.create_cloud_xyz32(Header(stamp=rospy.Time.from_sec(self.t), frame_id=frame), points)
+
+    # ---- the faults, in one test so that they run in this order on one clock
+    def test_faults(self):
+        self.flying(3)
+
+        # NaN, infinite odometry; a non-unit quaternion: the brake comes at once (the same stamp)
+        for odom, why in ((self.odometry(x=NAN), "odometry: non-finite position"),
+                          (self.odometry(vx=math.inf), "odometry: non-finite linear velocity"),
+                          (self.odometry(qw=1.2), "odometry: orientation quaternion norm 1.2")):
+            cmd, st = self.cycle(odom)
+            self.expect_brake(cmd, st, why)
+            self.assertEqual(st.state, "fault")
+            self.flying()
+
+        # An empty path, a NaN path: the next cycle brakes and names it; a good path recovers
+        for poses, why in (([], "path: empty"), ([(1, 0, 1.5, 1), (NAN, 0, 1.5, 1)], "path: global path: waypoint 1 is not finite")):
+            if poses:
+                self.good_path(poses)
+            else:
+                self.path.publish(Path(header=Header(frame_id="world")))
+                time.sleep(0.3)
+            cmd, st = self.cycle()
+            self.expect_brake(cmd, st, why)
+            self.good_path()
+            self.flying()
+
+        # A cloud in an unknown frame, a cloud with a NaN point: the next cycle brakes
+        for cloud, why in ((self.cloud_msg([(20, 0, 1)], frame="nowhere"), "cloud: no transform from frame 'nowhere'"),
+                           (self.cloud_msg([(20, 0, 1), (NAN, 0, 1), (20, 1, 1)]), "cloud: point 1 of 3 is not finite")):
+            self.cloud.publish(cloud)
+            time.sleep(0.3)
+            cmd, st = self.cycle()
+            self.expect_brake(cmd, st, why)
+            self.cloud.publish(self.cloud_msg([(20, 0, 1), (20, 1, 1)]))  # good data again
+            time.sleep(0.3)
+            self.flying()
+
+        # Odometry that stops: the clock goes on; a brake within odom_timeout_s + one cycle
+        stamp0 = self.t
+        cmd = st = None
+        for _ in range(int(0.5 / PERIOD) + 2):
+            self.step += 1
+            self.t = round(self.step * PERIOD, 9)
+            self.publish_clock(self.t)
+            time.sleep(0.2)
+            braked = [k for k, c in self.cmds.items() if k > rospy.Time.from_sec(stamp0).to_nsec() and is_zero(c.twist)]
+            if braked:
+                cmd = self.cmds[braked[0]]
+                st = self.statuses[braked[0]][-1]
+                break
+        self.expect_brake(cmd, st, "odometry: none for")
+        self.assertEqual(st.state, "no_odometry")
+        self.assertLessEqual(cmd.header.stamp.to_sec() - stamp0, 0.5 + PERIOD + 1e-6)
+        self.flying()
+
+
+if __name__ == "__main__":
+    rospy.init_node("fault_check")
+    rostest.rosrun("omnidwa_ros", "fault_check", FaultCheck, sys.argv)
