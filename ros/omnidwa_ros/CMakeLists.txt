@@ -1,9 +1,9 @@
 # omnidwa_ros: the ROS 1 nodes (docs/ros.md). Plain CMake inside omnidwa's build (no catkin):
-#   -DOMNIDWA_BUILD_ROS=ON  ->  targets omnidwa_planner, omnidwa_sim (and omnidwa_ros_nodes, both)
+#   -DOMNIDWA_BUILD_ROS=ON  ->  nodes omnidwa_planner, omnidwa_sim (target omnidwa_ros_nodes builds both)
 # The C++17 boundary: omnidwa_ros_bridge (C++20) links omnidwa privately and exposes
 # include/omnidwa_ros/bridge.hpp (C++17-clean); the nodes are C++17 and include ROS.
 # Messages are generated with gencpp / genpy, the weights' dynamic_reconfigure header with
-# cfg/Weights.cfg. The build tree gets a package folder ros/omnidwa_ros (package.xml,
+# cfg/Weights.cfg. The build tree gets a package folder ros/pkg/omnidwa_ros (package.xml,
 # launch/, test/, rviz/ linked to the sources, bin/ with the nodes) that ROS tools find
 # through ROS_PACKAGE_PATH: `source build/ros/setup.sh` (or `build/ros/run CMD...`).
 if(NOT OMNIDWA_BUILD_SIM)
@@ -17,7 +17,7 @@ if(NOT EXISTS /usr/lib/gencpp/gen_cpp.py OR NOT EXISTS /usr/lib/genpy/genmsg_py.
 endif()
 
 set(pkg omnidwa_ros)
-set(stage ${PROJECT_BINARY_DIR}/ros/${pkg})          # the package as ROS tools see it
+set(stage ${PROJECT_BINARY_DIR}/ros/pkg/${pkg})      # the package as ROS tools see it
 set(gen_include ${PROJECT_BINARY_DIR}/ros/include)   # generated C++ headers (omnidwa_ros/*.h)
 set(gen_python ${PROJECT_BINARY_DIR}/ros/python)     # generated Python modules (omnidwa_ros.msg)
 file(MAKE_DIRECTORY ${stage} ${stage}/bin ${gen_include}/${pkg} ${gen_python}/${pkg})
@@ -73,18 +73,21 @@ target_include_directories(omnidwa_ros_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(omnidwa_ros_bridge PRIVATE omnidwa::sim omnidwa::global omnidwa::io omnidwa::core)
 
 # ---- the C++17 nodes
-foreach(node omnidwa_planner omnidwa_sim)
-  string(REPLACE "omnidwa_" "" short ${node})
+# Targets omnidwa_ros_planner / omnidwa_ros_sim (omnidwa_sim is the simulator library's name);
+# the executables are omnidwa_planner / omnidwa_sim.
+foreach(short planner sim)
+  set(node omnidwa_ros_${short})
   add_executable(${node} src/${short}_node.cpp)
   add_dependencies(${node} omnidwa_ros_messages)
-  set_target_properties(${node} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON RUNTIME_OUTPUT_DIRECTORY ${stage}/bin)
+  set_target_properties(${node} PROPERTIES OUTPUT_NAME omnidwa_${short} CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+    RUNTIME_OUTPUT_DIRECTORY ${stage}/bin)
   target_include_directories(${node} PRIVATE ${gen_include})
   # ROS 1 headers: system headers (their warnings are not ours).
   target_include_directories(${node} SYSTEM PRIVATE ${ROS_INCLUDE_DIRS})
   target_compile_options(${node} PRIVATE -Wno-pedantic)
   target_link_libraries(${node} PRIVATE omnidwa_ros_bridge PkgConfig::ROS)
 endforeach()
-add_custom_target(omnidwa_ros_nodes DEPENDS omnidwa_planner omnidwa_sim omnidwa_ros_messages)
+add_custom_target(omnidwa_ros_nodes DEPENDS omnidwa_ros_planner omnidwa_ros_sim omnidwa_ros_messages)
 
 # ---- the package folder for ROS tools, and the environment to use it
 foreach(item package.xml launch test rviz)

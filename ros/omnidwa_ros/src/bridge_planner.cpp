@@ -135,7 +135,11 @@ PlannerBridge::PlannerBridge(const PlannerSettings& s) : impl_(std::make_unique<
   m.seed = s.seed >= 0 ? static_cast<std::uint64_t>(s.seed) : m.spec.seed;
   std::vector<Vec3> static_points;
   if (!m.spec.world.known_meshes.empty()) {
-    omnidwa::io::MapCacheOptions cache{s.cache_dir, m.spec.map_cache && !s.cache_dir.empty()};
+    // The static-map cache of `omnidwa run` (io::default_cache_dir) unless told otherwise.
+    const std::filesystem::path dir = s.cache_dir == "none" ? std::filesystem::path()
+                                      : s.cache_dir.empty()  ? omnidwa::io::default_cache_dir()
+                                                             : std::filesystem::path(s.cache_dir);
+    omnidwa::io::MapCacheOptions cache{dir, m.spec.map_cache && !dir.empty()};
     static_points = omnidwa::io::build_static_map(m.spec.world.known_meshes, m.spec.map, cache);
   }
   m.map = std::make_unique<omnidwa::LocalMap>(std::move(static_points), m.spec.local_map);

@@ -18,6 +18,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
+#include <std_srvs/Empty.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -60,6 +61,7 @@ class SimNode {
     pnh_.param("real_time_factor", real_time_factor_, 0.0);
     pnh_.param("publish_path", publish_path_, true);
     pnh_.param("stop_at_goal", stop_at_goal_, true);
+    pnh_.param("wait_for_start", wait_for_start_, false);
     sim_ = std::make_unique<SimBridge>(scenario, overrides, cache_dir, seed);
 
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
@@ -72,6 +74,7 @@ class SimNode {
     moving_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("moving", 4);
     cmd_sub_ = nh_.subscribe("cmd_twist", 10, &SimNode::on_command, this, ros::TransportHints().tcpNoDelay());
     status_sub_ = nh_.subscribe("status", 10, &SimNode::on_planner_status, this);
+    start_srv_ = pnh_.advertiseService("start", &SimNode::on_start, this);
   }
 
   void run() {
@@ -79,7 +82,10 @@ class SimNode {
     if (publish_path_) publish_path();
     publish_static_tf();
     // Lockstep: wait for the planner (its command publisher connected) before time 0.
-    while (ros::ok() && lockstep_ && (cmd_sub_.getNumPublishers() == 0 || odom_pub_.getNumSubscribers() == 0)) {
+    // ~wait_for_start: and for a call of ~start (a test that records a bag starts the flight
+    // once its recorder listens).
+    while (ros::ok() && ((lockstep_ && (cmd_sub_.getNumPublishers() == 0 || odom_pub_.getNumSubscribers() == 0)) ||
+                         (wait_for_start_ && !started_))) {
       publish_clock(0.0);
       ros::spinOnce();
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -127,6 +133,11 @@ class SimNode {
   }
 
  private:
+  bool on_start(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+    started_ = true;
+    return true;
+  }
+
   void on_command(const geometry_msgs::TwistStamped::ConstPtr& msg) {
     last_cmd_ = *msg;
     have_cmd_ = true;
@@ -315,6 +326,8 @@ class SimNode {
   std::unique_ptr<SimBridge> sim_;
   ros::Publisher clock_pub_, odom_pub_, path_pub_, cloud_pub_, threat_pub_, status_pub_, world_pub_, moving_pub_;
   ros::Subscriber cmd_sub_, status_sub_;
+  ros::ServiceServer start_srv_;
+  bool wait_for_start_ = false, started_ = false;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
   std::string world_frame_, body_frame_, camera_frame_;

@@ -84,13 +84,17 @@ class FaultCheck(unittest.TestCase):
         self.t = round(self.step * PERIOD, 9)
         self.publish_clock(self.t)
         if send_odom:
-            self.odom.publish(odom if odom is not None else self.odometry())
+            odom = odom if odom is not None else self.odometry()
+            odom.header.stamp = rospy.Time.from_sec(self.t)  # this cycle's
+            self.odom.publish(odom)
         key = rospy.Time.from_sec(self.t).to_nsec()
         deadline = time.time() + 10
         while time.time() < deadline:
             if key in self.cmds and key in self.statuses:
                 return self.cmds[key], self.statuses[key][-1]
             time.sleep(0.005)
+        rospy.logerr("no command/status stamped %d: last commands %s, statuses %s", key, sorted(self.cmds)[-3:],
+                     sorted(self.statuses)[-3:])
         return None, None
 
     def flying(self, n=2):
@@ -112,6 +116,7 @@ class FaultCheck(unittest.TestCase):
         self.assertTrue(rosgraph.Master("/fault_check").lookupNode("/omnidwa_planner"), "the planner node is gone")
 
     def cloud_msg(self, points, frame="world"):
+        """A cloud stamped now (the last cycle's time: within ~cloud_max_age_s of the next)."""
         return point_cloud2.create_cloud_xyz32(Header(stamp=rospy.Time.from_sec(self.t), frame_id=frame), points)
 
     # ---- the faults, in one test so that they run in this order on one clock
@@ -140,9 +145,9 @@ class FaultCheck(unittest.TestCase):
             self.flying()
 
         # A cloud in an unknown frame, a cloud with a NaN point: the next cycle brakes
-        for cloud, why in ((self.cloud_msg([(20, 0, 1)], frame="nowhere"), "cloud: no transform from frame 'nowhere'"),
-                           (self.cloud_msg([(20, 0, 1), (NAN, 0, 1), (20, 1, 1)]), "cloud: point 1 of 3 is not finite")):
-            self.cloud.publish(cloud)
+        for points, frame, why in (([(20, 0, 1)], "nowhere", "cloud: no transform from frame 'nowhere'"),
+                                   ([(20, 0, 1), (NAN, 0, 1), (20, 1, 1)], "world", "cloud: point 1 of 3 is not finite")):
+            self.cloud.publish(self.cloud_msg(points, frame))
             time.sleep(0.3)
             cmd, st = self.cycle()
             self.expect_brake(cmd, st, why)

@@ -13,10 +13,12 @@ import time
 import unittest
 
 import rosbag
+import rosgraph
 import roslib.packages
 import rospy
 import rostest
 from geometry_msgs.msg import TwistStamped
+from std_srvs.srv import Empty
 from omnidwa_ros.msg import PlannerStatus, SimStatus
 
 WALL_LIMIT_S = 240.0
@@ -34,6 +36,16 @@ class FlightCheck(unittest.TestCase):
     def on_cmd(self, _):
         self.commands += 1
 
+    def wait_for_subscriber(self, node, topics):
+        master = rosgraph.Master("/flight_check")
+        deadline = time.time() + 30
+        while time.time() < deadline:
+            subs = {t: n for t, n in master.getSystemState()[1]}
+            if all(node in subs.get(t, []) for t in topics):
+                return
+            time.sleep(0.1)
+        self.fail("the bag recorder did not subscribe to %s" % topics)
+
     def omnidwa_run(self, scenario):
         out = tempfile.mkdtemp(prefix="omnidwa_run_")
         exe = os.environ.get("OMNIDWA_BIN", "omnidwa")
@@ -50,7 +62,10 @@ class FlightCheck(unittest.TestCase):
             record = roslib.packages.find_node("rosbag", "record")[0]
             topics = ["/odometry", "/cmd_twist", "/status", "/path", "/sim_status", "/omnidwa_planner/markers", "/tf"]
             os.makedirs(os.path.dirname(bag_file), exist_ok=True)
-            recorder = subprocess.Popen([record, "-O", bag_file] + topics, stdout=subprocess.DEVNULL)
+            recorder = subprocess.Popen([record, "-O", bag_file, "__name:=flight_bag"] + topics, stdout=subprocess.DEVNULL)
+            self.wait_for_subscriber("/flight_bag", topics)
+            time.sleep(1.0)  # its connections to the publishers
+            rospy.ServiceProxy("/omnidwa_sim/start", Empty)()  # the sim waits for this (~wait_for_start)
         try:
             end = None
             wall0 = time.time()
@@ -90,9 +105,9 @@ class FlightCheck(unittest.TestCase):
                 recorder.send_signal(signal.SIGINT)
                 recorder.wait(timeout=20)
         if bag_file:
-            self.check_bag(bag_file)
+            self.check_bag(bag_file, ref["planning_cycles"])
 
-    def check_bag(self, bag_file):
+    def check_bag(self, bag_file, cycles):
         with rosbag.Bag(bag_file) as bag:
             info = bag.get_type_and_topic_info().topics
             expected = {"/odometry": "nav_msgs/Odometry", "/cmd_twist": "geometry_msgs/TwistStamped",
@@ -103,9 +118,10 @@ class FlightCheck(unittest.TestCase):
                 self.assertIn(topic, info, "topic %s not in the bag" % topic)
                 self.assertEqual(info[topic].msg_type, kind)
                 self.assertGreater(info[topic].message_count, 0)
-            # Every cycle's command and status are in the bag; the last status is the goal.
-            self.assertGreaterEqual(info["/cmd_twist"].message_count, 50)
-            self.assertGreaterEqual(info["/status"].message_count, 50)
+            # Every cycle's odometry, command, status and markers are in the bag (the flight
+            # started once the recorder listened): as many as `omnidwa run`'s planning cycles.
+            for topic in ("/odometry", "/cmd_twist", "/status", "/omnidwa_planner/markers"):
+                self.assertEqual(info[topic].message_count, cycles, topic)
             last = None
             for _, msg, _ in bag.read_messages(topics=["/status"]):
                 last = msg

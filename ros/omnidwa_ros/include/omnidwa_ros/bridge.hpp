@@ -80,7 +80,7 @@ struct CycleResult {
 struct PlannerSettings {
   std::string scenario_file;            //!< the scenario YAML (vehicle, planner, weights, perception, evasion, ...)
   std::vector<std::string> overrides;   //!< "KEY=VALUE" like `omnidwa run --set`
-  std::string cache_dir;                //!< static-map cache ("" = none)
+  std::string cache_dir;                //!< static-map cache: "" = omnidwa's default (as `omnidwa run`), "none" = none
   std::int64_t seed = -1;               //!< planner's random seed (-1: the scenario's)
   int marker_rollouts = 30;             //!< K for the markers (best K, K rejected); 0 = none
   int max_unknown_markers = 2000;
