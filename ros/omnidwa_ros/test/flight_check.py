@@ -37,7 +37,7 @@ class FlightCheck(unittest.TestCase):
         self.commands += 1
 
     def wait_for_subscriber(self, node, topics):
-        master = rosgraph.Master("/flight_check")
+        master = rosgraph.Master(rospy.get_name())
         deadline = time.time() + 30
         while time.time() < deadline:
             subs = {t: n for t, n in master.getSystemState()[1]}
@@ -64,8 +64,11 @@ class FlightCheck(unittest.TestCase):
             os.makedirs(os.path.dirname(bag_file), exist_ok=True)
             recorder = subprocess.Popen([record, "-O", bag_file, "__name:=flight_bag"] + topics, stdout=subprocess.DEVNULL)
             self.wait_for_subscriber("/flight_bag", topics)
-            time.sleep(1.0)  # its connections to the publishers
-            rospy.ServiceProxy("/omnidwa_sim/start", Empty)()  # the sim waits for this (~wait_for_start)
+        # The sim waits for ~start (~wait_for_start) until this node and the recorder listen.
+        self.wait_for_subscriber(rospy.get_name(), ["/status", "/sim_status", "/cmd_twist"])
+        time.sleep(1.0)  # the subscribers' connections to the publishers
+        rospy.wait_for_service("/omnidwa_sim/start", timeout=60)
+        rospy.ServiceProxy("/omnidwa_sim/start", Empty)()
         try:
             end = None
             wall0 = time.time()
