@@ -48,6 +48,12 @@ class FaultCheck(unittest.TestCase):
             cls.publish_clock(0.0)
             time.sleep(0.1)
         cls.good_path()
+        # The first odometry at t = 0 (the planner's watchdog is idle until the clock starts),
+        # so that the watchdog's "none received yet" brake is over before the cycles below.
+        o = Odometry(header=Header(stamp=rospy.Time(0), frame_id="world"), child_frame_id="base_link")
+        o.pose.pose.position.x, o.pose.pose.position.z, o.pose.pose.orientation.w = 1.0, 1.5, 1.0
+        cls.odom.publish(o)
+        time.sleep(0.5)
 
     # ---- the vehicle and the clock
     @classmethod
