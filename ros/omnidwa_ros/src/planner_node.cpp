@@ -397,7 +397,7 @@ class PlannerNode {
     for (const auto& r : markers_.rollouts) {
       visualization_msgs::Marker m = base(r.chosen ? "chosen" : r.rejected ? "rejected" : "rollouts", id++,
                                           visualization_msgs::Marker::LINE_STRIP);
-      m.scale.x = r.chosen ? 0.04 : 0.01;
+      m.scale.x = r.chosen ? 0.05 : 0.015;
       if (r.chosen) m.color = rgba(0.1f, 0.3f, 1.0f, 1.0f);
       else if (r.rejected) m.color = rgba(1.0f, 0.0f, 0.0f, 0.6f);
       else {

@@ -295,7 +295,7 @@ class SimNode {
       m.type = visualization_msgs::Marker::TRIANGLE_LIST;
       m.pose.orientation.w = 1.0;
       m.scale.x = m.scale.y = m.scale.z = 1.0;
-      m.color.r = known ? 0.55f : 0.8f, m.color.g = known ? 0.55f : 0.4f, m.color.b = known ? 0.6f : 0.2f, m.color.a = 0.6f;
+      m.color.r = known ? 0.55f : 0.8f, m.color.g = known ? 0.55f : 0.4f, m.color.b = known ? 0.6f : 0.2f, m.color.a = 0.35f;
       for (const auto& v : sim_->world_triangles_W(known)) m.points.push_back(point(v));
       if (!m.points.empty()) arr.markers.push_back(m);
     }
