@@ -17,7 +17,10 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs import point_cloud2
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Header
+from std_srvs.srv import Empty, SetBool
+import dynamic_reconfigure.client
 from omnidwa_ros.msg import PlannerStatus
+from omnidwa_ros.srv import SetPath
 
 PERIOD = 0.2  # scenarios/default.yaml's planner.period_s
 NAN = float("nan")
@@ -29,6 +32,9 @@ def is_zero(t):
 
 
 class FaultCheck(unittest.TestCase):
+    # The clock is the class's: the tests run one after the other on one simulated time.
+    step = property(lambda self: type(self)._step, lambda self, v: setattr(type(self), "_step", v))
+    t = property(lambda self: type(self)._t, lambda self, v: setattr(type(self), "_t", v))
     @classmethod
     def setUpClass(cls):
         cls.clock = rospy.Publisher("/clock", Clock, queue_size=10)
@@ -40,8 +46,8 @@ class FaultCheck(unittest.TestCase):
         rospy.Subscriber("cmd_twist", TwistStamped, lambda m: cls.cmds.__setitem__(m.header.stamp.to_nsec(), m), queue_size=100)
         rospy.Subscriber("status", PlannerStatus, lambda m: cls.statuses.setdefault(m.header.stamp.to_nsec(), []).append(m),
                          queue_size=100)
-        cls.t = 0.0
-        cls.step = 0
+        cls._t = 0.0
+        cls._step = 0
         deadline = time.time() + 60
         while time.time() < deadline and (cls.odom.get_num_connections() == 0 or cls.path.get_num_connections() == 0
                                           or cls.cloud.get_num_connections() == 0):
@@ -125,7 +131,8 @@ class FaultCheck(unittest.TestCase):
         """A cloud stamped now (the last cycle's time: within ~cloud_max_age_s of the next)."""
         return point_cloud2.create_cloud_xyz32(Header(stamp=rospy.Time.from_sec(self.t), frame_id=frame), points)
 
-    # ---- the faults, in one test so that they run in this order on one clock
+    # ---- the faults, in one test so that they run in this order on one clock (unittest runs
+    # test_faults before test_services_and_reconfigure: alphabetical)
     def test_faults(self):
         self.flying(3)
 
@@ -178,6 +185,49 @@ class FaultCheck(unittest.TestCase):
         self.assertEqual(st.state, "no_odometry")
         self.assertLessEqual(cmd.header.stamp.to_sec() - stamp0, 0.5 + PERIOD + 1e-6)
         self.flying()
+
+    def test_services_and_reconfigure(self):
+        """~pause hovers, ~set_path checks like the topic, ~reset, dynamic_reconfigure of the
+        weights (a bad set refused whole, a good one used from the next cycle)."""
+        self.flying(1)
+        pause = rospy.ServiceProxy("/omnidwa_planner/pause", SetBool)
+        pause(True)
+        cmd, st = self.cycle()
+        self.expect_brake(cmd, st, "paused")
+        self.assertEqual(st.state, "paused")
+        pause(False)
+        self.flying(1)
+
+        set_path = rospy.ServiceProxy("/omnidwa_planner/set_path", SetPath)
+        res = set_path(Path(header=Header(frame_id="world")))
+        self.assertFalse(res.success)
+        self.assertIn("path: empty", res.message)
+        cmd, st = self.cycle()
+        self.expect_brake(cmd, st, "path: empty")
+        good = Path(header=Header(frame_id="world"))
+        for i in range(41):
+            ps = PoseStamped()
+            ps.pose.position.x, ps.pose.position.z, ps.pose.orientation.w = 1.0 + 0.1 * i, 1.5, 1.0
+            good.poses.append(ps)
+        self.assertTrue(set_path(good).success)
+        self.flying(1)
+
+        rospy.ServiceProxy("/omnidwa_planner/reset", Empty)()
+        self.flying(1)
+
+        client = dynamic_reconfigure.client.Client("/omnidwa_planner", timeout=10)
+        before = client.get_configuration(timeout=10)
+        self.assertEqual(before["standard_goal"], 40.0)  # scenarios/default.yaml's weights
+        self.assertEqual(before["standard_head"], 30.0)
+        zero = {"standard_" + k: 0.0 for k in ("goal", "path", "head", "look", "clear", "face")}
+        after = client.update_configuration(zero)  # every weight 0: refused
+        self.assertEqual(after["standard_goal"], 40.0)
+        after = client.update_configuration({"standard_goal": 80.0})
+        self.assertEqual(after["standard_goal"], 80.0)
+        _, st = self.cycle()
+        i = list(st.cost_terms).index("goal")
+        self.assertGreater(st.costs[i], 0.0)
+        self.assertAlmostEqual(st.weighted_costs[i], 80.0 * st.costs[i], delta=1e-9 * max(1.0, st.weighted_costs[i]))
 
 
 if __name__ == "__main__":
