@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -107,7 +108,7 @@ class PlannerNode {
     pause_srv_ = pnh_.advertiseService("pause", &PlannerNode::on_pause, this);
     path_srv_ = pnh_.advertiseService("set_path", &PlannerNode::on_set_path, this);
 
-    reconfigure_ = std::make_unique<dynamic_reconfigure::Server<WeightsConfig>>(pnh_);
+    reconfigure_ = std::make_unique<dynamic_reconfigure::Server<WeightsConfig>>(reconfigure_mutex_, pnh_);
     WeightsConfig cfg;
     write_weights(cfg);
     reconfigure_->updateConfig(cfg);
@@ -438,6 +439,7 @@ class PlannerNode {
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
   std::unique_ptr<PlannerBridge> bridge_;
+  boost::recursive_mutex reconfigure_mutex_;  // the server's; updateConfig() takes it too
   std::unique_ptr<dynamic_reconfigure::Server<WeightsConfig>> reconfigure_;
   ros::Publisher cmd_pub_, status_pub_, marker_pub_;
   ros::Subscriber odom_sub_, path_sub_, cloud_sub_, threat_sub_;
