@@ -38,7 +38,7 @@ ros_packages=(
   python3-genmsg python3-gencpp python3-genpy
   rosout python3-rosmaster python3-rostest python3-roslaunch python3-rosbag python3-rostopic
   python3-rosnode python3-rospy python3-std-msgs python3-geometry-msgs python3-nav-msgs
-  python3-sensor-msgs python3-visualization-msgs python3-std-srvs
+  python3-sensor-msgs python3-visualization-msgs python3-std-srvs python3-tf2-msgs
 )
 # --rviz: rviz under a virtual X server, for scripts/ros-screenshot.sh (~0.5 min more)
 rviz_packages=(rviz xvfb xauth)

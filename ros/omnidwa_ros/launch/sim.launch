@@ -7,12 +7,15 @@
   <arg name="rviz" default="false"/>
   <arg name="real_time_factor" default="1.0"/>
   <arg name="lockstep" default="true"/>
+  <!-- lockstep:=false cycle_trigger:=timer flies like a real vehicle: the planner on its timer,
+       the sim free-running at real_time_factor (results then depend on timing) -->
+  <arg name="cycle_trigger" default="odometry"/>
   <include file="$(find omnidwa_ros)/launch/planner.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="overrides" value="$(arg overrides)"/>
     <arg name="use_sim_time" value="true"/>
-    <arg name="cycle_trigger" value="odometry"/>
-    <arg name="sync_threats" value="true"/>
+    <arg name="cycle_trigger" value="$(arg cycle_trigger)"/>
+    <arg name="sync_threats" value="$(arg lockstep)"/>
   </include>
   <node pkg="omnidwa_ros" type="omnidwa_sim" name="omnidwa_sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>

@@ -136,7 +136,10 @@ class PlannerNode {
 
   void on_odometry(const nav_msgs::Odometry::ConstPtr& msg) {
     const double t = msg->header.stamp.toSec();
-    last_odom_rx_ = ros::Time::now();
+    // The watchdog's time of this odometry: its receipt, or its stamp when that is later by
+    // less than the timeout (simulated time: the /clock tick may be processed after it).
+    const ros::Time rx = ros::Time::now();
+    last_odom_rx_ = msg->header.stamp > rx && (msg->header.stamp - rx).toSec() < odom_timeout_s_ ? msg->header.stamp : rx;
     odom_received_ = true;
     clear_fault("odometry_timeout");
     PoseD T = to_pose(msg->pose.pose);
@@ -177,8 +180,10 @@ class PlannerNode {
     cycle(odom_stamp_);
   }
 
-  void on_timer(const ros::TimerEvent&) {
-    const ros::Time now = ros::Time::now();
+  void on_timer(const ros::TimerEvent& e) {
+    // The tick's own time (not now(), which a loaded machine reaches later): the watchdog's
+    // decision and the brake's stamp are in ROS (simulated) time only.
+    const ros::Time now = e.current_expected;
     if (now.isZero()) return;  // sim time not started
     if (!odom_received_ || (now - last_odom_rx_).toSec() > odom_timeout_s_) {
       const std::string why = odom_received_ ? "odometry: none for " + std::to_string((now - last_odom_rx_).toSec()) +

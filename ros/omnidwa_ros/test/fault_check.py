@@ -11,12 +11,14 @@ import unittest
 import rosgraph
 import rospy
 import rostest
-from geometry_msgs.msg import PoseStamped, TwistStamped
+from geometry_msgs.msg import PoseStamped, TransformStamped, TwistStamped
 from nav_msgs.msg import Odometry, Path
 from rosgraph_msgs.msg import Clock
 from sensor_msgs import point_cloud2
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Header
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import MarkerArray
 from std_srvs.srv import Empty, SetBool
 import dynamic_reconfigure.client
 from omnidwa_ros.msg import PlannerStatus
@@ -41,8 +43,12 @@ class FaultCheck(unittest.TestCase):
         cls.odom = rospy.Publisher("odometry", Odometry, queue_size=10)
         cls.path = rospy.Publisher("path", Path, queue_size=1, latch=True)
         cls.cloud = rospy.Publisher("cloud", PointCloud2, queue_size=4)
+        cls.tf_static = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
         cls.cmds = {}
         cls.statuses = {}
+        cls.markers = {}
+        rospy.Subscriber("/omnidwa_planner/markers", MarkerArray,
+                         lambda m: cls.markers.__setitem__(m.markers[-1].header.stamp.to_nsec(), m), queue_size=100)
         rospy.Subscriber("cmd_twist", TwistStamped, lambda m: cls.cmds.__setitem__(m.header.stamp.to_nsec(), m), queue_size=100)
         rospy.Subscriber("status", PlannerStatus, lambda m: cls.statuses.setdefault(m.header.stamp.to_nsec(), []).append(m),
                          queue_size=100)
@@ -53,6 +59,11 @@ class FaultCheck(unittest.TestCase):
                                           or cls.cloud.get_num_connections() == 0):
             cls.publish_clock(0.0)
             time.sleep(0.1)
+        # A camera frame for the clouds: test_cam at (1, 0, 1.5) in world, turned +90 deg about z
+        cam = TransformStamped(header=Header(frame_id="world"), child_frame_id="test_cam")
+        cam.transform.translation.x, cam.transform.translation.z = 1.0, 1.5
+        cam.transform.rotation.z = cam.transform.rotation.w = math.sqrt(0.5)
+        cls.tf_static.publish(TFMessage(transforms=[cam]))
         cls.good_path()
         # The first odometry at t = 0 (the planner's watchdog is idle until the clock starts),
         # so that the watchdog's "none received yet" brake is over before the cycles below.
@@ -123,7 +134,7 @@ class FaultCheck(unittest.TestCase):
         self.assertIsNotNone(cmd, "no command within one cycle at t=%.1f" % self.t)
         self.assertTrue(is_zero(cmd.twist), "not a brake at t=%.1f: %s" % (self.t, cmd.twist))
         self.assertTrue(st.braking)
-        self.assertIn(reason_part, st.reason)
+        self.assertIn(reason_part, st.reason, "state %s, faults %s" % (st.state, list(st.faults)))
         self.assertTrue(any(reason_part in f for f in st.faults) or st.state != "fault")
         self.assertTrue(rosgraph.Master("/fault_check").lookupNode("/omnidwa_planner"), "the planner node is gone")
 
@@ -164,9 +175,25 @@ class FaultCheck(unittest.TestCase):
             time.sleep(0.3)
             cmd, st = self.cycle()
             self.expect_brake(cmd, st, why)
-            self.cloud.publish(self.cloud_msg([(20, 0, 1), (20, 1, 1)]))  # good data again
+            self.cloud.publish(self.cloud_msg([(20, 0, 1), (20, 1, 1)]))  # good data again (beyond O_u's range)
             time.sleep(0.3)
             self.flying()
+
+        # A good cloud in the camera frame goes through tf2 into O_u: the point (2.5, -2, 0) in
+        # test_cam is (3, 2.5, 1.5) in world; the markers show O_u's voxel there.
+        self.cloud.publish(self.cloud_msg([(2.5, -2.0, 0.0)], frame="test_cam"))
+        time.sleep(0.3)
+        cmd, st = self.cycle()
+        self.assertFalse(st.braking, st.reason)
+        self.assertEqual(st.unknown_points, 1)
+        key = cmd.header.stamp.to_nsec()
+        deadline = time.time() + 5
+        while key not in self.markers and time.time() < deadline:
+            time.sleep(0.01)
+        cubes = [p for m in self.markers[key].markers if m.ns == "unknown" for p in m.points]
+        self.assertEqual(len(cubes), 1)
+        for got, want in zip((cubes[0].x, cubes[0].y, cubes[0].z), (3.0, 2.5, 1.5)):
+            self.assertLessEqual(abs(got - want), 0.1)  # the voxel's centre (voxel_size_m 0.1)
 
         # Odometry that stops: the clock goes on; a brake within odom_timeout_s + one cycle
         stamp0 = self.t
@@ -183,7 +210,7 @@ class FaultCheck(unittest.TestCase):
                 break
         self.expect_brake(cmd, st, "odometry: none for")
         self.assertEqual(st.state, "no_odometry")
-        self.assertLessEqual(cmd.header.stamp.to_sec() - stamp0, 0.5 + PERIOD + 1e-6)
+        self.assertLessEqual(cmd.header.stamp.to_sec() - stamp0, 0.5 + PERIOD + 1e-6, "brake at %.3f, last odometry at %.3f" % (cmd.header.stamp.to_sec(), stamp0))
         self.flying()
 
     def test_services_and_reconfigure(self):
