@@ -8,6 +8,7 @@
 
 #include "omnidwa/autonomy_stack.hpp"
 #include "omnidwa/global/detour_planner.hpp"
+#include "omnidwa/io/json.hpp"
 #include "omnidwa/io/log_schema.hpp"
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/local_map.hpp"
@@ -109,6 +110,7 @@ struct PlannerBridge::Impl {
   omnidwa::CostWeights standard, agile;
   CycleResult result;
   mutable omnidwa::RolloutLog rollout_log;  // fill_markers scratch
+  std::unique_ptr<omnidwa::io::JsonLinesWriter> log;
 
   void build_stack() {
     omnidwa::AutonomyStackConfig c = stack_config(spec);
@@ -146,6 +148,7 @@ PlannerBridge::PlannerBridge(const PlannerSettings& s) : impl_(std::make_unique<
   m.standard = m.spec.planner.standard;
   m.agile = m.spec.planner.agile;
   m.build_stack();
+  if (!s.log_file.empty()) m.log = std::make_unique<omnidwa::io::JsonLinesWriter>(s.log_file);  // throws naming the file
 }
 
 PlannerBridge::~PlannerBridge() = default;
@@ -199,6 +202,7 @@ const CycleResult& PlannerBridge::plan(double t_s, const PoseD& T, const TwistD&
   Impl& m = *impl_;
   const omnidwa::VehicleState vs{{to_eigen(T.p_W), to_eigen(T.q_W_B)}, {to_eigen(tw.v_B), to_eigen(tw.omega_B)}};
   const omnidwa::CycleRecord& c = m.stack->plan(t_s, vs);
+  if (m.log) omnidwa::io::write_cycle(*m.log, c);
   const omnidwa::SupervisorOutput& out = c.out;
   CycleResult& r = m.result;
   r.command_B = {to_array(out.command.v_B), to_array(out.command.omega_B)};

@@ -68,6 +68,7 @@ class PlannerNode {
       throw std::runtime_error("parameter ~scenario (the scenario YAML: vehicle, planner, weights, perception, evasion) is required");
     pnh_.getParam("overrides", s.overrides);
     pnh_.param<std::string>("cache_dir", s.cache_dir, "");
+    pnh_.param<std::string>("log_file", s.log_file, "");
     int seed = -1, marker_rollouts = 30;
     pnh_.param("seed", seed, -1);
     pnh_.param("marker_rollouts", marker_rollouts, 30);

@@ -24,6 +24,17 @@ from omnidwa_ros.msg import PlannerStatus, SimStatus
 WALL_LIMIT_S = 240.0
 
 
+def same(a, b, tol):
+    """Equal, numbers within tol * max(1, |b|) (tol 0: bit for bit)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same(a[k], b[k], tol) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(same(x, y, tol) for x, y in zip(a, b))
+    if isinstance(a, float) or isinstance(b, float):
+        return isinstance(a, (int, float)) and isinstance(b, (int, float)) and abs(a - b) <= tol * max(1.0, abs(b))
+    return a == b
+
+
 class FlightCheck(unittest.TestCase):
     def setUp(self):
         self.statuses = []
@@ -50,8 +61,27 @@ class FlightCheck(unittest.TestCase):
         out = tempfile.mkdtemp(prefix="omnidwa_run_")
         exe = os.environ.get("OMNIDWA_BIN", "omnidwa")
         subprocess.run([exe, "run", scenario, "--out", out], check=True, stdout=subprocess.DEVNULL)
+        self.run_log = os.path.join(out, "log.jsonl")
         with open(os.path.join(out, "summary.json")) as f:
             return json.load(f)
+
+    def compare_logs(self, ros_log, run_log):
+        """The planner node's log (~log_file) and `omnidwa run`'s log.jsonl: the same cycles,
+        bit for bit in what the planner saw and decided (timing fields and the fields only the
+        simulator knows aside; t to the ROS stamp's resolution)."""
+        def cycles(path):
+            with open(path) as f:
+                return [r for r in map(json.loads, f) if "pose" in r]
+        a, b = cycles(ros_log), cycles(run_log)
+        self.assertEqual(len(a), len(b), "cycle count: ROS %d, omnidwa run %d" % (len(a), len(b)))
+        for ra, rb in zip(a, b):
+            # t through a ROS stamp (sec, nsec): the same to the stamp's 1 ns, not to the bit
+            self.assertAlmostEqual(ra["t"], rb["t"], delta=1e-9)
+            tol = float(rospy.get_param("~log_tolerance", 0.0))
+            for k in ("pose", "twist", "command", "state", "mode", "status", "costs", "weighted", "total_cost",
+                      "counts", "progress_m", "local_goal", "threats", "unknown_points"):
+                self.assertTrue(same(ra.get(k), rb.get(k), tol), "cycle t=%s: %s differs: ROS %s, omnidwa run %s" % (
+                    rb.get("t"), k, ra.get(k), rb.get(k)))
 
     def test_flight(self):
         scenario = rospy.get_param("~scenario")
@@ -103,6 +133,9 @@ class FlightCheck(unittest.TestCase):
             # Lockstep on simulated time: the same cycles, so the same goal time (to the stamp's ns).
             self.assertAlmostEqual(flight_time, ref["flight_time_s"], delta=1e-6)
             self.assertAlmostEqual(self.sim[-1].min_clearance, ref["min_clearance_m"], delta=1e-6)
+            log_file = rospy.get_param("~log_file", "")
+            if log_file:
+                self.compare_logs(log_file, self.run_log)
         finally:
             if recorder:
                 recorder.send_signal(signal.SIGINT)

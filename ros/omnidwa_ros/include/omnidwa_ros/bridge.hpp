@@ -84,6 +84,9 @@ struct PlannerSettings {
   std::int64_t seed = -1;               //!< planner's random seed (-1: the scenario's)
   int marker_rollouts = 30;             //!< K for the markers (best K, K rejected); 0 = none
   int max_unknown_markers = 2000;
+  //! "" = none; else every cycle's record (and the supervisor's transitions) in omnidwa's log
+  //! schema (docs/log.md, io::write_cycle), as `omnidwa run` writes log.jsonl.
+  std::string log_file;
 };
 
 //! The robot's pipeline (omnidwa::AutonomyStack) built from a scenario file: its static map
