@@ -34,7 +34,7 @@ World& world() {
     df.cell_m = 0.1;
     df.half_extent_m = 0.5 * (x.params.bounds_hi_W - x.params.bounds_lo_W).maxCoeff() + 1.0;
     df.clip_to_box = true;
-    x.map = std::make_unique<FieldBackedMap>(io::build_static_map(x.spec.world.known_meshes, x.spec.map, {}),
+    x.map = std::make_unique<FieldBackedMap>(io::build_static_map_entries(x.spec.world.known_meshes, x.spec.map, {}),
                                              0.5 * (x.params.bounds_lo_W + x.params.bounds_hi_W), df);
     return x;
   }();

@@ -11,7 +11,7 @@ packages=(
   # core
   libeigen3-dev libnanoflann-dev
   # io
-  libassimp-dev libyaml-cpp-dev nlohmann-json3-dev
+  libassimp-dev libyaml-cpp-dev nlohmann-json3-dev libsdformat-dev
   # sim
   libembree-dev libfcl-dev libccd-dev libtbb-dev
   # global planning (omnidwa::global)

@@ -4,7 +4,7 @@ file(GLOB omnidwa_cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(NOT TARGET omnidwa::experiments)
   # Sub-commands that fly the simulator need omnidwa::sim; trials, sweeps, merges, reports
   # and the benchmark scenes need omnidwa::experiments (built with the simulator).
-  list(FILTER omnidwa_cli_srcs EXCLUDE REGEX "cmd_(run|trials|sweep|report|merge|bench|config|view|plan_path)\\.cpp$")
+  list(FILTER omnidwa_cli_srcs EXCLUDE REGEX "cmd_(run|trials|sweep|report|merge|bench|config|view|plan_path|check_path)\\.cpp$")
 endif()
 add_executable(omnidwa_cli ${omnidwa_cli_srcs})
 set_target_properties(omnidwa_cli PROPERTIES OUTPUT_NAME omnidwa)

@@ -1,5 +1,6 @@
 // `omnidwa make-world KIND --out FILE.stl`: writes one of the procedural test worlds
-// (omnidwa/io/worlds.hpp) as a byte-for-byte reproducible binary STL.
+// (omnidwa/io/worlds.hpp) as a byte-for-byte reproducible binary STL; KIND may also be a
+// Gazebo world (.sdf, .world): its known collisions, placed, as one STL.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
@@ -10,7 +11,9 @@
 #include <stdexcept>
 
 #include "command.hpp"
+#include "omnidwa/io/mesh_entry.hpp"
 #include "omnidwa/io/mesh_io.hpp"
+#include "omnidwa/io/sdf_world.hpp"
 #include "omnidwa/io/worlds.hpp"
 
 namespace {
@@ -34,7 +37,13 @@ struct MakeWorldOptions {
   double y_offset_m = 0.0;
   double jitter_m = 0.0;
   std::uint64_t seed = 0;
+  omnidwa::io::SdfWorldOptions sdf;
 };
+
+bool is_sdf(const std::string& k) {
+  const std::string ext = std::filesystem::path(k).extension().string();
+  return ext == ".sdf" || ext == ".world";
+}
 
 // The floor reaches at least 3 m past the last obstacle.
 void extend_floor(omnidwa::io::FloorParams& f, double last_x_m) { f.x_max_m = std::max(f.x_max_m, last_x_m + 3.0); }
@@ -43,9 +52,16 @@ std::function<int()> setup(CLI::App& sub) {
   auto o = std::make_shared<MakeWorldOptions>();
   sub.add_option("kind", o->kind,
                  "world kind: wall | box | gaps | room | default | floor | doorway | corridor | poles | u_trap | "
-                 "closed_room | wall_around")
+                 "closed_room | wall_around, or a Gazebo world file (.sdf, .world)")
       ->required()
-      ->check(CLI::IsMember(omnidwa::io::all_world_kinds()));
+      ->check([](const std::string& k) -> std::string {
+        if (is_sdf(k)) return {};
+        const auto& kinds = omnidwa::io::all_world_kinds();
+        if (std::find(kinds.begin(), kinds.end(), k) != kinds.end()) return {};
+        std::string list;
+        for (const auto& x : kinds) list += (list.empty() ? "" : ", ") + x;
+        return "'" + k + "' is neither a world kind (" + list + ") nor an .sdf / .world file";
+      });
   sub.add_option("--out,-o", o->out, "output binary STL file")->required();
   auto* distance = sub.add_option("--distance", o->distance_m, "wall: x of the wall [m] (4); box: x of the box [m] (4)");
   auto* offset = sub.add_option("--offset", o->offset_m, "box: y of the box centre [m] (0 = on the path; 0.8 = beside)");
@@ -62,11 +78,33 @@ std::function<int()> setup(CLI::App& sub) {
   auto* y_offset = sub.add_option("--y-offset", o->y_offset_m, "poles: y of the middle column [m] (0)");
   auto* jitter = sub.add_option("--jitter", o->jitter_m, "poles: position jitter half-width [m] (0.15)");
   auto* seed = sub.add_option("--seed", o->seed, "poles: jitter seed (7)");
+  auto* model_path = sub.add_option("--model-path", o->sdf.model_paths,
+                                    "SDF world: a folder searched for model://NAME (repeatable; then $GAZEBO_MODEL_PATH)");
+  auto* plane_size = sub.add_option("--plane-size", o->sdf.plane_size_m, "SDF world: side of the square a <plane> becomes [m] (20)");
 
   return [o, distance, offset, size, slot_h, slot_l, floor, door_offset, door_width, turn, rows, cols, spacing,
-          y_offset, jitter, seed]() -> int {
+          y_offset, jitter, seed, model_path, plane_size]() -> int {
     namespace io = omnidwa::io;
     const std::string& k = o->kind;
+    if (is_sdf(k)) {
+      for (CLI::Option* opt : {distance, offset, size, slot_h, slot_l, floor, door_offset, door_width, turn, rows, cols,
+                               spacing, y_offset, jitter, seed})
+        if (opt->count())
+          throw std::invalid_argument("make-world: option " + opt->get_name() + " does not apply to an SDF world");
+      const io::SdfWorld w = io::load_sdf_world(k, o->sdf);
+      omnidwa::TriangleMesh mesh;
+      for (const auto& e : w.known) mesh.append(io::load_mesh_entry(e));
+      io::write_stl_binary(mesh, o->out, "omnidwa make-world from SDF");
+      const auto b = mesh.bounds();
+      fmt::print("wrote {}: SDF world '{}' ({}), {} known collisions ({} unknown left out), {} triangles, bounds "
+                 "[{:.3f}, {:.3f}, {:.3f}] .. [{:.3f}, {:.3f}, {:.3f}] m\n",
+                 o->out.string(), w.world_name, k, w.known.size(), w.unknown.size(), mesh.size(), b[0].x(), b[0].y(),
+                 b[0].z(), b[1].x(), b[1].y(), b[1].z());
+      return 0;
+    }
+    for (CLI::Option* opt : {model_path, plane_size})
+      if (opt->count())
+        throw std::invalid_argument("make-world: option " + opt->get_name() + " applies only to an SDF world");
     // An option the kind does not use is an error, not silently ignored.
     const auto only_for = [&](CLI::Option* opt, std::initializer_list<const char*> kinds) {
       if (opt->count() == 0) return;

@@ -1,5 +1,6 @@
-// `omnidwa map-stats STL...`: builds the static map O_obs (densify + voxelize, with the
-// on-disk cache) and prints its statistics.
+// `omnidwa map-stats MESH|WORLD.sdf...`: builds the static map O_obs (densify + voxelize, with
+// the on-disk cache) and prints its statistics. A Gazebo world (.sdf, .world) adds its models'
+// collisions (io::load_sdf_world; --model-path for model:// URIs).
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
@@ -9,6 +10,7 @@
 
 #include "command.hpp"
 #include "omnidwa/io/map_cache.hpp"
+#include "omnidwa/io/sdf_world.hpp"
 
 namespace {
 
@@ -17,11 +19,20 @@ struct MapStatsOptions {
   omnidwa::io::StaticMapParams params;
   std::filesystem::path cache_dir;
   bool no_cache = false;
+  omnidwa::io::SdfWorldOptions sdf;
 };
+
+bool is_sdf(const std::filesystem::path& f) { return f.extension() == ".sdf" || f.extension() == ".world"; }
 
 std::function<int()> setup(CLI::App& sub) {
   auto o = std::make_shared<MapStatsOptions>();
-  sub.add_option("files", o->files, "mesh files (STL binary/ASCII or any format assimp reads)")->required();
+  sub.add_option("files", o->files,
+                 "mesh files (STL binary/ASCII or any format assimp reads) or Gazebo worlds (.sdf, .world)")
+      ->required();
+  sub.add_option("--model-path", o->sdf.model_paths, "SDF worlds: a folder searched for model://NAME (repeatable; then "
+                                                     "$GAZEBO_MODEL_PATH)");
+  sub.add_option("--plane-size", o->sdf.plane_size_m, "SDF worlds: side of the square a <plane> becomes [m]")
+      ->capture_default_str();
   sub.add_option("--spacing", o->params.spacing_m, "densification spacing [m]")->capture_default_str();
   sub.add_option("--voxel", o->params.voxel_size_m, "voxel size [m]")->capture_default_str();
   auto* dir = sub.add_option("--cache-dir", o->cache_dir,
@@ -35,7 +46,18 @@ std::function<int()> setup(CLI::App& sub) {
     c.enabled = !o->no_cache;
     c.dir = dir->count() ? o->cache_dir : io::default_cache_dir();
     io::MapBuildInfo info;
-    const auto points = io::build_static_map(o->files, o->params, c, &info);
+    std::vector<io::MeshEntry> entries;
+    for (const auto& f : o->files) {
+      if (!is_sdf(f)) {
+        entries.emplace_back(f);
+        continue;
+      }
+      const io::SdfWorld w = io::load_sdf_world(f, o->sdf);
+      fmt::print("sdf world:        {} ({}): {} models, {} known collisions, {} unknown (not mapped)\n", w.world_name,
+                 f.string(), w.models.size(), w.known.size(), w.unknown.size());
+      entries.insert(entries.end(), w.known.begin(), w.known.end());
+    }
+    const auto points = io::build_static_map_entries(entries, o->params, c, &info);
 
     const double inf = std::numeric_limits<double>::infinity();
     omnidwa::Vec3 lo = omnidwa::Vec3::Constant(inf), hi = omnidwa::Vec3::Constant(-inf);

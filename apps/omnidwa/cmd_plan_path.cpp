@@ -107,9 +107,10 @@ std::function<int()> setup(CLI::App& sub) {
     if (!(o->margin_m > 0)) throw std::runtime_error("--margin must be > 0");
     gp.bounds_lo_W = start.p_W.cwiseMin(goal.p_W) - Vec3::Constant(o->margin_m);
     gp.bounds_hi_W = start.p_W.cwiseMax(goal.p_W) + Vec3::Constant(o->margin_m);
-    const std::vector<fs::path> meshes = o->world.empty() ? spec.world.known_meshes : o->world;
+    const std::vector<omnidwa::io::MeshEntry> meshes =
+        o->world.empty() ? spec.world.known_meshes : std::vector<omnidwa::io::MeshEntry>(o->world.begin(), o->world.end());
     std::vector<Vec3> points;
-    if (!meshes.empty()) points = omnidwa::io::build_static_map(meshes, spec.map, {omnidwa::io::default_cache_dir(), spec.map_cache});
+    if (!meshes.empty()) points = omnidwa::io::build_static_map_entries(meshes, spec.map, {omnidwa::io::default_cache_dir(), spec.map_cache});
     omnidwa::DistanceFieldParams df;
     df.cell_m = 0.1;
     df.half_extent_m = 0.5 * (gp.bounds_hi_W - gp.bounds_lo_W).maxCoeff() + 1.0;

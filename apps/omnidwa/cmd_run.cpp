@@ -17,6 +17,7 @@
 #include "omnidwa/io/result_folder.hpp"
 #include "omnidwa/io/json.hpp"
 #include "omnidwa/io/map_cache.hpp"
+#include "omnidwa/sim/path_check.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
 #include "omnidwa/sim/scenario_runner.hpp"
 #include "omnidwa/experiments/trials.hpp"
@@ -94,6 +95,14 @@ int run(const RunArgs& a) {
                  p.path_length_m, to_string(p.mode), to_string(p.status), p.planning_time_ms);
       std::fflush(stdout);
     };
+  }
+  {  // the path against the static map first, as `omnidwa check-path` does: a warning, not a stop
+    const sim::PathCheckResult pc = sim::check_scenario_path(spec, opt.cache_dir);
+    if (pc.first_collision)
+      fmt::print(stderr,
+                 "omnidwa run: warning: the global path collides with the static map ({} of {} poses); first at {}; "
+                 "the planner will have to leave the path there (details: omnidwa check-path {})\n",
+                 pc.poses_in_collision, pc.poses, sim::describe(*pc.first_collision), file.string());
   }
   // One writer per folder; INCOMPLETE until summary.json is written; no old summary beside a
   // new log.

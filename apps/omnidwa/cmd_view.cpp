@@ -23,6 +23,8 @@
 #include "omnidwa/cost_weights.hpp"
 #include "omnidwa/experiments/trials.hpp"
 #include "omnidwa/io/json.hpp"
+#include "omnidwa/io/map_cache.hpp"
+#include "omnidwa/io/mesh_entry.hpp"
 #include "omnidwa/io/mesh_io.hpp"
 #include "omnidwa/mesh.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
@@ -238,7 +240,7 @@ ViewPage write_view_page(const fs::path& run_dir, const ViewOptions& opt) {
   }
 
   // Geometry: the recorded scenario.json (exact), else the scenario file's.
-  std::vector<fs::path> meshes;
+  std::vector<io::MeshEntry> meshes;
   std::vector<double> path;
   io::Json boxes = io::Json::array(), moving = io::Json::array();
   for (const auto& w : spec.path.waypoints())  // the path is never randomised
@@ -247,7 +249,7 @@ ViewPage write_view_page(const fs::path& run_dir, const ViewOptions& opt) {
     const io::Json& g = *rs.geometry;
     for (const char* k : {"world.known_meshes", "world.unknown_meshes"}) {
       const io::Json a = g.get(k);
-      for (std::size_t i = 0; i < a.size(); ++i) meshes.emplace_back(a.at(i).get_string("file"));
+      for (std::size_t i = 0; i < a.size(); ++i) meshes.push_back(io::mesh_entry_from_json(a.at(i)));
     }
     boxes = g.get("world.unknown_boxes");
     moving = g.get("world.moving");
@@ -269,7 +271,7 @@ ViewPage write_view_page(const fs::path& run_dir, const ViewOptions& opt) {
   data.set("boxes", boxes);
   data.set("moving", moving);
   TriangleMesh world;
-  for (const auto& f : meshes) world.append(io::load_mesh(f));
+  for (const auto& e : meshes) world.append(io::load_mesh_entry(e, io::mesh_plausibility(spec.map)));
   ViewPage page;
   page.triangles_original = world.size();
   const TriangleMesh shown = decimate(world, opt.max_triangles);

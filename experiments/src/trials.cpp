@@ -1,6 +1,8 @@
 #include "omnidwa/experiments/trials.hpp"
 #include "omnidwa/validation.hpp"
 #include "omnidwa/config/schema.hpp"
+#include "omnidwa/io/json.hpp"
+#include "omnidwa/io/mesh_entry.hpp"
 #include "omnidwa/io/yaml_util.hpp"
 #include "omnidwa/sim/scenario_settings.hpp"
 
@@ -202,8 +204,8 @@ std::uint64_t scenario_hash(const ScenarioSpec& spec) {
     }
   };
   file_bytes(spec.vehicle_file);
-  for (const auto& m : spec.world.known_meshes) file_bytes(m);
-  for (const auto& m : spec.world.unknown_meshes) file_bytes(m);
+  for (const auto& m : spec.world.known_meshes) file_bytes(m.file), f.bytes(io::mesh_entry_key_bytes(m));
+  for (const auto& m : spec.world.unknown_meshes) file_bytes(m.file), f.bytes(io::mesh_entry_key_bytes(m));
   return f.h;
 }
 
@@ -440,9 +442,9 @@ io::Json scenario_geometry_json(const ScenarioSpec& spec) {
   for (const auto& w : spec.path.waypoints()) path.push(pose_json({w.p_W, w.q_W_B}));
   j.set("path", path);
   io::Json world;
-  auto files = [](const std::vector<std::filesystem::path>& v) {
+  auto files = [](const std::vector<io::MeshEntry>& v) {
     io::Json a = io::Json::array();
-    for (const auto& f : v) a.push(io::Json().set("file", std::filesystem::absolute(f).lexically_normal().string()));
+    for (const auto& e : v) a.push(io::mesh_entry_json(e));
     return a;
   };
   world.set("known_meshes", files(spec.world.known_meshes));

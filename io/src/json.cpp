@@ -119,6 +119,11 @@ std::string Json::as_string() const {
   return impl_->v.get<std::string>();
 }
 
+double Json::as_double() const {
+  if (!impl_->v.is_number()) throw std::runtime_error("json: value is not a number");
+  return impl_->v.get<double>();
+}
+
 bool Json::has(std::string_view k) const { return find(impl_->v, k) != nullptr; }
 double Json::get_double(std::string_view k) const {
   const nj& v = require(impl_->v, k);

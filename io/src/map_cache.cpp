@@ -244,17 +244,33 @@ std::uint64_t static_map_cache_key(const std::vector<std::filesystem::path>& lis
   return key_of(contents, p);
 }
 
+MeshPlausibility mesh_plausibility(const StaticMapParams& p) { return {p.max_extent_m, p.voxel_size_m, p.max_points}; }
+
 std::vector<Vec3> build_static_map(const std::vector<std::filesystem::path>& listed, const StaticMapParams& p,
                                    const MapCacheOptions& c, MapBuildInfo* info) {
-  const auto t0 = std::chrono::steady_clock::now();
   check_inputs(listed, p);
-  const auto stl_files = unique_mesh_files(listed);  // a mesh listed many times is read once
+  const auto files = unique_mesh_files(listed);  // a mesh listed many times is read once
+  return build_static_map_entries(std::vector<MeshEntry>(files.begin(), files.end()), p, c, info);
+}
+
+std::vector<Vec3> build_static_map_entries(const std::vector<MeshEntry>& listed, const StaticMapParams& p,
+                                           const MapCacheOptions& c, MapBuildInfo* info) {
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    std::string msg;
+    for (const auto& e : p.validate()) msg += (msg.empty() ? "" : "; ") + e;
+    if (listed.empty()) msg += std::string(msg.empty() ? "" : "; ") + "no mesh files given";
+    if (!msg.empty()) throw std::invalid_argument("static map: " + msg);
+  }
+  const auto entries = unique_mesh_entries(listed);  // a mesh listed many times is read once
+  std::vector<std::filesystem::path> names;
+  for (const auto& e : entries) names.push_back(e.file.empty() ? std::filesystem::path(e.name) : e.file);
   MapBuildInfo inf;
-  inf.files = stl_files.size();
+  inf.files = entries.size();
 
   std::vector<std::string> contents;
-  contents.reserve(stl_files.size());
-  for (const auto& f : stl_files) contents.push_back(read_bytes(f));
+  contents.reserve(entries.size());
+  for (const auto& e : entries) contents.push_back(mesh_entry_key_bytes(e) + (e.file.empty() ? "" : read_bytes(e.file)));
   inf.key = key_of(contents, p);
   contents.clear();
 
@@ -300,13 +316,13 @@ std::vector<Vec3> build_static_map(const std::vector<std::filesystem::path>& lis
 
   std::vector<TriangleMesh> meshes;
   std::vector<const TriangleMesh*> mesh_ptrs;
-  for (const auto& f : stl_files) {
+  for (const auto& e : entries) {
     MeshLoadStats st;
-    meshes.push_back(load_mesh(f, &st));
+    meshes.push_back(load_mesh_entry(e, mesh_plausibility(p), &st));
     inf.degenerate_dropped += st.degenerate_dropped;
   }
   for (const auto& m : meshes) mesh_ptrs.push_back(&m);
-  check_densify_budget(mesh_ptrs, stl_files, p.spacing_m, p.max_points);
+  check_densify_budget(mesh_ptrs, names, p.spacing_m, p.max_points);
   std::vector<Vec3> all_points;
   for (const auto& mesh : meshes) {
     inf.triangles += mesh.size();

@@ -2,6 +2,7 @@
 #include "omnidwa/io/mesh_budget.hpp"
 
 #include <assimp/Importer.hpp>
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <unistd.h>
@@ -224,6 +225,61 @@ std::string validate_stl(const std::filesystem::path& file, std::string_view byt
   fail(file, "binary STL triangle count does not match the file size: " + counts);
 }
 
+bool has_extension(const std::filesystem::path& file, std::string_view want) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == want;
+}
+
+// A Git LFS pointer (https://github.com/git-lfs/git-lfs/blob/main/docs/spec.md): a small text
+// file "version https://git-lfs.github.com/spec/v1\noid sha256:...\nsize N\n" standing in for
+// the real file in a clone made without git-lfs.
+void reject_lfs_pointer(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string head(512, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.rfind("version https://git-lfs.github.com/spec/", 0) != 0) return;
+  const auto field = [&](std::string_view key) {
+    const std::size_t at = head.find("\n" + std::string(key) + " ");
+    if (at == std::string::npos) return std::string("?");
+    const std::size_t b = at + key.size() + 2, e = head.find('\n', b);
+    return head.substr(b, e == std::string::npos ? std::string::npos : e - b);
+  };
+  fail(file, "is a Git LFS pointer file (" + field("oid") + ", real size " + field("size") +
+                 " bytes), not the mesh itself: the repository was cloned without Git LFS. Install git-lfs "
+                 "(apt-get install git-lfs) and run `git lfs install && git lfs pull` in that repository");
+}
+
+// COLLADA's <asset><up_axis> of the document (X_UP, Y_UP or Z_UP; Y_UP when absent, as the
+// COLLADA 1.4 specification says). assimp is told to ignore it (it would turn every file to its
+// own Y-up convention); we rotate to omnidwa's Z-up ourselves.
+std::string collada_up_axis(const std::filesystem::path& file) {
+  const std::string text = read_all(file);
+  const std::size_t a = text.find("<asset");
+  if (a == std::string::npos) return "Y_UP";
+  const std::size_t a_end = text.find("</asset>", a);
+  const std::size_t u = text.find("<up_axis>", a);
+  if (u == std::string::npos || (a_end != std::string::npos && u > a_end)) return "Y_UP";
+  const std::size_t b = u + 9, e = text.find("</up_axis>", b);
+  if (e == std::string::npos) fail(file, "malformed COLLADA: <up_axis> without </up_axis>");
+  std::string axis = text.substr(b, e - b);
+  const auto ws = [](unsigned char c) { return std::isspace(c) != 0; };
+  while (!axis.empty() && ws(axis.back())) axis.pop_back();
+  while (!axis.empty() && ws(axis.front())) axis.erase(0, 1);
+  if (axis != "X_UP" && axis != "Y_UP" && axis != "Z_UP")
+    fail(file, "COLLADA <up_axis> is '" + axis.substr(0, 40) + "': expected X_UP, Y_UP or Z_UP");
+  return axis;
+}
+
+// File frame -> omnidwa's Z-up frame, by COLLADA's axis conventions (right, up, in):
+// Y_UP (+X, +Y, +Z), X_UP (-Y, +X, +Z), Z_UP (+X, +Z, -Y).
+Vec3 to_z_up(const Vec3& p, const std::string& axis) {
+  if (axis == "Y_UP") return Vec3(p.x(), -p.z(), p.y());
+  if (axis == "X_UP") return Vec3(-p.y(), -p.z(), p.x());
+  return p;
+}
+
 struct Vec3BitsHash {
   std::size_t operator()(const std::array<std::uint64_t, 3>& k) const {
     std::uint64_t h = 1469598103934665603ull;
@@ -314,7 +370,13 @@ void write_atomically(const std::filesystem::path& file, const std::string& byte
 TriangleMesh load_mesh(const std::filesystem::path& file, MeshLoadStats* stats, const MeshBudget& budget) {
   MeshLoadStats st;
   check_mesh_file(file, budget);  // regular file, size, header claims: before anything is read
+  reject_lfs_pointer(file);
   Assimp::Importer importer;
+  const bool collada = has_extension(file, ".dae");
+  if (collada) {
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);  // to_z_up below
+    st.up_axis = collada_up_axis(file);
+  }
   const unsigned flags = aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
   const aiScene* scene = nullptr;
   std::string bytes;
@@ -336,6 +398,8 @@ TriangleMesh load_mesh(const std::filesystem::path& file, MeshLoadStats* stats, 
   }
   if (scene == nullptr) fail(file, std::string("not a readable mesh: assimp: ") + importer.GetErrorString());
   TriangleMesh mesh = convert_scene(file, *scene, st);
+  if (collada && st.up_axis != "Z_UP")
+    for (auto& v : mesh.vertices_W) v = to_z_up(v, st.up_axis);  // a rotation: windings stay outward
   check_mesh_extent(mesh, file, budget);
   if (stats != nullptr) *stats = st;
   return mesh;

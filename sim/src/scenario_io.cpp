@@ -6,6 +6,8 @@
 
 #include "omnidwa/io/config_yaml.hpp"
 #include "omnidwa/io/mesh_budget.hpp"
+#include "omnidwa/io/sdf_world.hpp"
+#include "omnidwa/validation.hpp"
 #include "omnidwa/io/vehicle_io.hpp"
 #include "omnidwa/io/yaml_strict.hpp"
 #include "omnidwa/io/yaml_util.hpp"
@@ -108,15 +110,88 @@ GlobalPath read_path(const Value& v, const std::filesystem::path& base, std::opt
   return path;
 }
 
+// `pose: {position, rpy_deg | quaternion}` of a mesh entry (rpy: roll about x, pitch about y,
+// yaw about z, applied in that order to the mesh: R = Rz(yaw) Ry(pitch) Rx(roll), as SDF and ROS).
+Pose read_mesh_pose(const Value& v) {
+  StrictMap m = v.as_map();
+  Pose T;
+  if (auto p = m.optional("position")) T.p_W = p->as_vec3();
+  const bool rpy = m.has("rpy_deg"), quat = m.has("quaternion");
+  if (rpy && quat) v.fail("give one of 'rpy_deg' or 'quaternion', not both");
+  if (auto r = m.optional("rpy_deg")) {
+    const Vec3 a = r->as_vec3() * kDeg;
+    T.q_W_B = Quat(Eigen::AngleAxisd(a.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(a.y(), Vec3::UnitY()) *
+                   Eigen::AngleAxisd(a.x(), Vec3::UnitX()));
+  }
+  if (auto q = m.optional("quaternion")) T.q_W_B = q->as_quat();
+  m.finish();
+  return T;
+}
+
+// A known/unknown mesh entry: `FILE` or `{file, pose, scale}` (scale: a number or [x, y, z]).
+io::MeshEntry read_mesh_entry(const Value& v, const std::filesystem::path& base) {
+  if (!v.is_map()) return io::MeshEntry(resolve(base, v));
+  StrictMap m = v.as_map();
+  io::MeshEntry e(resolve(base, m.required("file")));
+  if (auto p = m.optional("pose")) e.T_W_M = read_mesh_pose(*p);
+  if (auto k = m.optional("scale")) {
+    e.scale = k->is_seq() ? k->as_vec3() : Vec3::Constant(k->as_double());
+    if (!all_finite(e.scale) || (e.scale.array() == 0.0).any())
+      k->fail("scale must be finite and non-zero (a number or [x, y, z]), got " + format_vec(e.scale));
+  }
+  m.finish();
+  return e;
+}
+
+// `sdf: FILE` or `sdf: {file, model_paths, unknown_models, skip_models, plane_size_m, non_static,
+// world, use_environment}`; read here so its errors carry the scenario's line.
+void read_sdf(const Value& v, const std::filesystem::path& base, WorldSpec& w) {
+  SdfSpec s;
+  if (!v.is_map()) {
+    s.file = resolve(base, v);
+  } else {
+    StrictMap m = v.as_map();
+    s.file = resolve(base, m.required("file"));
+    if (auto k = m.optional("model_paths"))
+      for (const auto& e : k->as_seq()) s.options.model_paths.push_back(resolve(base, e));
+    if (auto k = m.optional("unknown_models"))
+      for (const auto& e : k->as_seq()) s.options.unknown_models.push_back(e.as_string());
+    if (auto k = m.optional("skip_models"))
+      for (const auto& e : k->as_seq()) s.options.skip_models.push_back(e.as_string());
+    if (auto k = m.optional("plane_size_m")) {
+      s.options.plane_size_m = k->as_double();
+      if (!(std::isfinite(s.options.plane_size_m) && s.options.plane_size_m > 0)) k->fail("plane_size_m must be > 0");
+    }
+    if (auto k = m.optional("non_static")) {
+      const std::string n = k->as_one_of({"known", "unknown", "skip"});
+      s.options.non_static = n == "known"     ? io::SdfWorldOptions::NonStatic::Known
+                             : n == "unknown" ? io::SdfWorldOptions::NonStatic::Unknown
+                                              : io::SdfWorldOptions::NonStatic::Skip;
+    }
+    if (auto k = m.optional("world")) s.options.world_name = k->as_string();
+    if (auto k = m.optional("use_environment")) s.options.use_environment = k->as_bool();
+    m.finish();
+  }
+  try {
+    io::SdfWorld sw = io::load_sdf_world(s.file, s.options);
+    w.known_meshes.insert(w.known_meshes.end(), sw.known.begin(), sw.known.end());
+    w.unknown_meshes.insert(w.unknown_meshes.end(), sw.unknown.begin(), sw.unknown.end());
+  } catch (const std::exception& e) {
+    v.fail(e.what());
+  }
+  w.sdf = std::move(s);
+}
+
 void read_world(const Value& v, const std::filesystem::path& base, WorldSpec& w) {
   StrictMap m = v.as_map();
   if (auto x = m.optional("known_meshes"))
-    for (const auto& e : x->as_seq()) w.known_meshes.push_back(resolve(base, e));
+    for (const auto& e : x->as_seq()) w.known_meshes.push_back(read_mesh_entry(e, base));
   if (auto x = m.optional("unknown_meshes"))
-    for (const auto& e : x->as_seq()) w.unknown_meshes.push_back(resolve(base, e));
-  // A mesh listed many times is one obstacle: read (and densified) once.
-  w.known_meshes = io::unique_mesh_files(w.known_meshes);
-  w.unknown_meshes = io::unique_mesh_files(w.unknown_meshes);
+    for (const auto& e : x->as_seq()) w.unknown_meshes.push_back(read_mesh_entry(e, base));
+  if (auto x = m.optional("sdf")) read_sdf(*x, base, w);
+  // A mesh listed many times (same file, pose and scale) is one obstacle: read (and densified) once.
+  w.known_meshes = io::unique_mesh_entries(w.known_meshes);
+  w.unknown_meshes = io::unique_mesh_entries(w.unknown_meshes);
   if (auto x = m.optional("unknown_boxes"))
     for (const auto& e : x->as_seq()) {
       StrictMap b = e.as_map();

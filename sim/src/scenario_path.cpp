@@ -22,7 +22,7 @@ void plan_scenario_path(ScenarioSpec& spec, const std::filesystem::path& cache_d
   gp.bounds_hi_W = pp.start.p_W.cwiseMax(pp.goal.p_W) + Vec3::Constant(pp.margin_m);
   std::vector<Vec3> points;
   if (!spec.world.known_meshes.empty())
-    points = io::build_static_map(spec.world.known_meshes, spec.map, {cache_dir, !cache_dir.empty() && spec.map_cache});
+    points = io::build_static_map_entries(spec.world.known_meshes, spec.map, {cache_dir, !cache_dir.empty() && spec.map_cache});
   const Vec3 center = 0.5 * (gp.bounds_lo_W + gp.bounds_hi_W);
   DistanceFieldParams df;
   df.cell_m = 0.1;

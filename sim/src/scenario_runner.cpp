@@ -78,8 +78,9 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
 
   // ---- world (truth) and the planner's static map (the known meshes only)
   World world;
-  for (const auto& f : spec.world.known_meshes) world.add_static_mesh(io::load_mesh(f), true);
-  for (const auto& f : spec.world.unknown_meshes) world.add_static_mesh(io::load_mesh(f), false);
+  const io::MeshPlausibility plausible = io::mesh_plausibility(spec.map);  // before any densification
+  for (const auto& e : spec.world.known_meshes) world.add_static_mesh(io::load_mesh_entry(e, plausible), true);
+  for (const auto& e : spec.world.unknown_meshes) world.add_static_mesh(io::load_mesh_entry(e, plausible), false);
   for (const auto& b : spec.world.unknown_boxes) world.add_box(b.center_W, b.size_m, b.q_W, false);
   for (const auto& m : spec.world.moving) {
     if (m.kind == MovingObstacleSpec::Sphere) world.add_moving_sphere(m.p0_W, m.v_W, m.radius_m, m.start_time_s);
@@ -88,7 +89,7 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   std::vector<Vec3> static_points;
   if (!spec.world.known_meshes.empty()) {
     io::MapCacheOptions cache{opt.cache_dir, spec.map_cache && !opt.cache_dir.empty()};
-    static_points = io::build_static_map(spec.world.known_meshes, spec.map, cache);
+    static_points = io::build_static_map_entries(spec.world.known_meshes, spec.map, cache);
   }
   res.static_points = static_points.size();
   LocalMap local_map(std::move(static_points), spec.local_map);

@@ -306,3 +306,85 @@ TEST(MeshIo, WriteRejectsBadInput) {
     EXPECT_THAT(e.what(), AllOf(HasSubstr("x.stl"), HasSubstr("cannot open for writing")));
   }
 }
+
+namespace {
+
+// A COLLADA box of X x Y x Z in file coordinates, min corner at the origin, with the given
+// <up_axis> (none when empty) and <unit meter>.
+std::string collada_box(const std::string& up_axis, double meter, double X = 2, double Y = 4, double Z = 6) {
+  std::ostringstream pos, idx;
+  for (double x : {0.0, X})
+    for (double y : {0.0, Y})
+      for (double z : {0.0, Z}) pos << x << " " << y << " " << z << " ";
+  for (int i : {0, 1, 3, 0, 3, 2, 4, 6, 7, 4, 7, 5, 0, 4, 5, 0, 5, 1, 2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3})
+    idx << i << " ";
+  std::ostringstream s;
+  s << "<?xml version=\"1.0\"?>\n<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
+    << "<asset><unit name=\"u\" meter=\"" << meter << "\"/>"
+    << (up_axis.empty() ? "" : "<up_axis>" + up_axis + "</up_axis>") << "</asset>\n"
+    << "<library_geometries><geometry id=\"g\"><mesh><source id=\"p\"><float_array id=\"pa\" count=\"24\">" << pos.str()
+    << "</float_array><technique_common><accessor source=\"#pa\" count=\"8\" stride=\"3\"><param name=\"X\" type=\"float\"/>"
+       "<param name=\"Y\" type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor></technique_common></source>"
+       "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices><triangles count=\"12\">"
+       "<input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>"
+    << idx.str()
+    << "</p></triangles></mesh></geometry></library_geometries>\n<library_visual_scenes><visual_scene id=\"s\">"
+       "<node id=\"n\"><instance_geometry url=\"#g\"/></node></visual_scene></library_visual_scenes>"
+       "<scene><instance_visual_scene url=\"#s\"/></scene>\n</COLLADA>\n";
+  return s.str();
+}
+
+std::array<Vec3, 2> collada_bounds(const TempDir& dir, const std::string& name, const std::string& text, MeshLoadStats* st) {
+  write_bytes(dir / name, text);
+  return load_mesh(dir / name, st).bounds();
+}
+
+void expect_vec(const Vec3& a, const Vec3& b) {
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-6) << "(" << a.transpose() << ") vs (" << b.transpose() << ")";
+}
+
+}  // namespace
+
+// Issue 17: assimp alone turned Z_UP files into its Y-up convention ((x, y, z) -> (x, z, -y)),
+// so a floor became a wall. Each file here is checked against its known bounds in omnidwa's
+// Z-up world.
+TEST(MeshIo, ColladaUpAxisAndUnitAreHonoured) {
+  TempDir dir;
+  MeshLoadStats st;
+  auto b = collada_bounds(dir, "z.dae", collada_box("Z_UP", 1.0), &st);
+  EXPECT_EQ(st.up_axis, "Z_UP");
+  expect_vec(b[0], Vec3(0, 0, 0));  // as written: 2 x 4 x 6, z up
+  expect_vec(b[1], Vec3(2, 4, 6));
+  // Y_UP: the file's +y is up, its +z points at the viewer: (x, y, z) -> (x, -z, y).
+  b = collada_bounds(dir, "y.dae", collada_box("Y_UP", 1.0), &st);
+  EXPECT_EQ(st.up_axis, "Y_UP");
+  expect_vec(b[0], Vec3(0, -6, 0));
+  expect_vec(b[1], Vec3(2, 0, 4));
+  // No <up_axis>: Y_UP, as the COLLADA specification says.
+  b = collada_bounds(dir, "none.dae", collada_box("", 1.0), &st);
+  EXPECT_EQ(st.up_axis, "Y_UP");
+  expect_vec(b[1], Vec3(2, 0, 4));
+  // X_UP: the file's +x is up, its -y points right: (x, y, z) -> (-y, -z, x).
+  b = collada_bounds(dir, "x.dae", collada_box("X_UP", 1.0), &st);
+  expect_vec(b[0], Vec3(-4, -6, 0));
+  expect_vec(b[1], Vec3(0, 0, 2));
+  // <unit meter="0.01">: centimetres, scaled to metres.
+  b = collada_bounds(dir, "cm.dae", collada_box("Z_UP", 0.01, 40, 60, 30), &st);
+  expect_vec(b[0], Vec3(0, 0, 0));
+  expect_vec(b[1], Vec3(0.4, 0.6, 0.3));
+  write_bytes(dir / "bad.dae", collada_box("W_UP", 1.0));
+  EXPECT_THAT(load_error(dir / "bad.dae"), HasSubstr("<up_axis> is 'W_UP'"));
+}
+
+TEST(MeshIo, GitLfsPointerIsNamed) {
+  TempDir dir;
+  const std::string pointer =
+      "version https://git-lfs.github.com/spec/v1\n"
+      "oid sha256:4d7a214614ab2935c943f9e0ff69d22eadbb8f32b1258daaa5e2ca24d17e2393\nsize 1048576\n";
+  for (const char* name : {"shelf.stl", "shelf.dae", "shelf.obj"}) {
+    write_bytes(dir / name, pointer);
+    EXPECT_THAT(load_error(dir / name),
+                AllOf(HasSubstr("Git LFS pointer"), HasSubstr("sha256:4d7a2146"), HasSubstr("1048576 bytes"),
+                      HasSubstr("git lfs pull"), ::testing::Not(HasSubstr("not a mesh at all"))));
+  }
+}

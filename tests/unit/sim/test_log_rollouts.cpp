@@ -46,7 +46,7 @@ ScenarioSpec scene() {
   ScenarioSpec s = test::small_scenario(2.0, 300);
   const auto pillar = std::filesystem::path(OMNIDWA_BINARY_DIR) / "test_log_rollouts_pillar.stl";
   io::write_stl_binary(make_box(Vec3(1.0, -0.55, 1.5), Vec3(0.3, 0.3, 3.0)), pillar);
-  s.world.known_meshes.push_back(pillar);
+  s.world.known_meshes.emplace_back(pillar);
   s.world.unknown_boxes.push_back({Vec3(1.6, 1.2, 1.5), Vec3(0.3, 0.3, 3.0), Quat::Identity()});
   s.perception.camera = true;
   return s;

@@ -27,7 +27,7 @@ TEST(ScenarioPath, DefaultWorldPlanIsCollisionFreeByGroundTruth) {
   plan_scenario_path(spec, kCache);
   ASSERT_GE(spec.path.size(), 100u);  // 0.1 m spacing over >= 11 m
   World world;
-  for (const auto& f : spec.world.known_meshes) world.add_static_mesh(io::load_mesh(f), true);
+  for (const auto& f : spec.world.known_meshes) world.add_static_mesh(io::load_mesh_entry(f), true);
   GroundTruthChecker gt(spec.body, world);
   const auto& w = spec.path.waypoints();
   double min_clear = 1e9;

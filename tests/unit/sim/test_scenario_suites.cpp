@@ -39,7 +39,7 @@ void check_suite(const char* folder, std::size_t at_least) {
     EXPECT_TRUE(problems.empty()) << (problems.empty() ? "" : problems.front());
     EXPECT_FALSE(s.path.empty());
     EXPECT_TRUE(randomised(s.randomization)) << "trials must differ";
-    for (const auto& m : s.world.known_meshes) EXPECT_TRUE(std::filesystem::exists(m)) << m;
+    for (const auto& m : s.world.known_meshes) EXPECT_TRUE(std::filesystem::exists(m.file)) << m.file;
     // Unknown obstacles only make sense with a camera that can see them (issue 13.5).
     if (!s.world.unknown_boxes.empty() || !s.world.unknown_meshes.empty()) {
       EXPECT_TRUE(s.perception.camera);

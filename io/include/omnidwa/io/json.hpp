@@ -50,6 +50,8 @@ class Json {
   bool is_array() const;
   //! This value as a string (it must be one).
   std::string as_string() const;
+  //! This value as a number (it must be one).
+  double as_double() const;
   std::vector<std::string> keys() const;
 
   //! Compact one-line text (indent < 0) or pretty text.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "omnidwa/geometry.hpp"
+#include "omnidwa/io/mesh_entry.hpp"
 
 namespace omnidwa::io {
 
@@ -19,6 +20,9 @@ struct StaticMapParams {
   //! Budget: densified points (before de-duplication) of all meshes; checked before densify()
   //! allocates (io::check_densify_budget). Not part of the cache key (it changes no point).
   std::size_t max_points = 20'000'000;
+  //! Plausibility: longest side of one placed mesh [m]; longer is an error naming the likely
+  //! unit (io::check_mesh_plausible), before densification. Not part of the cache key.
+  double max_extent_m = 2000.0;
 
   //! Every problem, naming the field and its value; empty when valid.
   std::vector<std::string> validate() const;
@@ -60,6 +64,17 @@ inline constexpr std::uint32_t kStaticMapCacheVersion = 1;
 std::vector<Vec3> build_static_map(const std::vector<std::filesystem::path>& stl_files,
                                    const StaticMapParams& p, const MapCacheOptions& c,
                                    MapBuildInfo* info = nullptr);
+
+//! The same from placed meshes and shapes (world.known_meshes entries, SDF collisions): each
+//! entry loaded by load_mesh_entry (pose, scale, then check_mesh_plausible with map.max_extent_m,
+//! map.voxel_size_m and map.max_points) before densification. The key hashes every file's
+//! bytes and, for an entry that is not the identity, its placement (mesh_entry_key_bytes):
+//! identity entries give the same key and points as the file overload.
+std::vector<Vec3> build_static_map_entries(const std::vector<MeshEntry>& entries, const StaticMapParams& p,
+                                           const MapCacheOptions& c, MapBuildInfo* info = nullptr);
+
+//! The plausibility limits build_static_map applies with these params.
+MeshPlausibility mesh_plausibility(const StaticMapParams& p);
 
 //! $OMNIDWA_CACHE_DIR, else $XDG_CACHE_HOME/omnidwa, else $HOME/.cache/omnidwa, else empty
 //! (no cache). Empty variables count as unset.

@@ -15,6 +15,8 @@ void describe(StaticMapParams& c, V& v) {
   v.vec3("voxel_origin", c.voxel_origin_W, config::Range::in(-1e6, 1e6), "m", "voxel grid origin (world frame)");
   v.integer("max_points", c.max_points, config::Range::in(1, 1e9), "",
             "budget: densified points of all known meshes (before de-duplication, 24 bytes each), checked before allocating");
+  v.number("max_extent_m", c.max_extent_m, config::Range::in(1e-3, 1e6), "m",
+           "plausibility: longest side of one placed known or unknown mesh (longer: an error naming the likely unit)");
 }
 
 }  // namespace omnidwa::io

@@ -30,6 +30,7 @@ struct MeshLoadStats {
   std::size_t triangles_read = 0;          //!< triangles in the file (after triangulation)
   std::size_t degenerate_dropped = 0;      //!< of those, dropped by omnidwa::is_degenerate
   std::size_t non_triangles_dropped = 0;   //!< point and line primitives ignored
+  std::string up_axis;                     //!< COLLADA: the file's <up_axis> (X_UP, Y_UP, Z_UP); else empty
 };
 
 //! Loads a triangle mesh [m, world frame = file frame]. Node transforms of scene formats
@@ -41,6 +42,10 @@ struct MeshLoadStats {
 //! files assimp cannot read, and for meshes without a single non-degenerate triangle.
 //! Before reading, check_mesh_file (regular file, size, a PLY header's counts against the
 //! file size) and after, check_mesh_extent (mesh_budget.hpp), both with `budget`.
+//! A Git LFS pointer file (a clone without git-lfs) is refused by name, with the fix.
+//! COLLADA (.dae): the unit (<unit meter>) is applied and the document's <up_axis> honoured:
+//! Y_UP (the default) and X_UP files are rotated into omnidwa's Z-up world, Z_UP files are
+//! taken as they are (assimp alone would turn Z_UP files to Y-up: (x, y, z) -> (x, z, -y)).
 TriangleMesh load_mesh(const std::filesystem::path& file, MeshLoadStats* stats = nullptr, const MeshBudget& budget = {});
 
 //! Writes `mesh` as binary STL: 80-byte header (header_text, zero padded), uint32 count,

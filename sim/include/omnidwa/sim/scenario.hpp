@@ -13,6 +13,8 @@
 #include "omnidwa/facing_rule.hpp"
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/io/map_cache.hpp"
+#include "omnidwa/io/mesh_entry.hpp"
+#include "omnidwa/io/sdf_world.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/observed_space.hpp"
 #include "omnidwa/path_recovery.hpp"
@@ -43,9 +45,18 @@ struct MovingObstacleSpec {
   double start_time_s = 0.0;
 };
 
+//! `world.sdf`: a Gazebo world whose collisions the reader turned into mesh entries.
+struct SdfSpec {
+  std::filesystem::path file;   //!< absolute
+  io::SdfWorldOptions options;  //!< model_paths absolute
+};
+
 struct WorldSpec {
-  std::vector<std::filesystem::path> known_meshes;    //!< the planner's STL map (absolute)
-  std::vector<std::filesystem::path> unknown_meshes;  //!< in the world, not in the map
+  //! The planner's static map: mesh files (absolute; with pose and scale) and, after them, the
+  //! collisions of `sdf` (shapes and meshes, already placed).
+  std::vector<io::MeshEntry> known_meshes;
+  std::vector<io::MeshEntry> unknown_meshes;  //!< in the world, not in the map
+  std::optional<SdfSpec> sdf;                 //!< where known/unknown_meshes' SDF part came from
   std::vector<BoxSpec> unknown_boxes;                 //!< in the world, not in the map
   std::vector<MovingObstacleSpec> moving;
 };

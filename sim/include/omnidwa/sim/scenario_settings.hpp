@@ -96,7 +96,10 @@ void describe(ScenarioSpec& s, V& v) {
   v.integer("seed", s.seed, Range::at_least(0), "", "default seed (run/trials --seed override it)");
   v.custom("profile", "name", "settings applied below the file's own (sim/profiles.hpp): faithful = the paper's mechanisms where issue 13 added safety options; `omnidwa config --profiles`");
   v.custom("vehicle", "file", "required: the vehicle file (planner model, `simulation:`, `body:`; docs/vehicle.md)");
-  v.custom("world", "mapping", "known_meshes, unknown_meshes, unknown_boxes, moving_obstacles (see the example)");
+  v.custom("world", "mapping",
+           "known_meshes, unknown_meshes (FILE or {file, pose: {position, rpy_deg | quaternion}, scale}), sdf (FILE or "
+           "{file, model_paths, unknown_models, skip_models, plane_size_m, non_static, world, use_environment}), "
+           "unknown_boxes, moving_obstacles (docs/maps.md)");
   v.custom("path", "mapping", "required: exactly one of waypoints, file, spline or plan {start, goal, planner, time_s, iterations, margin_m} (see the example)");
   v.custom("start", "pose", "{position: [x, y, z], orientation: [w, x, y, z]}; default: the first waypoint");
   v.group("planner", s.planner, "the 6D-DWA (PlannerConfig, docs/planner.md)");
