@@ -101,8 +101,9 @@ int run(const RunArgs& a) {
     if (pc.first_collision)
       fmt::print(stderr,
                  "omnidwa run: warning: the global path collides with the static map ({} of {} poses); first at {}; "
-                 "the planner will have to leave the path there (details: omnidwa check-path {})\n",
-                 pc.poses_in_collision, pc.poses, sim::describe(*pc.first_collision), file.string());
+                 "the planner will have to leave the path there (details: omnidwa check-path {}{})\n",
+                 pc.poses_in_collision, pc.poses, sim::describe(*pc.first_collision), file.string(),
+                 sets.empty() ? "" : " with the same --set options");
   }
   // One writer per folder; INCOMPLETE until summary.json is written; no old summary beside a
   // new log.

@@ -14,7 +14,7 @@ from matplotlib.collections import LineCollection  # noqa: E402
 from common import EXTRA_COLOURS, MODE_COLOURS, NOT_RUN, metric, name_of_set, per_trial_values, sem, wilson
 from facts import bench_groups, bench_points, box_of, e6_match, first_evasion, own_fit
 from load import trial_pairs
-from stl import box_corners, hull2d, quat_matrix, read_stl, section_segments
+from stl import box_corners, entry_triangles, hull2d, quat_matrix, section_segments
 
 # ---------------------------------------------------------------------------- plots
 
@@ -39,10 +39,7 @@ def draw_world(ax, scenario, view, level, t_end=None, bounds=None):
     world = scenario.get("world", {})
     first = True
     for m in world.get("known_meshes", []) + world.get("unknown_meshes", []):
-        path = m.get("file") if isinstance(m, dict) else m
-        if not path:
-            continue
-        segs = section_segments(read_stl(path), cut, level)
+        segs = section_segments(entry_triangles(m), cut, level)
         if len(segs):
             lc = LineCollection(segs[:, :, [ia, ib]], colors="0.15", linewidths=2.0,
                                 label="static map (section)" if first else None)

@@ -83,3 +83,26 @@ def hull2d(pts):
     return np.array(lower[:-1] + upper[:-1])
 
 
+
+
+def entry_triangles(entry):
+    """Triangles (n, 3, 3) in the world of one scenario.json mesh entry: {"file"} (an STL; other
+    formats are skipped with a warning), or an SDF shape {"vertices", "triangles"}, placed by its
+    "scale", "q" [w, x, y, z] and "p" when present (docs/maps.md section 5)."""
+    if isinstance(entry, str):
+        entry = {"file": entry}
+    path = entry.get("file") or ""
+    if path:
+        if not path.lower().endswith(".stl"):
+            warn(f"{path}: only STL meshes are drawn, skipped")
+            return np.zeros((0, 3, 3))
+        tris = read_stl(path)
+    else:
+        v = np.array(entry.get("vertices", []), float).reshape(-1, 3)
+        t = np.array(entry.get("triangles", []), int).reshape(-1, 3)
+        tris = v[t] if len(t) else np.zeros((0, 3, 3))
+    if "p" in entry:
+        s = np.array(entry.get("scale", [1, 1, 1]), float)
+        r = quat_matrix(entry.get("q", [1, 0, 0, 0]))
+        tris = (tris * s) @ r.T + np.array(entry["p"], float)
+    return tris

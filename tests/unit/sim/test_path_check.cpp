@@ -83,13 +83,14 @@ TEST(PathCheck, ClearPathReportsItsNarrowestPoint) {
 // line through the doors hits the pillar at x = 6 (radius 0.2 m).
 TEST(PathCheck, GazeboHouse) {
   const auto file = std::filesystem::path(OMNIDWA_SOURCE_DIR) / "scenarios/gazebo/house.yaml";
+  test::ScopedTempDir cache;  // the second check reads the map the first one built
   const auto spec = sim::load_scenario(file);
-  const auto ok = sim::check_scenario_path(spec, {}, 0.1);
+  const auto ok = sim::check_scenario_path(spec, cache.path(), 0.1);
   EXPECT_TRUE(ok.collision_free());
   ASSERT_TRUE(ok.narrowest.has_value());
   EXPECT_GT(ok.narrowest->clearance_m, 0.1);
   const auto straight = sim::load_scenario(file, {"path.spline.control_points=[[0, 0, 1.5], [12, 0, 1.5]]"});
-  const auto hit = sim::check_scenario_path(straight, {}, 0.1);
+  const auto hit = sim::check_scenario_path(straight, cache.path(), 0.1);
   ASSERT_TRUE(hit.first_collision.has_value());
   const double x = hit.first_collision->T_W_B.p_W.x();
   EXPECT_GT(x, 4.8);  // not at the doors (0.28 m of margin each side)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "omnidwa/io/mesh_io.hpp"
+#include "omnidwa/io/yaml_util.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
 #include "omnidwa_test_support.hpp"
 
