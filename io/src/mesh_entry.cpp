@@ -98,14 +98,21 @@ void check_mesh_plausible(const TriangleMesh& mesh, const std::filesystem::path&
   };
   static constexpr Unit kUnits[] = {{"millimetres", 0.001}, {"centimetres", 0.01}, {"inches", 0.0254}};
   std::string guesses;
+  constexpr double kSmallest_m = 0.1;  // a world piece smaller than this after the fix is no likelier
   for (const auto& u : kUnits) {
     const Vec3 es = e * u.to_m;
-    if (es.maxCoeff() > lim.max_extent_m || voxels * u.to_m * u.to_m > static_cast<double>(lim.max_voxels)) continue;
+    if (es.maxCoeff() > lim.max_extent_m || es.maxCoeff() < kSmallest_m ||
+        voxels * u.to_m * u.to_m > static_cast<double>(lim.max_voxels))
+      continue;
     guesses += std::string(guesses.empty() ? "" : "; ") + "in " + u.name + ", `scale: " + format_number(u.to_m) +
                "` makes it " + extent_text(es);
   }
   if (!guesses.empty())
     msg += ". The file is probably not in metres: if it is " + guesses.substr(3);
+  else if (!too_long)
+    msg += ". In metres its size is plausible but its surface needs more voxels than the map allows at map.voxel_size_m " +
+           format_number(lim.voxel_size_m) + " m: raise map.max_points or map.voxel_size_m (or give the entry a `scale:` "
+           "if its unit is not metres)";
   else
     msg += ". Check the mesh's unit and give the entry a `scale:`";
   msg += " (or raise map.max_extent_m / map.max_points if the world really is this large)";

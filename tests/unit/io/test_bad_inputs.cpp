@@ -97,8 +97,10 @@ TEST(BadInputs, MeshBeyondTheCoordinateBudgetNamesItsExtentAndTheUnits) {
                     HasSubstr("check its units (a mesh in millimetres is 1000 x too large")));
 }
 
-// A 2 km x 2 km mesh (within the coordinate budget) at 5 cm spacing: ~2e10 points. The map
-// budget refuses it before densify() allocates, naming the extent, the count and the cap.
+// A 2 km x 2 km mesh (within the coordinate budget) at 5 cm spacing: ~2e10 points. Since
+// issue 17 the mesh's own plausibility check (io::check_mesh_plausible: ~4e8 voxels of 0.1 m)
+// refuses it first, naming the extent, the voxel count, the cap and the likely unit; the map
+// budget (densified points) stays behind it for meshes whose voxels fit but whose points do not.
 TEST(BadInputs, StaticMapBeyondThePointBudgetIsRefusedBeforeAllocating) {
   test::ScopedTempDir dir;
   write_stl_binary(square(1e3), dir / "field.stl");
@@ -106,13 +108,17 @@ TEST(BadInputs, StaticMapBeyondThePointBudgetIsRefusedBeforeAllocating) {
   MapCacheOptions no_cache;
   no_cache.enabled = false;
   EXPECT_THAT(error_of([&] { build_static_map({dir / "field.stl"}, p, no_cache); }),
-              AllOf(HasSubstr("field.stl: extent 2000 x 2000 x 0 m"), HasSubstr("surface 4e+06 m^2"),
-                    HasSubstr("more than map.max_points = 20000000 points (about 1.92e+10)"),
-                    HasSubstr("check the mesh units")));
-  p.max_points = 100;
+              AllOf(HasSubstr("field.stl: implausible mesh size: extent 2000 x 2000 x 0 m"), HasSubstr("surface 4e+06 m^2"),
+                    HasSubstr("about 4e+08 voxels"), HasSubstr("more than the limit of 20000000 voxels (map.max_points)"),
+                    HasSubstr("millimetres, `scale: 0.001` makes it 2 x 2 x 0 m")));
+  p.max_points = 100;  // the 2 m square's ~400 voxels: plausible in metres, too many for the cap
   write_stl_binary(square(1.0), dir / "small.stl");
   EXPECT_THAT(error_of([&] { build_static_map({dir / "small.stl"}, p, no_cache); }),
-              HasSubstr("more than map.max_points = 100 points"));
+              AllOf(HasSubstr("more than the limit of 100 voxels"), HasSubstr("raise map.max_points or map.voxel_size_m"),
+                    ::testing::Not(HasSubstr("millimetres"))));
+  p.max_points = 1000;  // its voxels fit, its ~19,000 densified points do not
+  EXPECT_THAT(error_of([&] { build_static_map({dir / "small.stl"}, p, no_cache); }),
+              HasSubstr("more than map.max_points = 1000 points"));
 }
 
 // The same mesh listed many times (1,001 copies ran for minutes): read and densified once.
