@@ -3,6 +3,7 @@
 # static map (exit 0 clear, 2 in collision). Included from tests/CMakeLists.txt.
 set(omnidwa_gazebo_dir ${PROJECT_SOURCE_DIR}/scenarios/gazebo)
 set(omnidwa_gazebo_out ${PROJECT_BINARY_DIR}/test-gazebo)
+file(MAKE_DIRECTORY ${omnidwa_gazebo_out})
 add_test(NAME gazebo.map_stats_reads_sdf
   COMMAND $<TARGET_FILE:omnidwa_cli> map-stats ${omnidwa_gazebo_dir}/house.sdf --model-path ${omnidwa_gazebo_dir}/models
           --plane-size 16 --no-cache)
