@@ -96,15 +96,19 @@ int run(const RunArgs& a) {
       std::fflush(stdout);
     };
   }
-  {  // the path against the static map first, as `omnidwa check-path` does: a warning, not a stop
-    const sim::PathCheckResult pc = sim::check_scenario_path(spec, opt.cache_dir);
-    if (pc.first_collision)
-      fmt::print(stderr,
-                 "omnidwa run: warning: the global path collides with the static map ({} of {} poses); first at {}; "
-                 "the planner will have to leave the path there (details: omnidwa check-path {}{})\n",
-                 pc.poses_in_collision, pc.poses, sim::describe(*pc.first_collision), file.string(),
-                 sets.empty() ? "" : " with the same --set options");
-  }
+  // The path against the static map the trial just built, as `omnidwa check-path` does: a
+  // warning before the first cycle, not a stop.
+  opt.on_static_map = [&spec, &file, &sets](const std::vector<Vec3>& points) {
+    if (points.empty()) return;
+    const sim::PathCheckResult pc = sim::check_path(spec.path, spec.vehicle, KdTreeMap(points), 0.05);
+    if (!pc.first_collision) return;
+    std::fflush(stdout);
+    fmt::print(stderr,
+               "omnidwa run: warning: the global path collides with the static map ({} of {} poses); first at {}; "
+               "the planner will have to leave the path there (details: omnidwa check-path {}{})\n",
+               pc.poses_in_collision, pc.poses, sim::describe(*pc.first_collision), file.string(),
+               sets.empty() ? "" : " with the same --set options");
+  };
   // One writer per folder; INCOMPLETE until summary.json is written; no old summary beside a
   // new log.
   io::ResultFolder folder(opt.out_dir, "omnidwa run");

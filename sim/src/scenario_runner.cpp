@@ -92,6 +92,7 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
     static_points = io::build_static_map_entries(spec.world.known_meshes, spec.map, cache);
   }
   res.static_points = static_points.size();
+  if (opt.on_static_map) opt.on_static_map(static_points);
   LocalMap local_map(std::move(static_points), spec.local_map);
 
   // The robot's pipeline (O_u, clusters, tracker, supervisor with planner and evasion).

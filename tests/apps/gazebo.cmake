@@ -30,3 +30,9 @@ add_test(NAME gazebo.check_path_collision_exit_2
           sh $<TARGET_FILE:omnidwa_cli> ${omnidwa_gazebo_dir}/house.yaml)
 set_tests_properties(gazebo.check_path_collision_exit_2 PROPERTIES
   PASS_REGULAR_EXPRESSION "\"collision_free\": false.*\"first_collision\": {[^}]*\"position\": \\[[^0-9-]*5\\..*EXIT=2")
+# `run` makes the same check on the map it built and warns before flying (1 s of flight here).
+add_test(NAME gazebo.run_warns_when_the_path_collides
+  COMMAND $<TARGET_FILE:omnidwa_cli> run ${omnidwa_gazebo_dir}/house.yaml --no-cache --out ${omnidwa_gazebo_out}/run_straight
+          --set "path.spline.control_points=[[0, 0, 1.5], [12, 0, 1.5]]" --set simulation.timeout_s=1)
+set_tests_properties(gazebo.run_warns_when_the_path_collides PROPERTIES
+  PASS_REGULAR_EXPRESSION "warning: the global path collides with the static map \\(29 of 241 poses\\); first at s = 5\\.30 m")

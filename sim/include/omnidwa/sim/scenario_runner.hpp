@@ -29,6 +29,9 @@ struct TrialOptions {
   std::filesystem::path cache_dir;    //!< static-map cache (empty: no cache)
   std::function<void(const TrialProgress&)> on_cycle;  //!< called after every planning cycle
   bool keep_trajectory = false;       //!< fill TrialResult::trajectory (one pose per cycle)
+  //! Called once with O_obs (the known meshes' voxel map; empty without known meshes) right
+  //! after it is built, before the first cycle: `omnidwa run` checks the path on it.
+  std::function<void(const std::vector<Vec3>& static_points)> on_static_map;
 };
 
 struct TrialEvent {
