@@ -2,6 +2,9 @@
 // Run: build/bin/omnidwa_bench_planner --benchmark_filter=... (see docs/performance.md).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <map>
 #include <memory>
 
@@ -85,8 +88,86 @@ void grid(benchmark::internal::Benchmark* b) {
   for (int threads : {1, 2}) b->Args({20000, 100000, 1, 0, threads});
 }
 
+// The hard case (issue 16): Agile weights, O_u from a rendered depth frame of a box ahead
+// (experiments::make_camera_box_scene), 10,000 static points on the room's walls.
+// Args: samples, O_u points (about), horizon [s] (K = 10 poses per second), variant (0 paper-faithful,
+// 1 the defaults with the options of issue 16 off, i.e. the code before them, 2 the defaults), cold (1: a new planner for every measured cycle, the first cycle of
+// a flight; 0: warm, the previous best carried over). Counters p50_ms, p99_ms: of the measured cycles.
+const experiments::CameraBoxScene& camera_scene(std::size_t unknown) {
+  static std::map<std::size_t, std::unique_ptr<experiments::CameraBoxScene>> cache;
+  auto& slot = cache[unknown];
+  if (!slot) slot = std::make_unique<experiments::CameraBoxScene>(experiments::make_camera_box_scene(unknown));
+  return *slot;
+}
+
+PlannerConfig camera_config(int samples, double horizon_s, int variant) {
+  PlannerConfig c;
+  c.sampler.samples = samples;
+  c.horizon_s = horizon_s;
+  c.poses_per_rollout = static_cast<int>(std::lround(10 * horizon_s));
+  if (variant <= 1) {  // the options of issue 16 off: the code before them
+    c.unknown_linear_scan = false;
+    c.unknown_terms_first = false;
+  }
+  if (variant == 0) c = c.paper_faithful();
+  return c;
+}
+
+void BM_AgileCameraCycle(benchmark::State& st) {
+  const int samples = static_cast<int>(st.range(0));
+  const auto& cs = camera_scene(static_cast<std::size_t>(st.range(1)));
+  const double horizon = static_cast<double>(st.range(2));
+  const int variant = static_cast<int>(st.range(3));
+  const bool cold = st.range(4) == 1;
+  const auto& scene = cs.scene;
+  static std::map<int, std::unique_ptr<DistanceQuery>> maps;  // 0 kdtree, 1 field
+  const int field = variant == 0 ? 0 : 1;  // the static map: KD-tree (faithful) or distance field
+  if (!maps[field]) {
+    if (field) maps[field] = std::make_unique<FieldBackedMap>(scene.static_points_W, scene.state.T_W_B.p_W, DistanceFieldParams{0.05, 4.0});
+    else maps[field] = std::make_unique<KdTreeMap>(scene.static_points_W);
+  }
+  const KdTreeMap unknown(scene.unknown_points_W);
+  const Obstacles obstacles{maps[field].get(), &unknown};
+  const PlannerConfig c = camera_config(samples, horizon, variant);
+  const VehicleModel v = experiments::bench_camera_vehicle();
+  auto planner = std::make_unique<Planner>(v, c);
+  Rng rng(1);
+  PlanResult r;
+  if (!cold)
+    for (int k = 0; k < 3; ++k) planner->plan(scene.state, scene.path, obstacles, rng, r);
+  std::vector<double> ms;
+  for (auto _ : st) {
+    if (cold) {
+      st.PauseTiming();
+      planner = std::make_unique<Planner>(v, c);
+      rng = Rng(1);
+      st.ResumeTiming();
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    planner->plan(scene.state, scene.path, obstacles, rng, r);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    benchmark::DoNotOptimize(r.command);
+  }
+  std::sort(ms.begin(), ms.end());
+  st.counters["p50_ms"] = ms[ms.size() / 2];
+  st.counters["p99_ms"] = ms[std::min(ms.size() - 1, static_cast<std::size_t>(std::ceil(0.99 * ms.size())) - 1)];
+  st.counters["O_u"] = static_cast<double>(scene.unknown_points_W.size());
+  st.counters["full"] = static_cast<double>(r.counts.evaluated - r.counts.pruned);
+  st.counters["pruned"] = static_cast<double>(r.counts.pruned);
+  st.counters["rej_u"] = static_cast<double>(r.counts.rejected_unknown);
+  st.SetLabel(std::string(variant == 0 ? "faithful" : variant == 1 ? "before" : "defaults") + (cold ? "/cold" : "/warm") + "/" + to_string(r.mode));
+}
+
+void camera_grid(benchmark::internal::Benchmark* b) {
+  for (int cold : {0, 1})
+    for (int horizon : {1, 2})
+      for (int unknown : {200, 1000, 5000})
+        for (int variant : {0, 1, 2}) b->Args({20000, unknown, horizon, variant, cold});
+}
+
 }  // namespace
 
+BENCHMARK(BM_AgileCameraCycle)->Apply(camera_grid)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlanningCycle)->Apply(grid)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlanningCycleWarm)->Apply(warm_grid)->Unit(benchmark::kMillisecond)->UseRealTime();
 

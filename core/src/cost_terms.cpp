@@ -2,6 +2,8 @@
 
 #include "omnidwa/path_distance.hpp"
 
+#include "simd_clones.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -9,10 +11,48 @@
 
 namespace omnidwa {
 
+void UnknownPointArrays::assign(const std::vector<Vec3>& points) {
+  n = points.size();
+  // Padded to a multiple of 4 with far-away points (beyond any r_field: they add +0.0).
+  const std::size_t padded = (n + 3) / 4 * 4;
+  x.resize(padded), y.resize(padded), z.resize(padded);
+  for (std::size_t k = 0; k < n; ++k) x[k] = points[k].x(), y[k] = points[k].y(), z[k] = points[k].z();
+  for (std::size_t k = n; k < padded; ++k) x[k] = y[k] = z[k] = 1e30;
+}
+
 namespace {
-// O_u sets up to this size are scanned linearly by eqs. 7 and 8 (the result depends only on
-// the set, so it is deterministic either way).
-constexpr std::size_t kSmallUnknownSet = 256;
+
+// The linear scan of eqs. 7 and 8 over the arrays (CostContext::unknown_arrays): 4 interleaved
+// partial sums of C_clear (point k into lane k mod 4; a point at or beyond r_field adds +0.0,
+// which leaves a sum unchanged), combined as (s0 + s1) + (s2 + s3); the nearest point's squared
+// distance and lowest index per lane, then over the lanes. Vectorised (4 lanes per step).
+OMNIDWA_SIMD_CLONES void scan_unknown(const UnknownPointArrays& a, const Vec3& p_S, double rf2, double dmin2,
+                                      double* clear, double* nearest2, std::size_t* nearest_idx) {
+  const double px = p_S.x(), py = p_S.y(), pz = p_S.z();
+  const double* __restrict ax = a.x.data();
+  const double* __restrict ay = a.y.data();
+  const double* __restrict az = a.z.data();
+  double s[4] = {0.0, 0.0, 0.0, 0.0};
+  double best[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
+  std::size_t bi[4] = {0, 0, 0, 0};
+  const std::size_t padded = a.x.size();
+  for (std::size_t k = 0; k < padded; k += 4)
+    for (std::size_t l = 0; l < 4; ++l) {
+      const double dx = px - ax[k + l], dy = py - ay[k + l], dz = pz - az[k + l];
+      const double d2 = dx * dx + dy * dy + dz * dz;  // squared_distance(p_S, o)
+      s[l] += d2 < rf2 ? 1.0 / std::max(d2, dmin2) : 0.0;
+      const bool closer = d2 < best[l];
+      best[l] = closer ? d2 : best[l];
+      bi[l] = closer ? k + l : bi[l];
+    }
+  *clear = (s[0] + s[1]) + (s[2] + s[3]);
+  std::size_t l_best = 0;
+  for (std::size_t l = 1; l < 4; ++l)
+    if (best[l] < best[l_best] || (best[l] == best[l_best] && bi[l] < bi[l_best])) l_best = l;
+  *nearest2 = best[l_best];
+  *nearest_idx = bi[l_best];
+}
+
 }  // namespace
 
 // eq. 3 (eq:cost_goal): C_goal = ||p_S - p_goal||
@@ -130,10 +170,47 @@ double cost_path(const CostContext& c, const RolloutBatch& r, std::size_t i) {
   return cost_path(r, i, *c.path, c.path_segment_first, c.path_segment_last);
 }
 
+namespace {
+bool scans_arrays(const CostContext& c) {
+  return c.unknown_arrays && c.unknown && c.unknown->size() > kSmallUnknownSet && c.unknown_arrays->n == c.unknown->size();
+}
+double face_from_nearest(const Vec3& p_S, const Quat& q_S, const CostContext& c, double d2, std::size_t idx) {
+  if (!(d2 > 1e-18)) return 0.0;
+  const Vec3 v = (c.unknown->points()[idx] - p_S) / std::sqrt(d2);
+  return 1.0 - (q_S * c.camera_axis_B).dot(v);
+}
+}  // namespace
+
+double cost_clear(const Vec3& p_S, const CostContext& c) {
+  if (!scans_arrays(c)) return cost_clear(p_S, c.unknown, c.field_radius_m, c.clearance_min_distance_m);
+  double cl, d2;
+  std::size_t idx;
+  scan_unknown(*c.unknown_arrays, p_S, c.field_radius_m * c.field_radius_m,
+               c.clearance_min_distance_m * c.clearance_min_distance_m, &cl, &d2, &idx);
+  return cl;
+}
+
+double cost_face(const Vec3& p_S, const Quat& q_S, const CostContext& c) {
+  if (!scans_arrays(c)) return cost_face(p_S, q_S, c.camera_axis_B, c.unknown);
+  double cl, d2;
+  std::size_t idx;
+  scan_unknown(*c.unknown_arrays, p_S, c.field_radius_m * c.field_radius_m,
+               c.clearance_min_distance_m * c.clearance_min_distance_m, &cl, &d2, &idx);
+  return face_from_nearest(p_S, q_S, c, d2, idx);
+}
+
 void cost_clear_face(const Vec3& p_S, const Quat& q_S, const CostContext& c, double* clear, double* face) {
   const DistanceQuery* unknown = c.unknown;
   if (!unknown || unknown->size() == 0) {
     *clear = *face = 0.0;
+    return;
+  }
+  if (scans_arrays(c)) {
+    double d2;
+    std::size_t idx;
+    scan_unknown(*c.unknown_arrays, p_S, c.field_radius_m * c.field_radius_m,
+                 c.clearance_min_distance_m * c.clearance_min_distance_m, clear, &d2, &idx);
+    *face = face_from_nearest(p_S, q_S, c, d2, idx);
     return;
   }
   if (unknown->size() > kSmallUnknownSet) {
@@ -187,13 +264,12 @@ constexpr TermForm kForms[] = {
      }},
     {CostTermId::Clear,
      [](const CostContext& c, const RolloutBatch& r, std::size_t i) {
-       return cost_clear(r.position(i, r.poses_per_rollout - 1), c.unknown, c.field_radius_m,
-                         c.clearance_min_distance_m);
+       return cost_clear(r.position(i, r.poses_per_rollout - 1), c);
      }},
     {CostTermId::Face,
      [](const CostContext& c, const RolloutBatch& r, std::size_t i) {
        const std::size_t k = r.poses_per_rollout - 1;
-       return cost_face(r.position(i, k), r.orientation(i, k), c.camera_axis_B, c.unknown);
+       return cost_face(r.position(i, k), r.orientation(i, k), c);
      }},
 };
 static_assert(std::size(kForms) == kCostTermCount, "one exact form per row of kCostTerms");

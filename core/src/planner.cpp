@@ -98,6 +98,7 @@ struct Planner::Impl {
   PathDistanceGrid path_grid;
   PathSegmentBlocks path_blocks;
   UnknownCostBounds unknown_bounds;
+  UnknownPointArrays unknown_arrays;  // PlannerConfig::unknown_linear_scan
   PlainEvaluator plain;
   OnePassEvaluator one_pass;
   BestFirstEvaluator best_first;
@@ -188,6 +189,11 @@ struct Planner::Impl {
     ctx.camera_axis_B = vehicle.camera.optical_axis_B();
     const DistanceQuery* costs = cost_set(obstacles);  // the set the UnknownSet bounds are built from too
     ctx.unknown = costs && costs->size() > 0 ? costs : nullptr;
+    if (config.unknown_linear_scan && ctx.unknown && ctx.unknown->size() > kSmallUnknownSet) {
+      unknown_arrays.assign(ctx.unknown->points());  // allocates only when O_u grows
+      ctx.unknown_arrays = &unknown_arrays;
+    }
+    c.unknown_first = config.unknown_terms_first;
     ctx.field_radius_m = config.field_radius_m;
     ctx.clearance_min_distance_m = config.clearance_min_distance_m;
     c.w = weights.as_array();

@@ -4,7 +4,10 @@
 #include <random>
 
 #include "omnidwa/path_generation.hpp"
+#include "omnidwa/sim/depth_camera.hpp"
 #include "omnidwa/sim/omnicopter.hpp"
+#include "omnidwa/sim/world.hpp"
+#include "omnidwa/unknown_obstacles.hpp"
 
 namespace omnidwa::experiments {
 
@@ -60,6 +63,53 @@ BenchScene make_bench_scene(SceneKind kind, std::size_t n, std::uint64_t seed) {
   }
   for (int i = 0; i < 60; ++i) s.unknown_points_W.push_back(vehicle + Vec3(1.6, 0.9, 0.0) + Vec3(u(g), u(g), u(g)) * 0.3);
   return s;
+}
+
+VehicleModel bench_camera_vehicle() {
+  VehicleModel v = bench_vehicle();
+  v.camera = sim::omnicopter::camera_mount();
+  return v;
+}
+
+CameraBoxScene make_camera_box_scene(std::size_t unknown_points, std::size_t static_points, int width_px, int height_px) {
+  CameraBoxScene out;
+  out.scene = make_bench_scene(SceneKind::Room, static_points);
+  BenchScene& s = out.scene;
+  const Pose& T = s.state.T_W_B;
+  // The box straddles the path ahead (body x 1.0-2.0 m, slightly to the left).
+  sim::World world;
+  world.add_box(T.transform(Vec3(1.5, 0.25, 0.0)), Vec3(1.0, 1.2, 1.4), T.q_W_B, false);
+  sim::DepthCameraParams cp;
+  cp.width_px = width_px;
+  cp.height_px = height_px;
+  cp.max_range_m = 6.0;
+  sim::DepthCamera camera(cp, world);
+  const Pose T_W_C = T.compose(bench_camera_vehicle().camera.T_B_C);
+  Rng rng(1);
+  sim::DepthImage image;
+  camera.capture_depth_image(T_W_C, rng, image);
+  sim::to_depth_frame(cp, image, T_W_C, out.frame);
+  auto voxelise = [&](double voxel_m) {
+    UnknownObstacleParams up;
+    up.memory = ObstacleMemory::Ttl;
+    up.voxel_size_m = voxel_m;
+    up.max_voxels = 10000000;
+    auto map = std::make_unique<UnknownObstacleMap>(up);
+    map->integrate(out.frame, 0.0, nullptr);
+    return map;
+  };
+  // The count falls (not strictly) as the voxel grows: bisect on the voxel edge.
+  double lo = 0.01, hi = 0.5;
+  for (int it = 0; it < 30; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (voxelise(mid)->size() > unknown_points ? lo : hi) = mid;
+  }
+  const auto a = voxelise(lo), b = voxelise(hi);
+  const auto diff = [&](std::size_t n) { return n > unknown_points ? n - unknown_points : unknown_points - n; };
+  const bool take_lo = diff(a->size()) < diff(b->size());
+  out.voxel_size_m = take_lo ? lo : hi;
+  s.unknown_points_W = (take_lo ? a : b)->points();
+  return out;
 }
 
 }  // namespace omnidwa::experiments

@@ -29,6 +29,19 @@
 
 namespace omnidwa {
 
+//! O_u as coordinate arrays (PlannerConfig::unknown_linear_scan): eqs. 7 and 8 over a set of
+//! more than kSmallUnknownSet points scan these arrays in point order instead of asking the
+//! KD-tree (see cost_clear(p_S, ctx)). assign() allocates only when the set grows.
+struct UnknownPointArrays {
+  std::vector<double> x, y, z;
+  std::size_t n = 0;
+  void assign(const std::vector<Vec3>& points);
+};
+
+//! O_u sets up to this size are scanned linearly by eqs. 7 and 8 whatever the context (point
+//! order, one running sum): the result depends only on the set.
+inline constexpr std::size_t kSmallUnknownSet = 256;
+
 //! Everything the terms need besides the rollouts, fixed for one planning cycle.
 struct CostContext {
   Vec3 p_goal_W = Vec3::Zero();      //!< local goal position
@@ -45,6 +58,13 @@ struct CostContext {
   const DistanceQuery* unknown = nullptr;  //!< O_u (may be null or empty)
   double field_radius_m = 2.0;            //!< r_field of eq. 7
   double clearance_min_distance_m = 0.05; //!< eq. 7 guard: d is taken as max(d, this)
+  //! The points of `unknown` as arrays, or null (PlannerConfig::unknown_linear_scan). When set
+  //! and the set has more than kSmallUnknownSet points, C_clear is summed in point order in 4
+  //! interleaved partial sums (point k into sum k mod 4, then (s0 + s1) + (s2 + s3)) and
+  //! C_face takes the lowest-index nearest point, by a vectorised scan; null: the KD-tree's
+  //! radius search and nearest query (its traversal order). The two differ in the last bits of
+  //! C_clear only; every evaluation of one cycle uses the same.
+  const UnknownPointArrays* unknown_arrays = nullptr;
 };
 
 class CostTerm {
@@ -78,8 +98,12 @@ double cost_face(const Vec3& p_S, const Quat& q_S, const Vec3& camera_axis_B, co
 //! eq. 4 as the Path term computes it from the context (grid if any, else the segment blocks
 //! if any, else the window loop).
 double cost_path(const CostContext& ctx, const RolloutBatch& r, std::size_t i);
-//! eqs. 7 and 8 in one pass over a small O_u: *clear and *face are bit for bit cost_clear and
-//! cost_face of the same arguments.
+//! eqs. 7 and 8 as the Clear and Face terms compute them from the context (ctx.unknown,
+//! through ctx.unknown_arrays when set, see there).
+double cost_clear(const Vec3& p_S, const CostContext& ctx);
+double cost_face(const Vec3& p_S, const Quat& q_S, const CostContext& ctx);
+//! eqs. 7 and 8 in one pass: *clear and *face are bit for bit cost_clear(p_S, ctx) and
+//! cost_face(p_S, q_S, ctx).
 void cost_clear_face(const Vec3& p_S, const Quat& q_S, const CostContext& ctx, double* clear, double* face);
 
 }  // namespace omnidwa

@@ -58,6 +58,18 @@ struct PlannerConfig {
   //! batches do not depend on the thread count, so neither do the command or the counts.
   //! false = the one-pass chunked pruning (each chunk prunes against its own running best).
   bool best_first = true;
+  //! Beyond the paper (issue 16): eqs. 7 and 8 over an O_u of more than kSmallUnknownSet (256)
+  //! points by a vectorised scan of the points in index order (CostContext::unknown_arrays:
+  //! C_clear in 4 interleaved partial sums, C_face's lowest-index nearest point) instead of the
+  //! KD-tree's radius search and nearest query. The terms' definition is unchanged; C_clear's
+  //! sum differs in its last bits from the tree order's (paper_faithful() keeps this setting,
+  //! so both evaluations sum alike). false = the KD-tree order (the behaviour before).
+  bool unknown_linear_scan = true;
+  //! With prune_by_cost_bound (beyond the paper; same command bit for bit): a sample that its
+  //! bounds do not prune gets its exact C_clear and C_face first, and is pruned on the partial
+  //! sum with them before its full rollout, C_path and eq. 1 (in Agile mode, where w_path is
+  //! 0 by default, that partial sum is J itself). false = eqs. 7-8 last, after eq. 1.
+  bool unknown_terms_first = true;
   int threads = 1;                 //!< evaluation threads (results identical for any count)
   //! Anytime budget [s] for evaluating rollouts (0 = none): when it runs out the planner stops
   //! and returns the best rollout found so far (PlanResult::deadline_hit, counts.evaluated).

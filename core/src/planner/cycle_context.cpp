@@ -127,6 +127,21 @@ double CycleContext::finish_pruned(std::size_t i, double* cst, double bound, boo
     return kInf;
   };
   if (beyond(P, bound)) return prune();
+  // PlannerConfig::unknown_terms_first: the EndPoseUnknown terms now, exactly, and the partial
+  // sum again with them in place of their bounds, before the rollout, C_path and eq. 1.
+  const bool unknown_on = w[kClear] != 0.0 || w[kFace] != 0.0;
+  if (unknown_first && unknown_on && cost.unknown) {
+    double cl, fa;
+    cost_clear_face(pS, qS, cost, &cl, &fa);
+    if (w[kClear] != 0.0) cst[kClear] = cl;
+    if (w[kFace] != 0.0) cst[kFace] = fa;
+    double Q = 0.0;
+    for_each_cost_term([&](auto t) {
+      if constexpr (kCostTerms[t].bound == CostTermBound::EndPose || kCostTerms[t].input == CostTermInput::EndPoseUnknown)
+        Q += w[t] * cst[t];
+    });
+    if (beyond(Q, bound)) return prune();
+  }
   compute_rollout(T0, xi, {pS, qS}, H, s.rollouts, i);
   for_each_cost_term([&](auto t) {
     if constexpr (kCostTerms[t].input == CostTermInput::Rollout)
@@ -141,8 +156,8 @@ double CycleContext::finish_pruned(std::size_t i, double* cst, double bound, boo
     reject(i);
     return kInf;
   }
-  // The EndPoseUnknown terms, fused in one pass over O_u (cost_clear_face).
-  if (w[kClear] != 0.0 || w[kFace] != 0.0) {
+  // The EndPoseUnknown terms, fused in one pass over O_u (cost_clear_face), unless done above.
+  if (unknown_on && !(unknown_first && cost.unknown)) {
     double cl, fa;
     cost_clear_face(pS, qS, cost, &cl, &fa);
     if (w[kClear] != 0.0) cst[kClear] = cl;

@@ -122,6 +122,8 @@ struct CycleContext {
   bool want_path_grid = false;
   //! The O_u bounds of the UnknownSet terms (built this cycle), or null when not pruning by them.
   const UnknownCostBounds* unknown_bounds = nullptr;
+  //! PlannerConfig::unknown_terms_first: finish_pruned computes eqs. 7-8 before the rollout.
+  bool unknown_first = false;
   //! Pruning margin for the rounding of the terms a partial sum skips (sum w * rounding_below_zero).
   double prune_margin = 0.0;
   // Safety constraints (beyond the paper), set by begin_cycle.

@@ -63,6 +63,10 @@ void describe(PlannerConfig& c, V& v) {
   v.number("path_grid_cell_m", c.path_grid_cell_m, Range::non_negative(), "m", "cell of the C_path accelerator grid (same costs); 0 = plain loop");
   v.flag("prune_by_cost_bound", c.prune_by_cost_bound, "branch and bound over J (same command); false = score all");
   v.flag("best_first", c.best_first, "bound every sample first, evaluate in ascending bound; false = one pass per chunk");
+  v.flag("unknown_linear_scan", c.unknown_linear_scan,
+         "eqs. 7-8 over more than 256 O_u points by a vectorised scan in point order; false = KD-tree order");
+  v.flag("unknown_terms_first", c.unknown_terms_first,
+         "pruning: exact C_clear and C_face before the rollout and eq. 1 (same command); false = last");
   v.flag("record_all_rollouts", c.record_all_rollouts, "keep every rollout's costs for visualisation (turns pruning off)");
   v.number("max_quaternion_norm_error", c.max_quaternion_norm_error, Range::positive(), "",
            "the state quaternion must have |norm - 1| <= this");

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "omnidwa/depth_frame.hpp"
 #include "omnidwa/global_path.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/planner.hpp"
@@ -34,5 +35,24 @@ VehicleModel bench_vehicle();
 //! Deterministic for (kind, points, seed). Every obstacle point keeps at least 0.9 m from the
 //! vehicle, so part of the samples are feasible and part collide, as in flight.
 BenchScene make_bench_scene(SceneKind kind, std::size_t static_points, std::uint64_t seed = 1);
+
+//! The hard case of issue 16: the room scene of make_bench_scene (static_points on its walls)
+//! and, ahead of the vehicle on its path, an unknown box (1.0 x 1.2 x 1.4 m, near face 1.0 m
+//! and far face 2.0 m from the vehicle body origin) that O_u sees through a real rendered depth frame:
+//! the box alone is ray cast (sim::DepthCamera, Embree) from bench_camera_vehicle()'s camera
+//! at width_px x height_px, 87 deg field of view, 0.2-6 m, no noise; the frame's points go
+//! through UnknownObstacleMap (memory Ttl, range 0.2-5 m) with the voxel size (searched by
+//! bisection in [0.01, 0.5] m) whose voxel count is nearest `unknown_points`; O_u is that
+//! map's centroids (unknown_points_W, key order). Deterministic.
+struct CameraBoxScene {
+  BenchScene scene;
+  DepthFrame frame;           //!< the rendered frame (depth image, camera, pose, points)
+  double voxel_size_m = 0.0;  //!< the O_u voxel edge that gave unknown_points_W
+};
+CameraBoxScene make_camera_box_scene(std::size_t unknown_points, std::size_t static_points = 10000,
+                                     int width_px = 640, int height_px = 480);
+
+//! bench_vehicle() with the omnicopter's forward camera mount (sim::omnicopter::camera_mount()).
+VehicleModel bench_camera_vehicle();
 
 }  // namespace omnidwa::experiments
