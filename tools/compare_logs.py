@@ -18,7 +18,7 @@ from pathlib import Path
 # every set served answers every query of the planner exactly (local_map.hpp), so no decision
 # depends on it.
 WALL_CLOCK = {"planning_time_ms", "wall_time_s", "realtime_factor", "planning_time_ms.mean",
-              "planning_time_ms.p99", "planning_time_ms.max", "local_map_points"}
+              "planning_time_ms.p50", "planning_time_ms.p99", "planning_time_ms.max", "local_map_points"}
 
 
 def same(a, b):

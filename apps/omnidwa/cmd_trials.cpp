@@ -118,10 +118,10 @@ int run(const TrialsArgs& a) {
   fmt::print("  {:<26} success {}, collision {}, timeout {}, stalled {}, blocked {}\n", "outcomes", s.outcome_count(sim::Outcome::Success),
              s.outcome_count(sim::Outcome::Collision), s.outcome_count(sim::Outcome::Timeout),
              s.outcome_count(sim::Outcome::Stalled), s.outcome_count(sim::Outcome::Blocked));
-  fmt::print("\n  {:<26} {:>12} {:>12} {:>12}\n", "metric (all trials)", "mean", "median", "p95");
+  fmt::print("\n  {:<26} {:>12} {:>12} {:>12} {:>12}\n", "metric (all trials)", "mean", "median", "p95", "max");
   for (const auto& [name, st] : s.metrics) {
     if (name == "samples" || name == "path_length_m") continue;
-    fmt::print("  {:<26} {:>12.4g} {:>12.4g} {:>12.4g}\n", name, st.mean, st.median, st.p95);
+    fmt::print("  {:<26} {:>12.4g} {:>12.4g} {:>12.4g} {:>12.4g}\n", name, st.mean, st.median, st.p95, st.max);
   }
   if (a.resume) fmt::print("  {:<26} {} reused, {} run now\n", "resume", tr.reused, tr.ran);
   fmt::print("\n  {:<26} {:.1f} s ({} thread(s))\n", "wall time", wall, jobs);

@@ -13,7 +13,8 @@ double cost_head_lower_bound(const Quat& q_S, const Quat& q_goal) {
 }
 
 void UnknownCostBounds::build(const std::vector<Vec3>& points, double field_radius_m,
-                              double clearance_min_distance_m) {
+                              double clearance_min_distance_m, std::size_t max_groups) {
+  const std::size_t kMaxGroups = std::clamp<std::size_t>(max_groups, 1, kMaxGroupsLimit);
   count_ = 0;
   empty_ = points.empty();
   if (empty_) return;
@@ -21,7 +22,7 @@ void UnknownCostBounds::build(const std::vector<Vec3>& points, double field_radi
   order_.resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) order_[i] = i;
   // Median splits of the widest axis, breadth first, until kMaxGroups ranges (or single points).
-  std::pair<std::size_t, std::size_t> ranges[kMaxGroups];
+  std::pair<std::size_t, std::size_t> ranges[kMaxGroupsLimit];
   std::size_t n_ranges = 1;
   ranges[0] = {0, points.size()};
   while (n_ranges < kMaxGroups) {

@@ -99,6 +99,7 @@ struct Planner::Impl {
   PathSegmentBlocks path_blocks;
   UnknownCostBounds unknown_bounds;
   UnknownPointArrays unknown_arrays;  // PlannerConfig::unknown_linear_scan
+  UnknownCostBounds fine_bounds;      // PlannerConfig::unknown_fine_bound_groups
   PlainEvaluator plain;
   OnePassEvaluator one_pass;
   BestFirstEvaluator best_first;
@@ -214,6 +215,11 @@ struct Planner::Impl {
     if (unknown_terms_on && ctx.unknown && config.prune_by_cost_bound) {
       unknown_bounds.build(ctx.unknown->points(), ctx.field_radius_m, ctx.clearance_min_distance_m);
       c.unknown_bounds = &unknown_bounds;
+      if (config.unknown_terms_first && config.unknown_fine_bound_groups > 0 && ctx.unknown->size() > kSmallUnknownSet) {
+        fine_bounds.build(ctx.unknown->points(), ctx.field_radius_m, ctx.clearance_min_distance_m,
+                          static_cast<std::size_t>(config.unknown_fine_bound_groups));
+        c.unknown_fine_bounds = &fine_bounds;
+      }
     }
     c.prune_margin = prune_margin(c.w);
     set_safety_constraints(config, vehicle, obstacles, state, out.mode, c);

@@ -50,7 +50,10 @@ double percentile(std::span<const double> x, double q) {
 
 double median(std::span<const double> x) { return percentile(x, 50.0); }
 
-MetricStats summarize(std::span<const double> x) { return {mean(x), median(x), percentile(x, 95.0)}; }
+MetricStats summarize(std::span<const double> x) {
+  const double mx = x.empty() ? std::numeric_limits<double>::quiet_NaN() : *std::max_element(x.begin(), x.end());
+  return {mean(x), median(x), percentile(x, 95.0), mx};
+}
 
 double LineFit::crossing(double y) const {
   if (a == 0.0) return b == y ? 0.0 : std::numeric_limits<double>::infinity();

@@ -114,6 +114,7 @@ const std::vector<TrialMetricField>& trial_metric_fields() {
       OMNIDWA_METRIC(flight_time_s, true),
       OMNIDWA_METRIC(min_clearance_m, true),
       OMNIDWA_METRIC(planning_time_mean_ms, false),
+      OMNIDWA_METRIC(planning_time_p50_ms, false),
       OMNIDWA_METRIC(planning_time_p99_ms, false),
       OMNIDWA_METRIC(planning_time_max_ms, false),
       OMNIDWA_METRIC(samples, true),
@@ -418,7 +419,7 @@ io::Json trials_json(const TrialsSummary& s) {
   io::Json m;
   for (const auto& [name, st] : s.metrics) {
     io::Json e;
-    e.set("mean", st.mean).set("median", st.median).set("p95", st.p95);
+    e.set("mean", st.mean).set("median", st.median).set("p95", st.p95).set("max", st.max);
     m.set(name, e);
   }
   j.set("metrics", m);

@@ -71,7 +71,8 @@ TrialMetrics MetricsAccumulator::finish(double flight_time_s) const {
     double sum = 0;
     for (double x : t) sum += x;
     m.planning_time_mean_ms = sum / t.size() * 1e3;
-    // p99: nearest-rank (ceil(0.99 n)-th smallest).
+    // p50, p99: nearest-rank (ceil(q n)-th smallest).
+    m.planning_time_p50_ms = t[std::max<std::size_t>(static_cast<std::size_t>(std::ceil(0.5 * t.size())), 1) - 1] * 1e3;
     const std::size_t rank = static_cast<std::size_t>(std::ceil(0.99 * t.size()));
     m.planning_time_p99_ms = t[std::min(t.size(), std::max<std::size_t>(rank, 1)) - 1] * 1e3;
     m.planning_time_max_ms = t.back() * 1e3;

@@ -40,6 +40,7 @@ io::Json summary_json(const TrialResult& r) {
   j.set("flight_time_s", m.flight_time_s);
   j.set("min_clearance_m", m.min_clearance_m);
   j.set("planning_time_ms.mean", m.planning_time_mean_ms);
+  j.set("planning_time_ms.p50", m.planning_time_p50_ms);
   j.set("planning_time_ms.p99", m.planning_time_p99_ms);
   j.set("planning_time_ms.max", m.planning_time_max_ms);
   j.set("planning_cycles", m.planning_cycles);

@@ -34,10 +34,13 @@ double cost_head_lower_bound(const Quat& q_S, const Quat& q_goal);
 //!   C_face = 1 - cos(angle(n_fwd, v)) >= 1 - cos(max(0, alpha - beta)), minus 1e-9.
 class UnknownCostBounds {
  public:
-  static constexpr std::size_t kMaxGroups = 8;
-  //! Builds the groups and ball of `points` (may be empty: both bounds are then 0, as are the
-  //! exact terms). Allocates only when the point count grows.
-  void build(const std::vector<Vec3>& points, double field_radius_m, double clearance_min_distance_m);
+  static constexpr std::size_t kMaxGroups = 8;        //!< the default group count
+  static constexpr std::size_t kMaxGroupsLimit = 64;  //!< the most groups build() accepts
+  //! Builds the groups (at most max_groups in [1, kMaxGroupsLimit]; more groups: a tighter
+  //! C_clear bound at a proportional cost) and ball of `points` (may be empty: both bounds are
+  //! then 0, as are the exact terms). Allocates only when the point count grows.
+  void build(const std::vector<Vec3>& points, double field_radius_m, double clearance_min_distance_m,
+             std::size_t max_groups = kMaxGroups);
   //! <= cost_clear(p_S, O_u, r_field, d_min).
   double clear_lower_bound(const Vec3& p_S) const;
   //! <= cost_face(p_S, q_S, camera axis, O_u) + 1e-15, with n_fwd = q_S * camera axis (unit):
@@ -61,7 +64,7 @@ class UnknownCostBounds {
     Vec3 c;
     double m, s2_plus_a, inside2;  //!< inside2: |p - c|^2 below this means wholly inside r_field
   };
-  Group groups_[kMaxGroups];
+  Group groups_[kMaxGroupsLimit];
   std::size_t count_ = 0;
   Vec3 ball_c_ = Vec3::Zero();
   double ball_r_ = 0.0;

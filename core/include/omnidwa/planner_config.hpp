@@ -70,6 +70,11 @@ struct PlannerConfig {
   //! sum with them before its full rollout, C_path and eq. 1 (in Agile mode, where w_path is
   //! 0 by default, that partial sum is J itself). false = eqs. 7-8 last, after eq. 1.
   bool unknown_terms_first = true;
+  //! With unknown_terms_first and an O_u of more than 256 points: before the exact C_clear, a
+  //! second C_clear bound of the same form as the first (UnknownCostBounds) over this many
+  //! groups (tighter; costs one division per group instead of one per point) prunes first.
+  //! 0 = none. Never changes a command.
+  int unknown_fine_bound_groups = 64;
   int threads = 1;                 //!< evaluation threads (results identical for any count)
   //! Anytime budget [s] for evaluating rollouts (0 = none): when it runs out the planner stops
   //! and returns the best rollout found so far (PlanResult::deadline_hit, counts.evaluated).

@@ -109,16 +109,18 @@ double CycleContext::finish_pruned(std::size_t i, double* cst, double bound, boo
   const Quat qS = s.rollouts.orientation(i, K - 1);
   const Twist xi = s.twists.get(i);
   // Partial sum: each term's bound (kCostTerms[t].bound), in CostTermId order.
-  double P = 0.0;
-  for_each_cost_term([&](auto t) {
-    if constexpr (kCostTerms[t].bound == CostTermBound::EndPose) {
-      P += w[t] * cst[t];
-    } else if constexpr (kCostTerms[t].bound == CostTermBound::UnknownSet) {
-      P += unknown_bounds && w[t] != 0.0
-               ? w[t] * unknown_bounds->term_lower_bound(kCostTerms[t].id, pS, qS, cost.camera_axis_B)
-               : 0.0;
-    }
-  });
+  auto partial = [&](const UnknownCostBounds* bounds) {
+    double P = 0.0;
+    for_each_cost_term([&](auto t) {
+      if constexpr (kCostTerms[t].bound == CostTermBound::EndPose) {
+        P += w[t] * cst[t];
+      } else if constexpr (kCostTerms[t].bound == CostTermBound::UnknownSet) {
+        P += bounds && w[t] != 0.0 ? w[t] * bounds->term_lower_bound(kCostTerms[t].id, pS, qS, cost.camera_axis_B) : 0.0;
+      }
+    });
+    return P;
+  };
+  const double P = partial(unknown_bounds);
   auto prune = [&] {
     was_pruned = true;
     s.hit_static[i] = s.hit_unknown[i] = -1;
@@ -131,6 +133,7 @@ double CycleContext::finish_pruned(std::size_t i, double* cst, double bound, boo
   // sum again with them in place of their bounds, before the rollout, C_path and eq. 1.
   const bool unknown_on = w[kClear] != 0.0 || w[kFace] != 0.0;
   if (unknown_first && unknown_on && cost.unknown) {
+    if (unknown_fine_bounds && beyond(partial(unknown_fine_bounds), bound)) return prune();
     double cl, fa;
     cost_clear_face(pS, qS, cost, &cl, &fa);
     if (w[kClear] != 0.0) cst[kClear] = cl;

@@ -124,6 +124,8 @@ struct CycleContext {
   const UnknownCostBounds* unknown_bounds = nullptr;
   //! PlannerConfig::unknown_terms_first: finish_pruned computes eqs. 7-8 before the rollout.
   bool unknown_first = false;
+  //! PlannerConfig::unknown_fine_bound_groups: the finer bounds tried before them, or null.
+  const UnknownCostBounds* unknown_fine_bounds = nullptr;
   //! Pruning margin for the rounding of the terms a partial sum skips (sum w * rounding_below_zero).
   double prune_margin = 0.0;
   // Safety constraints (beyond the paper), set by begin_cycle.

@@ -67,6 +67,8 @@ void describe(PlannerConfig& c, V& v) {
          "eqs. 7-8 over more than 256 O_u points by a vectorised scan in point order; false = KD-tree order");
   v.flag("unknown_terms_first", c.unknown_terms_first,
          "pruning: exact C_clear and C_face before the rollout and eq. 1 (same command); false = last");
+  v.integer("unknown_fine_bound_groups", c.unknown_fine_bound_groups, Range::in(0, 64), "",
+            "pruning: groups of the finer C_clear bound tried before the exact terms (0 = none; same command)");
   v.flag("record_all_rollouts", c.record_all_rollouts, "keep every rollout's costs for visualisation (turns pruning off)");
   v.number("max_quaternion_norm_error", c.max_quaternion_norm_error, Range::positive(), "",
            "the state quaternion must have |norm - 1| <= this");

@@ -40,9 +40,9 @@ double percentile(std::span<const double> x, double q);
 double median(std::span<const double> x);
 
 struct MetricStats {
-  double mean = 0.0, median = 0.0, p95 = 0.0;
+  double mean = 0.0, median = 0.0, p95 = 0.0, max = 0.0;
 };
-//! mean, median and 95th percentile (definition above) of x; all NaN when x is empty.
+//! mean, median, 95th percentile (definition above) and largest value of x; all NaN when x is empty.
 MetricStats summarize(std::span<const double> x);
 
 //! Least-squares line y = a x + b (Fig. 1: t_loop = a N_o + b).

@@ -19,7 +19,7 @@ struct TrialMetrics {
   double distance_m = 0;
   double flight_time_s = 0;
   double min_clearance_m = 0;
-  double planning_time_mean_ms = 0, planning_time_p99_ms = 0, planning_time_max_ms = 0;
+  double planning_time_mean_ms = 0, planning_time_p50_ms = 0, planning_time_p99_ms = 0, planning_time_max_ms = 0;
   std::size_t samples = 0, planning_cycles = 0;
 };
 
