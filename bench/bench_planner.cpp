@@ -9,7 +9,16 @@
 #include <memory>
 
 #include "omnidwa/distance_field.hpp"
+#include <sys/resource.h>
+
+#include <random>
+
+#include "omnidwa/mesh.hpp"
+#include "omnidwa/mesh_sampling.hpp"
 #include "omnidwa/planner.hpp"
+#include "omnidwa/triangle_voxeliser.hpp"
+#include "omnidwa/unknown_obstacles.hpp"
+#include "omnidwa/voxel_grid.hpp"
 #include "omnidwa/experiments/bench_scenes.hpp"
 
 using namespace omnidwa;
@@ -105,6 +114,7 @@ PlannerConfig camera_config(int samples, double horizon_s, int variant) {
   c.sampler.samples = samples;
   c.horizon_s = horizon_s;
   c.poses_per_rollout = static_cast<int>(std::lround(10 * horizon_s));
+  if (variant == 3) c.unknown_fine_bound_groups = 0;
   if (variant <= 1) {  // the options of issue 16 off: the code before them
     c.unknown_linear_scan = false;
     c.unknown_terms_first = false;
@@ -155,7 +165,7 @@ void BM_AgileCameraCycle(benchmark::State& st) {
   st.counters["full"] = static_cast<double>(r.counts.evaluated - r.counts.pruned);
   st.counters["pruned"] = static_cast<double>(r.counts.pruned);
   st.counters["rej_u"] = static_cast<double>(r.counts.rejected_unknown);
-  st.SetLabel(std::string(variant == 0 ? "faithful" : variant == 1 ? "before" : "defaults") + (cold ? "/cold" : "/warm") + "/" + to_string(r.mode));
+  st.SetLabel(std::string(variant == 0 ? "faithful" : variant == 1 ? "before" : variant == 2 ? "defaults" : "no-fine-bound") + (cold ? "/cold" : "/warm") + "/" + to_string(r.mode));
 }
 
 void camera_grid(benchmark::internal::Benchmark* b) {
@@ -163,10 +173,122 @@ void camera_grid(benchmark::internal::Benchmark* b) {
     for (int horizon : {1, 2})
       for (int unknown : {200, 1000, 5000})
         for (int variant : {0, 1, 2}) b->Args({20000, unknown, horizon, variant, cold});
+  for (int unknown : {1000, 5000}) b->Args({20000, unknown, 1, 3, 0});  // without the fine bound
+}
+
+// Deliverable 4 of issue 16: one 640 x 480 depth frame into O_u (UnknownObstacleMap::integrate,
+// the memory update included: Raycast clearing or the TTL, voxel centroids, static rejection
+// against the whole static map as AutonomyStack does, the merge and the KD-tree rebuild).
+// Args: memory (0 Ttl, 1 Raycast), room (0: the box alone, about 40 % of the pixels return;
+// 1: the room's walls too, every pixel returns), voxel size [mm]. Each iteration integrates the
+// same frame at a new stamp into a map that already holds it (the steady state of a hover).
+void BM_DepthFrameIntoUnknown(benchmark::State& st) {
+  static const experiments::CameraBoxScene cs = experiments::make_camera_box_scene(1000, 10000, 640, 480, true);
+  static const KdTreeMap statics(cs.scene.static_points_W);
+  const DepthFrame& frame = st.range(1) ? cs.frame_with_room : cs.frame;
+  UnknownObstacleParams p;
+  p.memory = st.range(0) ? ObstacleMemory::Raycast : ObstacleMemory::Ttl;
+  p.voxel_size_m = static_cast<double>(st.range(2)) * 1e-3;
+  UnknownObstacleMap map(p);
+  double t = 0.0;
+  map.integrate(frame, t, &statics);
+  for (auto _ : st) {
+    t += 1.0 / 30.0;
+    benchmark::DoNotOptimize(map.integrate(frame, t, &statics));
+  }
+  st.counters["points"] = static_cast<double>(frame.points_W.size());
+  st.counters["O_u"] = static_cast<double>(map.size());
+  st.counters["frame_voxels"] = static_cast<double>(map.last_stats().frame_voxels);
+  st.SetLabel(std::string(p.memory == ObstacleMemory::Raycast ? "raycast" : "ttl") + (st.range(1) ? "/room" : "/box"));
+}
+
+// The voxel filter alone on the same frame's points: voxelize() (sort by key and index, the
+// algorithm integrate() used before issue 16) against VoxelAccumulator (hash, same centroids).
+void BM_VoxelCentroids(benchmark::State& st) {
+  static const experiments::CameraBoxScene cs = experiments::make_camera_box_scene(1000, 10000, 640, 480, true);
+  const auto& pts = cs.frame_with_room.points_W;
+  const double v = 0.1;
+  VoxelAccumulator acc;
+  for (auto _ : st) {
+    if (st.range(0) == 0) {
+      benchmark::DoNotOptimize(voxelize(pts, v));
+    } else {
+      acc.clear();
+      for (const Vec3& p : pts) acc.add(voxel_key(p, v), p);
+      benchmark::DoNotOptimize(acc.sorted().data());
+    }
+  }
+  st.counters["points"] = static_cast<double>(pts.size());
+  st.SetLabel(st.range(0) == 0 ? "sort (before)" : "hash");
+}
+
+// Deliverable 3 of issue 16: the static map O_obs from triangles. Scenes: 0 a house-type
+// interior (15 x 15 x 3.6 m: floor, ceiling, outer and inner walls with door gaps, furniture:
+// 71 boxes, 852 triangles), 1 a 100 x 100 m floor slab (12 triangles). Methods: 0 the paper's
+// path as written (densify() of each mesh, all points in memory, voxelize()), 1 the same points
+// streamed slab by slab (densify_and_voxelize, the default), 2 straight from the triangles
+// (voxelize_triangles, map.from_triangles). spacing 0.05 m, voxels 0.1 m (the defaults).
+// Counter peak_rss_MB: the process's peak so far (run one case per process to read it).
+std::vector<TriangleMesh> bench_world(int scene) {
+  std::vector<TriangleMesh> boxes;
+  auto box = [&](double x0, double y0, double z0, double x1, double y1, double z1) {
+    boxes.push_back(make_box(Vec3(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (z0 + z1)), Vec3(x1 - x0, y1 - y0, z1 - z0)));
+  };
+  if (scene == 1) {
+    box(-50, -50, -0.3, 50, 50, 0.0);
+    return boxes;
+  }
+  const double L = 15.0, H = 3.6, t = 0.2;
+  box(0, 0, -t, L, L, 0);      // floor
+  box(0, 0, H, L, L, H + t);   // ceiling
+  box(0, 0, 0, t, L, H), box(L - t, 0, 0, L, L, H), box(t, 0, 0, L - t, t, H), box(t, L - t, 0, L - t, L, H);
+  // Inner walls on a 5 m grid, each with a 1 m door gap.
+  for (double c : {5.0, 10.0}) {
+    for (double s0 = t; s0 < L - t; s0 += 5.0) {
+      const double s1 = std::min(s0 + 5.0, L - t), d = s0 + 2.0;
+      box(c - 0.05, s0, 0, c + 0.05, d, H), box(c - 0.05, d + 1.0, 0, c + 0.05, s1, H);  // along y
+      box(s0, c - 0.05, 0, d, c + 0.05, H), box(d + 1.0, c - 0.05, 0, s1, c + 0.05, H);  // along x
+    }
+  }
+  std::mt19937_64 g(16);
+  std::uniform_real_distribution<double> u(0, 1);
+  while (boxes.size() < 71) {  // furniture
+    const double x = 0.5 + u(g) * 13.5, y = 0.5 + u(g) * 13.5, w = 0.3 + u(g) * 1.2, d = 0.3 + u(g) * 0.8, h = 0.4 + u(g) * 1.6;
+    box(x, y, 0, x + w, y + d, h);
+  }
+  return boxes;
+}
+
+void BM_StaticMap(benchmark::State& st) {
+  const std::vector<TriangleMesh> world = bench_world(static_cast<int>(st.range(0)));
+  TriangleMesh all;
+  for (const auto& m : world) all.append(m);
+  const std::vector<const TriangleMesh*> meshes{&all};
+  const int method = static_cast<int>(st.range(1));
+  std::size_t voxels = 0;
+  for (auto _ : st) {
+    std::vector<Vec3> out;
+    if (method == 0) out = voxelize(densify(all, 0.05), 0.1);
+    else if (method == 1) out = densify_and_voxelize(meshes, 0.05, 0.1);
+    else out = voxelize_triangles(meshes, 0.1);
+    voxels = out.size();
+    benchmark::DoNotOptimize(out.data());
+  }
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  st.counters["triangles"] = static_cast<double>(all.size());
+  st.counters["voxels"] = static_cast<double>(voxels);
+  st.counters["peak_rss_MB"] = static_cast<double>(ru.ru_maxrss) / 1024.0;
+  st.SetLabel(std::string(st.range(0) ? "floor100m" : "house") + (method == 0 ? "/in-memory" : method == 1 ? "/streamed" : "/triangles"));
 }
 
 }  // namespace
 
+BENCHMARK(BM_StaticMap)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_DepthFrameIntoUnknown)
+    ->Args({0, 0, 100})->Args({1, 0, 100})->Args({0, 1, 100})->Args({1, 1, 100})->Args({1, 1, 50})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_VoxelCentroids)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_AgileCameraCycle)->Apply(camera_grid)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlanningCycle)->Apply(grid)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlanningCycleWarm)->Apply(warm_grid)->Unit(benchmark::kMillisecond)->UseRealTime();

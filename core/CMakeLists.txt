@@ -4,6 +4,7 @@ add_library(omnidwa_core
   src/vehicle.cpp
   src/mesh.cpp
   src/mesh_sampling.cpp
+  src/triangle_voxeliser.cpp
   src/voxel_grid.cpp
   src/obstacle_map.cpp
   src/local_map.cpp

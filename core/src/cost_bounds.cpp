@@ -13,9 +13,11 @@ double cost_head_lower_bound(const Quat& q_S, const Quat& q_goal) {
 }
 
 void UnknownCostBounds::build(const std::vector<Vec3>& points, double field_radius_m,
-                              double clearance_min_distance_m, std::size_t max_groups) {
+                              double clearance_min_distance_m, std::size_t max_groups, bool second_order) {
   const std::size_t kMaxGroups = std::clamp<std::size_t>(max_groups, 1, kMaxGroupsLimit);
   count_ = 0;
+  second_order_ = second_order;
+  a_ = clearance_min_distance_m * clearance_min_distance_m;
   empty_ = points.empty();
   if (empty_) return;
   const double a = clearance_min_distance_m * clearance_min_distance_m;
@@ -63,6 +65,20 @@ void UnknownCostBounds::build(const std::vector<Vec3>& points, double field_radi
     G.m = m;
     G.s2_plus_a = s2 + a;
     G.inside2 = room > 0.0 ? room * room * (1.0 - 1e-12) : -1.0;
+    G.r = r * (1.0 + 1e-9) + 1e-12;
+    if (second_order) {
+      G.cxx = G.cyy = G.czz = G.cxy = G.cxz = G.cyz = G.tx = G.ty = G.tz = G.v = 0.0;
+      for (std::size_t j = lo; j < hi; ++j) {
+        const Vec3 d = points[order_[j]] - c;
+        const double e = d.squaredNorm() - s2;
+        G.cxx += d.x() * d.x(), G.cyy += d.y() * d.y(), G.czz += d.z() * d.z();
+        G.cxy += d.x() * d.y(), G.cxz += d.x() * d.z(), G.cyz += d.y() * d.z();
+        G.tx += d.x() * e, G.ty += d.y() * e, G.tz += d.z() * e;
+        G.v += e * e;
+      }
+      for (double* q : {&G.cxx, &G.cyy, &G.czz, &G.cxy, &G.cxz, &G.cyz, &G.tx, &G.ty, &G.tz, &G.v}) *q /= m;
+      G.trace = G.cxx + G.cyy + G.czz;
+    }
   }
   ball_c_ = Vec3::Zero();
   for (const Vec3& o : points) ball_c_ += o;
@@ -77,7 +93,21 @@ double UnknownCostBounds::clear_lower_bound(const Vec3& p_S) const {
   for (std::size_t g = 0; g < count_; ++g) {
     const Group& G = groups_[g];
     const double D2 = (p_S - G.c).squaredNorm();
-    if (D2 < G.inside2) sum += G.m / (D2 + G.s2_plus_a);
+    if (!(D2 < G.inside2)) continue;
+    const double mu = D2 + G.s2_plus_a;
+    sum += G.m / mu;
+    if (second_order_) {
+      const Vec3 u = p_S - G.c;
+      const double uCu = G.cxx * u.x() * u.x() + G.cyy * u.y() * u.y() + G.czz * u.z() * u.z() +
+                         2.0 * (G.cxy * u.x() * u.y() + G.cxz * u.x() * u.z() + G.cyz * u.y() * u.z());
+      const double ut = u.x() * G.tx + u.y() * G.ty + u.z() * G.tz;
+      const double un = std::sqrt(D2);
+      const double tn = std::sqrt(G.tx * G.tx + G.ty * G.ty + G.tz * G.tz);
+      const double V = 4.0 * uCu - 4.0 * ut + G.v - 1e-9 * (4.0 * D2 * G.trace + 4.0 * un * tn + G.v);
+      const double yh = (un + G.r) * (1.0 + 1e-9);
+      const double y_hi = yh * yh + a_;
+      if (V > 0.0) sum += G.m * V / (y_hi * y_hi * y_hi);
+    }
   }
   return sum * (1.0 - 1e-9);
 }

@@ -215,11 +215,8 @@ struct Planner::Impl {
     if (unknown_terms_on && ctx.unknown && config.prune_by_cost_bound) {
       unknown_bounds.build(ctx.unknown->points(), ctx.field_radius_m, ctx.clearance_min_distance_m);
       c.unknown_bounds = &unknown_bounds;
-      if (config.unknown_terms_first && config.unknown_fine_bound_groups > 0 && ctx.unknown->size() > kSmallUnknownSet) {
-        fine_bounds.build(ctx.unknown->points(), ctx.field_radius_m, ctx.clearance_min_distance_m,
-                          static_cast<std::size_t>(config.unknown_fine_bound_groups));
-        c.unknown_fine_bounds = &fine_bounds;
-      }
+      if (config.unknown_terms_first && config.unknown_fine_bound_groups > 0 && ctx.unknown->size() > kSmallUnknownSet)
+        c.fine_bounds_storage = &fine_bounds;  // built by the evaluation once it pays (build_fine_bounds)
     }
     c.prune_margin = prune_margin(c.w);
     set_safety_constraints(config, vehicle, obstacles, state, out.mode, c);

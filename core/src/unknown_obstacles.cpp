@@ -185,36 +185,22 @@ const UnknownIntegrateStats& UnknownObstacleMap::integrate_impl(const std::vecto
   // 1-2: finite and within the range of interest (squared ranges, inclusive bounds).
   const double rmin2 = params_.range_min_m * params_.range_min_m;
   const double rmax2 = params_.range_max_m * params_.range_max_m;
-  keyed_.clear();
-  for (std::size_t i = 0; i < cloud_W.size(); ++i) {
-    const Vec3& p = cloud_W[i];
-    if (!all_finite(p)) {
-      ++stats_.dropped_non_finite;
-      continue;
-    }
-    const double r2 = squared_distance(p, sensor_origin_W);
-    if (r2 < rmin2 || r2 > rmax2) {
-      ++stats_.dropped_range;
-      continue;
-    }
-    keyed_.emplace_back(voxel_key(p, params_.voxel_size_m), i);
-  }
-  // 3: centroid per voxel; sorted by (key, index) so sums are accumulated deterministically.
-  std::sort(keyed_.begin(), keyed_.end());
+  voxels_of_frame_.clear();
+  const InRangeCounts dropped =
+      accumulate_in_range(cloud_W, sensor_origin_W, rmin2, rmax2, params_.voxel_size_m, voxels_of_frame_);
+  stats_.dropped_non_finite = dropped.non_finite;
+  stats_.dropped_range = dropped.out_of_range;
+  // 3: centroid per voxel, its points summed in index order (deterministic), in key order.
   frame_.clear();
-  for (std::size_t i = 0; i < keyed_.size();) {
-    std::size_t j = i;
-    Vec3 sum = Vec3::Zero();
-    while (j < keyed_.size() && keyed_[j].first == keyed_[i].first) sum += cloud_W[keyed_[j++].second];
+  for (const VoxelAccumulator::Cell& cell : voxels_of_frame_.sorted()) {
     ++stats_.frame_voxels;
-    const Vec3 c = sum / static_cast<double>(j - i);
+    const Vec3 c = cell.sum / static_cast<double>(cell.count);
     // 4: known static obstacle?
     if (static_map && static_map->any_closer_than(c, params_.static_detection_threshold_m)) {
       ++stats_.dropped_static;
     } else {
-      frame_.push_back({keyed_[i].first, c, stamp_s});
+      frame_.push_back({cell.key, c, stamp_s});
     }
-    i = j;
   }
   stats_.kept = frame_.size();
 

@@ -71,7 +71,8 @@ VehicleModel bench_camera_vehicle() {
   return v;
 }
 
-CameraBoxScene make_camera_box_scene(std::size_t unknown_points, std::size_t static_points, int width_px, int height_px) {
+CameraBoxScene make_camera_box_scene(std::size_t unknown_points, std::size_t static_points, int width_px, int height_px,
+                                     bool render_room) {
   CameraBoxScene out;
   out.scene = make_bench_scene(SceneKind::Room, static_points);
   BenchScene& s = out.scene;
@@ -89,6 +90,19 @@ CameraBoxScene make_camera_box_scene(std::size_t unknown_points, std::size_t sta
   sim::DepthImage image;
   camera.capture_depth_image(T_W_C, rng, image);
   sim::to_depth_frame(cp, image, T_W_C, out.frame);
+  if (render_room) {
+    // make_bench_scene's room: [-3.5, 3.5]^2 x [0, 3.5]; walls 0.1 m thick outside it.
+    const double h = 3.5, t = 0.1;
+    world.add_box(Vec3(0, 0, -0.5 * t), Vec3(2 * h + 2 * t, 2 * h + 2 * t, t), Quat::Identity(), true);
+    world.add_box(Vec3(0, 0, h + 0.5 * t), Vec3(2 * h + 2 * t, 2 * h + 2 * t, t), Quat::Identity(), true);
+    for (int sx : {-1, 1}) {
+      world.add_box(Vec3(sx * (h + 0.5 * t), 0, 0.5 * h), Vec3(t, 2 * h, h), Quat::Identity(), true);
+      world.add_box(Vec3(0, sx * (h + 0.5 * t), 0.5 * h), Vec3(2 * h, t, h), Quat::Identity(), true);
+    }
+    sim::DepthCamera room_camera(cp, world);
+    room_camera.capture_depth_image(T_W_C, rng, image);
+    sim::to_depth_frame(cp, image, T_W_C, out.frame_with_room);
+  }
   auto voxelise = [&](double voxel_m) {
     UnknownObstacleParams up;
     up.memory = ObstacleMemory::Ttl;

@@ -19,6 +19,7 @@
 
 #include "omnidwa/io/mesh_io.hpp"
 #include "omnidwa/mesh_sampling.hpp"
+#include "omnidwa/triangle_voxeliser.hpp"
 #include "omnidwa/voxel_grid.hpp"
 
 namespace omnidwa::io {
@@ -212,6 +213,7 @@ std::uint64_t key_of(const std::vector<std::string>& contents, const StaticMapPa
   h.bytes("omnidwa static map");
   h.u64(kStaticMapCacheVersion);
   for (const double v : param_array(p)) h.f64(v);
+  if (p.from_triangles) h.bytes("from triangles");  // other points (the default key is unchanged)
   h.u64(contents.size());
   for (const auto& c : contents) {
     h.u64(c.size());
@@ -306,16 +308,25 @@ std::vector<Vec3> build_static_map(const std::vector<std::filesystem::path>& lis
     inf.degenerate_dropped += st.degenerate_dropped;
   }
   for (const auto& m : meshes) mesh_ptrs.push_back(&m);
-  check_densify_budget(mesh_ptrs, stl_files, p.spacing_m, p.max_points);
-  std::vector<Vec3> all_points;
-  for (const auto& mesh : meshes) {
-    inf.triangles += mesh.size();
-    inf.surface_area_m2 += mesh.area();
-    const std::vector<Vec3> pts = densify(mesh, p.spacing_m);
-    inf.densified_points += pts.size();
-    all_points.insert(all_points.end(), pts.begin(), pts.end());
+  if (!p.from_triangles) check_densify_budget(mesh_ptrs, stl_files, p.spacing_m, p.max_points);
+  std::vector<Vec3> voxels;
+  if (p.from_triangles) {
+    for (const auto& mesh : meshes) inf.triangles += mesh.size(), inf.surface_area_m2 += mesh.area();
+    voxels = voxelize_triangles(mesh_ptrs, p.voxel_size_m, p.voxel_origin_W);
+  } else if (p.streamed) {
+    for (const auto& mesh : meshes) inf.triangles += mesh.size(), inf.surface_area_m2 += mesh.area();
+    voxels = densify_and_voxelize(mesh_ptrs, p.spacing_m, p.voxel_size_m, p.voxel_origin_W, &inf.densified_points);
+  } else {
+    std::vector<Vec3> all_points;
+    for (const auto& mesh : meshes) {
+      inf.triangles += mesh.size();
+      inf.surface_area_m2 += mesh.area();
+      const std::vector<Vec3> pts = densify(mesh, p.spacing_m);
+      inf.densified_points += pts.size();
+      all_points.insert(all_points.end(), pts.begin(), pts.end());
+    }
+    voxels = voxelize(all_points, p.voxel_size_m, p.voxel_origin_W);
   }
-  std::vector<Vec3> voxels = voxelize(all_points, p.voxel_size_m, p.voxel_origin_W);
 
   if (use_cache) {
     CacheHeader h = want;

@@ -39,9 +39,18 @@ class UnknownCostBounds {
   //! Builds the groups (at most max_groups in [1, kMaxGroupsLimit]; more groups: a tighter
   //! C_clear bound at a proportional cost) and ball of `points` (may be empty: both bounds are
   //! then 0, as are the exact terms). Allocates only when the point count grows.
+  //! second_order: clear_lower_bound() (and term_lower_bound(), not the batched form) adds
+  //! each group's second-order term (below).
   void build(const std::vector<Vec3>& points, double field_radius_m, double clearance_min_distance_m,
-             std::size_t max_groups = kMaxGroups);
+             std::size_t max_groups = kMaxGroups, bool second_order = false);
   //! <= cost_clear(p_S, O_u, r_field, d_min).
+  //! Second order (build's second_order): with y_o = |p - o|^2 + a over a group (mean mu, which
+  //! is the first-order denominator, variance V, largest value y_hi <= (|p - c| + r_g)^2 + a),
+  //! Taylor's theorem with the Lagrange remainder gives 1/y >= 1/mu - (y - mu)/mu^2 + (y - mu)^2
+  //! / y_hi^3 (1/xi^3 >= 1/y_hi^3 for xi between y and mu), so the group's sum is >= m / mu +
+  //! m V / y_hi^3. V = 4 u^T C u - 4 u . t + v for u = p - c, from the group's central moments
+  //! C = E[d d^T], t = E[d (|d|^2 - s2)], v = Var(|d|^2) (d = o - c), lowered by 1e-9 of its
+  //! terms' magnitudes for rounding.
   double clear_lower_bound(const Vec3& p_S) const;
   //! <= cost_face(p_S, q_S, camera axis, O_u) + 1e-15, with n_fwd = q_S * camera axis (unit):
   //! the bound is >= 0, and cost_face rounds to -4.4e-16 when n_fwd points at o_min (the
@@ -63,7 +72,11 @@ class UnknownCostBounds {
   struct Group {
     Vec3 c;
     double m, s2_plus_a, inside2;  //!< inside2: |p - c|^2 below this means wholly inside r_field
+    double r = 0.0;                //!< radius, rounded up (second order)
+    double cxx = 0, cyy = 0, czz = 0, cxy = 0, cxz = 0, cyz = 0, tx = 0, ty = 0, tz = 0, v = 0, trace = 0;
   };
+  bool second_order_ = false;
+  double a_ = 0.0;
   Group groups_[kMaxGroupsLimit];
   std::size_t count_ = 0;
   Vec3 ball_c_ = Vec3::Zero();

@@ -26,6 +26,19 @@ std::vector<Vec3> densify(const TriangleMesh& mesh, double spacing_m);
 //! exceeds `limit` (then returns limit + 1): the budget check before densify() allocates.
 std::size_t densified_point_count(const TriangleMesh& mesh, double spacing_m, std::size_t limit);
 
+//! The paper's static map, streamed (issue 16): the same points, bit for bit and in the same
+//! order, as voxelize(concatenation of densify(*m, spacing_m) over meshes, voxel_size_m,
+//! origin_W), without holding the densified points. The space is cut into slabs of
+//! slab_voxels voxel columns (voxel_key's first index); each slab bisects only the
+//! sub-triangles that reach it, sorts and de-duplicates its own points (densify()'s rule, per
+//! mesh) and sums them per voxel in that order, so memory is proportional to one slab's points
+//! per thread plus the voxels; slabs run in parallel (TBB). *densified_points (if given):
+//! the sum over meshes of densify()'s point counts. Throws std::invalid_argument for a spacing,
+//! voxel size or slab width that is not positive.
+std::vector<Vec3> densify_and_voxelize(const std::vector<const TriangleMesh*>& meshes, double spacing_m, double voxel_size_m,
+                                       const Vec3& origin_W = Vec3::Zero(), std::size_t* densified_points = nullptr,
+                                       int slab_voxels = 16);
+
 //! The bound above: s / sqrt(3) [m].
 double densification_bound(double spacing_m);
 

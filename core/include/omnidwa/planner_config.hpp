@@ -71,8 +71,8 @@ struct PlannerConfig {
   //! 0 by default, that partial sum is J itself). false = eqs. 7-8 last, after eq. 1.
   bool unknown_terms_first = true;
   //! With unknown_terms_first and an O_u of more than 256 points: before the exact C_clear, a
-  //! second C_clear bound of the same form as the first (UnknownCostBounds) over this many
-  //! groups (tighter; costs one division per group instead of one per point) prunes first.
+  //! second C_clear bound (UnknownCostBounds) over this many groups, with its second-order term
+  //! (tighter; costs a few operations per group instead of one division per point) prunes first.
   //! 0 = none. Never changes a command.
   int unknown_fine_bound_groups = 64;
   int threads = 1;                 //!< evaluation threads (results identical for any count)

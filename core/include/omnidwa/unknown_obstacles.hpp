@@ -165,7 +165,7 @@ class UnknownObstacleMap {
   std::vector<std::string> problems_;
   std::vector<Voxel> voxels_;  // sorted by key, unique keys
   std::vector<Voxel> merged_;  // scratch
-  std::vector<std::pair<VoxelKey, std::size_t>> keyed_;  // scratch: frame points by voxel
+  VoxelAccumulator voxels_of_frame_;  // scratch: this frame's points by voxel
   std::vector<Voxel> frame_;   // scratch: this frame's surviving centroids
   std::vector<std::size_t> order_;  // scratch: eviction order
   DepthMinPyramid pyramid_;         // scratch: Raycast clearing

@@ -10,6 +10,8 @@ constexpr std::uint32_t kSortKept = 64;  // survivor lists up to this long are s
 // Best-first evaluates few rollouts in full: the C_path grid (same costs bit for bit) is built
 // only once that count passes kPathGridAfter, where it starts to pay for its build.
 constexpr std::size_t kPathGridAfter = 256;
+// The finer O_u bounds (PlannerConfig::unknown_fine_bound_groups) likewise, after this many.
+constexpr std::size_t kFineBoundsAfter = 64;
 }  // namespace
 
 void BestFirstEvaluator::resize(std::size_t n) {
@@ -129,6 +131,7 @@ std::size_t BestFirstEvaluator::Run::pass1() {
 void BestFirstEvaluator::Run::run_batch(const std::vector<std::uint32_t>& batch) {
   full += batch.size();
   if (full > kPathGridAfter) c.build_path_grid();
+  if (full > kFineBoundsAfter) c.build_fine_bounds();
   const double bound = e.best_J;
   if (c.config.threads > 1 && batch.size() >= 4 * kFirstBatch) {
     auto some = [&](std::size_t j0, std::size_t j1) {

@@ -124,8 +124,18 @@ struct CycleContext {
   const UnknownCostBounds* unknown_bounds = nullptr;
   //! PlannerConfig::unknown_terms_first: finish_pruned computes eqs. 7-8 before the rollout.
   bool unknown_first = false;
-  //! PlannerConfig::unknown_fine_bound_groups: the finer bounds tried before them, or null.
+  //! PlannerConfig::unknown_fine_bound_groups: the finer bounds tried before them, or null
+  //! (until build_fine_bounds()), and where they are built (null: not wanted this cycle).
   const UnknownCostBounds* unknown_fine_bounds = nullptr;
+  UnknownCostBounds* fine_bounds_storage = nullptr;
+  //! Builds the finer bounds once, if this cycle wants them. Not thread-safe: call it between
+  //! batches (a cycle that decides after a few samples never pays for the build).
+  void build_fine_bounds() {
+    if (!fine_bounds_storage || unknown_fine_bounds) return;
+    fine_bounds_storage->build(cost.unknown->points(), cost.field_radius_m, cost.clearance_min_distance_m,
+                               static_cast<std::size_t>(config.unknown_fine_bound_groups), true);
+    unknown_fine_bounds = fine_bounds_storage;
+  }
   //! Pruning margin for the rounding of the terms a partial sum skips (sum w * rounding_below_zero).
   double prune_margin = 0.0;
   // Safety constraints (beyond the paper), set by begin_cycle.

@@ -10,6 +10,7 @@ namespace omnidwa::planner_detail {
 // it does not prune.
 Evaluation OnePassEvaluator::run(CycleContext& c) {
   c.build_path_grid();
+  c.build_fine_bounds();  // one pass evaluates many samples in full
   SampleBuffers& s = c.s;
   const std::size_t n = c.n;
   // The bound every chunk starts from: the better of the current and previous-best commands

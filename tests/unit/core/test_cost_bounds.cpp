@@ -291,6 +291,34 @@ TEST(CostBounds, ClearBoundBelowExactOverRandomSets) {
   EXPECT_GT(kd_positive, total / 10) << kd_positive << " of " << total;
 }
 
+// Issue 16: more groups (up to kMaxGroupsLimit) and the second-order term stay below the
+// exact C_clear on the same 30,000 end poses, and are tighter: never below the 8-group
+// first-order bound's sum by more than rounding, and on average closer to the exact value.
+TEST(CostBounds, FineSecondOrderClearBoundBelowExactAndTighter) {
+  UnknownCostBounds coarse, fine, fine1;
+  double gap_coarse = 0.0, gap_fine = 0.0;
+  std::size_t tighter = 0, total = 0;
+  for (const RandomCase& c : random_cases()) {
+    SCOPED_TRACE(c.s.name);
+    coarse.build(c.s.pts, c.s.r_field, c.s.d_min);
+    fine.build(c.s.pts, c.s.r_field, c.s.d_min, UnknownCostBounds::kMaxGroupsLimit, true);
+    fine1.build(c.s.pts, c.s.r_field, c.s.d_min, UnknownCostBounds::kMaxGroupsLimit, false);
+    EXPECT_EQ(fine.group_count(), std::min<std::size_t>(c.s.pts.size(), UnknownCostBounds::kMaxGroupsLimit));
+    for (std::size_t i = 0; i < kPosesPerSet; ++i) {
+      const Vec3 p = position(c.ends, i);
+      const double lf = fine.clear_lower_bound(p), l1 = fine1.clear_lower_bound(p), ex = c.exact_clear[i];
+      ASSERT_LE(lf, ex) << "p = (" << p.transpose() << ") fine bound " << lf << " exact " << ex;
+      ASSERT_GE(lf, l1 * (1.0 - 1e-12));  // the second-order term only adds
+      gap_coarse += ex - coarse.clear_lower_bound(p);
+      gap_fine += ex - lf;
+      tighter += lf > l1;
+      ++total;
+    }
+  }
+  EXPECT_LT(gap_fine, 0.5 * gap_coarse) << gap_fine << " vs " << gap_coarse;
+  EXPECT_GT(tighter, total / 10);
+}
+
 TEST(CostBounds, FaceBoundBelowExactOverRandomSets) {
   // One allowance, exactly: cost_face = 1 - n_fwd . v rounds to -2.2e-16 (1 ulp below 0) when
   // the camera points straight at o_min (|n_fwd . v| = 1 + 1 ulp, n_fwd = q * axis is unit only

@@ -2,6 +2,8 @@
 
 #include "omnidwa/cost_terms.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 using namespace omnidwa;
@@ -154,4 +156,60 @@ TEST(CostTerms, PathSegmentBlocksGiveTheSameCostBitForBit) {
   ctx.path_segment_last = 40;
   ctx.path_blocks = &blocks;
   for (std::size_t i = 0; i < 3000; i += 7) EXPECT_EQ(cost_path(ctx, r, i), cost_path(r, i, path, 5, 40));
+}
+
+// Issue 16 (PlannerConfig::unknown_linear_scan): over the coordinate arrays, C_clear is the sum
+// in point order in 4 interleaved partial sums (point k into lane k mod 4, then
+// (s0 + s1) + (s2 + s3)), bit for bit; it agrees with the KD-tree's sum to rounding; C_face uses
+// the lowest-index nearest point (a duplicated nearest point picks the first copy); the fused
+// pass equals the separate forms; and a set of at most 256 points, or arrays that do not match
+// the set, ignore the arrays.
+TEST(CostTerms, UnknownArraysScanSumsInFourLanesInPointOrder) {
+  std::mt19937_64 g(16);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (std::size_t n : {257u, 1000u, 1003u, 5001u}) {
+    std::vector<Vec3> pts;
+    for (std::size_t k = 0; k < n; ++k) pts.push_back(Vec3(1.5, 0.2, 0.1) + 0.8 * Vec3(u(g), u(g), u(g)));
+    pts[n / 2] = pts[n / 3];  // a duplicate
+    const KdTreeMap map(pts);
+    UnknownPointArrays arrays;
+    arrays.assign(pts);
+    CostContext ctx;
+    ctx.unknown = &map;
+    ctx.field_radius_m = 1.5;
+    ctx.camera_axis_B = Vec3::UnitX();
+    CostContext tree = ctx;
+    ctx.unknown_arrays = &arrays;
+    for (int trial = 0; trial < 200; ++trial) {
+      const Vec3 p = trial == 0 ? pts[n / 3] : Vec3(u(g), u(g), u(g));
+      const Quat q(Eigen::AngleAxisd(u(g) * 3, Vec3(u(g), u(g), 1).normalized()));
+      double lane[4] = {0, 0, 0, 0};
+      double best = INFINITY;
+      std::size_t bi = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const double d2 = squared_distance(p, pts[k]);
+        if (d2 < 1.5 * 1.5) lane[k % 4] += 1.0 / std::max(d2, 0.05 * 0.05);
+        if (d2 < best) best = d2, bi = k;
+      }
+      const double expected = (lane[0] + lane[1]) + (lane[2] + lane[3]);
+      ASSERT_EQ(cost_clear(p, ctx), expected) << n << " " << trial;
+      EXPECT_NEAR(cost_clear(p, ctx), cost_clear(p, &map, 1.5, 0.05), 1e-12 * expected);
+      EXPECT_EQ(cost_clear(p, tree), cost_clear(p, &map, 1.5, 0.05));  // without arrays: the tree
+      const double face = best > 1e-18 ? 1.0 - (q * Vec3::UnitX()).dot((pts[bi] - p) / std::sqrt(best)) : 0.0;
+      ASSERT_EQ(cost_face(p, q, ctx), face) << n << " " << trial;
+      double cl, fa;
+      cost_clear_face(p, q, ctx, &cl, &fa);
+      EXPECT_EQ(cl, cost_clear(p, ctx));
+      EXPECT_EQ(fa, cost_face(p, q, ctx));
+    }
+  }
+  // At most 256 points, or arrays of another size: the arrays are not read.
+  std::vector<Vec3> small(256, Vec3(1, 0, 0));
+  const KdTreeMap m(small);
+  UnknownPointArrays wrong;
+  wrong.assign(std::vector<Vec3>(300, Vec3(0.1, 0, 0)));
+  CostContext c;
+  c.unknown = &m;
+  c.unknown_arrays = &wrong;
+  EXPECT_EQ(cost_clear(Vec3::Zero(), c), 256.0);
 }

@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
+#include <tuple>
 
 #include "omnidwa/mesh_sampling.hpp"
+#include "omnidwa/triangle_voxeliser.hpp"
+#include "omnidwa/voxel_grid.hpp"
 #include "omnidwa/obstacle_map.hpp"
 #include "omnidwa_test_support.hpp"
 
@@ -83,4 +87,108 @@ TEST(MeshSampling, BoundHoldsOnRandomSurfacePoints) {
     // The bound is not vacuous: the worst sampled distance is a good part of it.
     EXPECT_GT(worst, 0.25 * bound) << "spacing " << spacing;
   }
+}
+
+// Issue 16: the streamed build (slab by slab, in parallel) gives the paper's map bit for bit:
+// voxelize() of the concatenated densify() outputs, in the same order, and the same densified
+// count, for several meshes (boxes, random triangles, a degenerate one, triangles spanning many
+// slabs, shared vertices on slab boundaries), slab widths, voxel origins and sizes.
+TEST(MeshSampling, StreamedBuildEqualsDensifyThenVoxelize) {
+  std::mt19937_64 g(16);
+  std::uniform_real_distribution<double> u(-3, 3);
+  TriangleMesh random;
+  for (int t = 0; t < 40; ++t) {
+    const auto base = static_cast<std::uint32_t>(random.vertices_W.size());
+    for (int k = 0; k < 3; ++k) random.vertices_W.push_back(Vec3(u(g), u(g), 0.5 * u(g)));
+    random.triangles.push_back({base, base + 1, base + 2});
+  }
+  random.vertices_W.push_back(Vec3(1, 1, 1));  // a degenerate triangle (repeated vertex)
+  const auto d = static_cast<std::uint32_t>(random.vertices_W.size() - 1);
+  random.triangles.push_back({d, d, 0});
+  const TriangleMesh box = make_box(Vec3(0.3, -0.2, 1.0), Vec3(2.0, 1.0, 2.0), Quat(Eigen::AngleAxisd(0.3, Vec3::UnitZ())));
+  TriangleMesh floor;  // two triangles 8 m long: they cross every slab; x = 0.4 is a slab boundary below
+  floor.vertices_W = {Vec3(-4, -1, 0), Vec3(4, -1, 0), Vec3(4, 1, 0), Vec3(-4, 1, 0)};
+  floor.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const std::vector<const TriangleMesh*> meshes{&random, &box, &floor};
+  for (const auto& [spacing, voxel, origin] : {std::tuple{0.1, 0.2, Vec3::Zero().eval()}, std::tuple{0.05, 0.1, Vec3(0.03, -0.2, 0.7)},
+                                               std::tuple{0.2, 0.05, Vec3::Zero().eval()}}) {
+    std::vector<Vec3> all;
+    std::size_t densified = 0;
+    for (const TriangleMesh* m : meshes) {
+      const auto pts = densify(*m, spacing);
+      densified += pts.size();
+      all.insert(all.end(), pts.begin(), pts.end());
+    }
+    const std::vector<Vec3> expected = voxelize(all, voxel, origin);
+    ASSERT_GT(expected.size(), 1000u);
+    for (int slab : {1, 3, 16, 1000}) {
+      std::size_t n = 0;
+      const std::vector<Vec3> got = densify_and_voxelize(meshes, spacing, voxel, origin, &n, slab);
+      ASSERT_EQ(got.size(), expected.size()) << spacing << " " << slab;
+      for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], expected[i]) << i << " slab " << slab;  // bit for bit
+      EXPECT_EQ(n, densified) << slab;
+    }
+  }
+  EXPECT_TRUE(densify_and_voxelize({}, 0.1, 0.1).empty());
+  EXPECT_THROW(densify_and_voxelize(meshes, 0.0, 0.1), std::invalid_argument);
+  EXPECT_THROW(densify_and_voxelize(meshes, 0.1, -1.0), std::invalid_argument);
+  EXPECT_THROW(densify_and_voxelize(meshes, 0.1, 0.1, Vec3::Zero(), nullptr, 0), std::invalid_argument);
+}
+
+// Issue 16: the voxels straight from triangles against the paper's densified set (the
+// difference documented in triangle_voxeliser.hpp): every paper voxel missing from the
+// triangle set holds its densified points only on its boundary faces (no surface area inside);
+// every extra voxel touches a paper voxel (26-neighbourhood: the surface there is within
+// s / sqrt(3) of a densified vertex); each point lies in its own voxel; sorted by key.
+TEST(MeshSampling, TriangleVoxelsMatchTheDensifiedSet) {
+  std::mt19937_64 g(3);
+  std::uniform_real_distribution<double> u(-2, 2);
+  TriangleMesh random;
+  for (int t = 0; t < 30; ++t) {
+    const auto base = static_cast<std::uint32_t>(random.vertices_W.size());
+    for (int k = 0; k < 3; ++k) random.vertices_W.push_back(Vec3(u(g), u(g), u(g)));
+    random.triangles.push_back({base, base + 1, base + 2});
+  }
+  // A box whose faces lie on voxel planes (x = 0, 1, ...), and a rotated one.
+  const TriangleMesh aligned = make_box(Vec3(1.0, 1.0, 1.0), Vec3(2.0, 2.0, 2.0));
+  const TriangleMesh rotated = make_box(Vec3(0.2, 0.1, 0.3), Vec3(1.3, 0.7, 0.9), Quat(Eigen::AngleAxisd(0.4, Vec3(1, 1, 0).normalized())));
+  const double spacing = 0.02, v = 0.1;
+  for (const TriangleMesh* m : {&random, &aligned, &rotated}) {
+    const std::vector<Vec3> dense = densify(*m, spacing);
+    std::set<std::tuple<std::int64_t, std::int64_t, std::int64_t>> paper, tri;
+    auto key = [&](const Vec3& p) {
+      const VoxelKey k = voxel_key(p, v);
+      return std::tuple{k.i, k.j, k.k};
+    };
+    for (const Vec3& p : dense) paper.insert(key(p));
+    const std::vector<Vec3> pts = voxelize_triangles({m}, v);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      tri.insert(key(pts[i]));
+      if (i > 0) ASSERT_LT(voxel_key(pts[i - 1], v), voxel_key(pts[i], v));
+    }
+    ASSERT_EQ(tri.size(), pts.size());
+    std::size_t missing = 0, extra = 0;
+    for (const auto& k : paper)
+      if (!tri.count(k)) {
+        ++missing;
+        for (const Vec3& p : dense) {
+          if (key(p) != k) continue;
+          const Vec3 f = p / v - Vec3(static_cast<double>(std::get<0>(k)), static_cast<double>(std::get<1>(k)),
+                                      static_cast<double>(std::get<2>(k)));  // in [0, 1)^3
+          EXPECT_LT(std::min({f.x(), f.y(), f.z(), 1 - f.x(), 1 - f.y(), 1 - f.z()}), 1e-9);
+        }
+      }
+    for (const auto& [i, j, k] : tri)
+      if (!paper.count({i, j, k})) {
+        ++extra;
+        bool touches = false;
+        for (int a = -1; a <= 1; ++a)
+          for (int b = -1; b <= 1; ++b)
+            for (int c = -1; c <= 1; ++c) touches |= paper.count({i + a, j + b, k + c}) > 0;
+        EXPECT_TRUE(touches);
+      }
+    // The sets nearly agree: at most 10 % of the voxels differ.
+    EXPECT_LE(missing + extra, paper.size() / 10) << missing << " missing, " << extra << " extra of " << paper.size();
+  }
+  EXPECT_THROW(voxelize_triangles({&random}, 0.0), std::invalid_argument);
 }

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
+#include <cmath>
+#include <random>
 
+#include "omnidwa/obstacle_map.hpp"
 #include "omnidwa/voxel_grid.hpp"
 
 using namespace omnidwa;
@@ -55,4 +58,73 @@ TEST(VoxelGrid, KeysUseFloorAndSkipNonFinite) {
 TEST(VoxelGrid, RejectsBadVoxelSize) {
   EXPECT_THROW(voxelize({Vec3::Zero()}, 0.0), std::invalid_argument);
   EXPECT_THROW(voxelize({Vec3::Zero()}, std::nan("")), std::invalid_argument);
+}
+
+// Issue 16: the hash accumulator gives voxelize()'s centroids bit for bit (each voxel's points
+// summed in index order), in key order, for clouds with long same-voxel runs (like neighbouring
+// pixels) and scattered points, reused after clear() and across growth.
+TEST(VoxelGrid, AccumulatorEqualsVoxelizeBitForBit) {
+  std::mt19937_64 g(7);
+  std::uniform_real_distribution<double> u(-2, 2);
+  VoxelAccumulator acc;
+  for (int round = 0; round < 3; ++round) {
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 20000 * (round + 1); ++i) {
+      const Vec3 p(u(g), u(g), u(g));
+      pts.push_back(p);
+      if (i % 3 == 0) pts.push_back(p + Vec3(1e-4, 0, 0));  // same voxel, next index
+    }
+    const double v = 0.05 * (round + 1);
+    const std::vector<Vec3> expected = voxelize(pts, v);
+    acc.clear();
+    for (const Vec3& p : pts) acc.add(voxel_key(p, v), p);
+    const auto& cells = acc.sorted();
+    ASSERT_EQ(cells.size(), expected.size());
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      ASSERT_EQ(cells[c].sum / static_cast<double>(cells[c].count), expected[c]) << c;
+      if (c > 0) ASSERT_LT(cells[c - 1].key, cells[c].key);
+    }
+  }
+}
+
+// accumulate_in_range (the vectorised steps 1-3 of UnknownObstacleMap::integrate): the same
+// counts, keys and sums as the point-by-point filter, with non-finite points, points on the
+// range limits, negative coordinates and a cloud that is not a multiple of the block size.
+TEST(VoxelGrid, AccumulateInRangeEqualsThePointByPointFilter) {
+  std::mt19937_64 g(11);
+  std::uniform_real_distribution<double> u(-6, 6);
+  std::vector<Vec3> cloud;
+  for (int i = 0; i < 100003; ++i) cloud.push_back(Vec3(u(g), u(g), u(g)));
+  cloud[5] = Vec3(NAN, 0, 0), cloud[77] = Vec3(0, INFINITY, 0), cloud[1000] = Vec3(0, 0, -INFINITY);
+  const Vec3 o(0.5, -0.25, 1.0);
+  cloud[9] = o + Vec3(2.0, 0, 0);  // exactly at range_max = 2 (kept: the bounds are inclusive)
+  const double rmin2 = 0.3 * 0.3, rmax2 = 4.0 * 4.0, v = 0.1;
+  VoxelAccumulator fast, slow;
+  const InRangeCounts c = accumulate_in_range(cloud, o, rmin2, 2.0 * 2.0, v, fast);
+  std::size_t nf = 0, out = 0;
+  for (const Vec3& p : cloud) {
+    if (!p.allFinite()) {
+      ++nf;
+      continue;
+    }
+    const double r2 = squared_distance(p, o);
+    if (r2 < rmin2 || r2 > 2.0 * 2.0) {
+      ++out;
+      continue;
+    }
+    slow.add(voxel_key(p, v), p);
+  }
+  (void)rmax2;
+  EXPECT_EQ(c.non_finite, 3u);
+  EXPECT_EQ(c.non_finite, nf);
+  EXPECT_EQ(c.out_of_range, out);
+  const auto& a = fast.sorted();
+  const auto& b = slow.sorted();
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 1000u);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].key, b[k].key);
+    ASSERT_EQ(a[k].sum, b[k].sum);
+    ASSERT_EQ(a[k].count, b[k].count);
+  }
 }

@@ -48,9 +48,12 @@ struct CameraBoxScene {
   BenchScene scene;
   DepthFrame frame;           //!< the rendered frame (depth image, camera, pose, points)
   double voxel_size_m = 0.0;  //!< the O_u voxel edge that gave unknown_points_W
+  //! With render_room: the same view with the room's walls, floor and ceiling (0.1 m thick
+  //! boxes whose inner faces hold static_points_W) rendered too, so every pixel returns.
+  DepthFrame frame_with_room;
 };
 CameraBoxScene make_camera_box_scene(std::size_t unknown_points, std::size_t static_points = 10000,
-                                     int width_px = 640, int height_px = 480);
+                                     int width_px = 640, int height_px = 480, bool render_room = false);
 
 //! bench_vehicle() with the omnicopter's forward camera mount (sim::omnicopter::camera_mount()).
 VehicleModel bench_camera_vehicle();

@@ -19,6 +19,15 @@ struct StaticMapParams {
   //! Budget: densified points (before de-duplication) of all meshes; checked before densify()
   //! allocates (io::check_densify_budget). Not part of the cache key (it changes no point).
   std::size_t max_points = 20'000'000;
+  //! Issue 16: densify_and_voxelize() (slab by slab, in parallel, memory of one slab's points
+  //! per thread; the same points bit for bit) instead of every densified point in memory and
+  //! then voxelize(). Not part of the cache key (it changes no point).
+  bool streamed = true;
+  //! Issue 16, beyond the paper: voxelize_triangles() (triangle_voxeliser.hpp: the area
+  //! centroid of the surface in every voxel it passes through; work and memory proportional to
+  //! the voxels; spacing_m and max_points unused) instead of densification. Part of the cache
+  //! key. false = the paper's densify-then-voxelise.
+  bool from_triangles = false;
 
   //! Every problem, naming the field and its value; empty when valid.
   std::vector<std::string> validate() const;

@@ -15,6 +15,10 @@ void describe(StaticMapParams& c, V& v) {
   v.vec3("voxel_origin", c.voxel_origin_W, config::Range::in(-1e6, 1e6), "m", "voxel grid origin (world frame)");
   v.integer("max_points", c.max_points, config::Range::in(1, 1e9), "",
             "budget: densified points of all known meshes (before de-duplication, 24 bytes each), checked before allocating");
+  v.flag("from_triangles", c.from_triangles,
+         "beyond the paper: one point per voxel the mesh surface passes through (area centroid), no densification");
+  v.flag("streamed", c.streamed,
+         "densify and voxelise slab by slab in parallel (the same points, memory of one slab); false = every densified point in memory");
 }
 
 }  // namespace omnidwa::io
