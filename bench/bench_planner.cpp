@@ -284,7 +284,7 @@ void BM_StaticMap(benchmark::State& st) {
 
 }  // namespace
 
-BENCHMARK(BM_StaticMap)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_StaticMap)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(1);
 BENCHMARK(BM_DepthFrameIntoUnknown)
     ->Args({0, 0, 100})->Args({1, 0, 100})->Args({0, 1, 100})->Args({1, 1, 100})->Args({1, 1, 50})
     ->Unit(benchmark::kMillisecond)->UseRealTime();

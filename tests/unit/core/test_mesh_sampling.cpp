@@ -153,7 +153,7 @@ TEST(MeshSampling, TriangleVoxelsMatchTheDensifiedSet) {
   const TriangleMesh aligned = make_box(Vec3(1.0, 1.0, 1.0), Vec3(2.0, 2.0, 2.0));
   const TriangleMesh rotated = make_box(Vec3(0.2, 0.1, 0.3), Vec3(1.3, 0.7, 0.9), Quat(Eigen::AngleAxisd(0.4, Vec3(1, 1, 0).normalized())));
   const double spacing = 0.02, v = 0.1;
-  for (const TriangleMesh* m : {&random, &aligned, &rotated}) {
+  for (const TriangleMesh* m : std::vector<const TriangleMesh*>{&random, &aligned, &rotated}) {
     const std::vector<Vec3> dense = densify(*m, spacing);
     std::set<std::tuple<std::int64_t, std::int64_t, std::int64_t>> paper, tri;
     auto key = [&](const Vec3& p) {

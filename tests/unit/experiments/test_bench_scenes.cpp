@@ -61,7 +61,7 @@ TEST(BenchScenes, CameraBoxSceneHasTheRequestedUnknownCount) {
 // default) decide exactly as the paper-faithful evaluation (KD-tree static map, per-sphere
 // eq. 1, no pruning) and as the plain evaluation, on the hard cases (O_u of about 200, 1,000
 // and 5,000 points from the rendered box, horizons 1 s and 2 s), over three cycles, on 1 and 2
-// threads; and with them off the planner decides as before (same command as the faithful
+// threads, best-first and one-pass; and with them off the planner decides as before (same command as the faithful
 // evaluation with them off).
 TEST(BenchScenes, HardCasesDecideExactlyAsTheFaithfulEvaluation) {
   std::size_t pruned = 0, rejected_unknown = 0, full_fast = 0, full_before = 0;
@@ -74,21 +74,23 @@ TEST(BenchScenes, HardCasesDecideExactlyAsTheFaithfulEvaluation) {
     const KdTreeMap unknown(sc.unknown_points_W);
     for (double H : {1.0, 2.0}) {
       PlannerConfig fast;
-      fast.sampler.samples = 1500;
+      fast.sampler.samples = 4000;  // enough that pass 2 passes 64 samples (the fine bound is built)
       fast.horizon_s = H;
       fast.poses_per_rollout = static_cast<int>(10 * H);
       PlannerConfig two = fast;
       two.threads = 2;
       PlannerConfig plain = fast;
       plain.prune_by_cost_bound = false;
+      PlannerConfig chunked = fast;  // one-pass pruning: builds the fine bound at once
+      chunked.best_first = false;
       PlannerConfig before = fast;
       before.unknown_linear_scan = false;
       before.unknown_terms_first = false;
       const PlannerConfig faithful = fast.paper_faithful(), faithful_before = before.paper_faithful();
       EXPECT_TRUE(faithful.unknown_linear_scan);  // the terms' summation order is shared
       const VehicleModel v = bench_camera_vehicle();
-      Planner pf(v, fast), p2(v, two), pp(v, plain), pa(v, faithful), pb(v, before), pab(v, faithful_before);
-      Rng r1(3), r2(3), r3(3), r4(3), r5(3), r6(3);
+      Planner pf(v, fast), p2(v, two), pp(v, plain), pa(v, faithful), pb(v, before), pab(v, faithful_before), pc(v, chunked);
+      Rng r1(3), r2(3), r3(3), r4(3), r5(3), r6(3), r7(3);
       VehicleState s = sc.state;
       for (int cycle = 0; cycle < 3; ++cycle) {
         const auto a = pf.plan(s, sc.path, {&field, &unknown}, r1);
@@ -97,12 +99,14 @@ TEST(BenchScenes, HardCasesDecideExactlyAsTheFaithfulEvaluation) {
         const auto d = pa.plan(s, sc.path, {&kd, &unknown}, r4);
         const auto e = pb.plan(s, sc.path, {&field, &unknown}, r5);
         const auto f = pab.plan(s, sc.path, {&kd, &unknown}, r6);
+        const auto h = pc.plan(s, sc.path, {&field, &unknown}, r7);
         const int id = static_cast<int>(n * 10 + H);
         ASSERT_EQ(a.mode, PlannerMode::Agile);
         test::expect_same_decision(a, b, id);
         test::expect_same_decision(a, c, id);
         test::expect_same_decision(a, d, id);
         test::expect_same_decision(e, f, id);
+        test::expect_same_decision(a, h, id);
         ASSERT_EQ(a.best_index, e.best_index) << id;  // the summation order moves no decision here
         EXPECT_EQ(c.counts.pruned, 0u);
         pruned += a.counts.pruned;
@@ -113,7 +117,7 @@ TEST(BenchScenes, HardCasesDecideExactlyAsTheFaithfulEvaluation) {
       }
     }
   }
-  EXPECT_GT(pruned, 3u * 2 * 3 * 1500 / 2);  // pruning did most of the work
+  EXPECT_GT(pruned, 3u * 2 * 3 * 4000 / 2);  // pruning did most of the work
   EXPECT_GT(rejected_unknown, 100u);         // and O_u rejected rollouts (eq. 1)
   EXPECT_LT(2 * full_fast, full_before);     // the new options are in play: far fewer rollouts in full
 }
