@@ -85,26 +85,36 @@ std::vector<Vec3> voxelize_triangles(const std::vector<const TriangleMesh*>& mes
       for (std::int64_t i = k0.i; i <= k1.i; ++i)
         for (std::int64_t j = k0.j; j <= k1.j; ++j)
           for (std::int64_t k = k0.k; k <= k1.k; ++k) {
-            const VoxelKey key{i, j, k};
             const Vec3 b0 = origin_W + s * Vec3(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
             const Vec3 b1 = b0 + Vec3::Constant(s);
             poly[0] = T.a, poly[1] = T.b, poly[2] = T.c;
             int n = 3;
+            // Only the planes between the triangle's own first and last voxel cut it: its
+            // extreme vertices' keys say which voxels it reaches (voxel_key is monotone), so a
+            // triangle within one voxel layer of an axis (e.g. lying in a voxel plane, where
+            // origin + s i can be an ulp off the key's boundary) is never clipped on that axis.
+            const std::int64_t idx[3] = {i, j, k}, first[3] = {k0.i, k0.j, k0.k}, last[3] = {k1.i, k1.j, k1.k};
             for (int ax = 0; ax < 3 && n >= 3; ++ax) {
-              n = clip(poly, n, ax, b0[ax], 1.0, tmp);
-              if (n >= 3) n = clip(poly, n, ax, b1[ax], -1.0, tmp);
+              if (idx[ax] > first[ax]) n = clip(poly, n, ax, b0[ax], 1.0, tmp);
+              if (n >= 3 && idx[ax] < last[ax]) n = clip(poly, n, ax, b1[ax], -1.0, tmp);
             }
             if (n < 3) continue;
             const Piece pc = piece_of(poly, n);
-            if (!(pc.area > 0.0) || !(voxel_key(pc.centroid, s, origin_W) == key)) continue;
-            acc.items.push_back({key, {pc.area * pc.centroid.x(), pc.area * pc.centroid.y(), pc.area * pc.centroid.z(), pc.area}});
+            if (!(pc.area > 0.0)) continue;
+            acc.items.push_back({VoxelKey{i, j, k}, {pc.area * pc.centroid.x(), pc.area * pc.centroid.y(), pc.area * pc.centroid.z(), pc.area}});
           }
     }
   });
   // Merge: sort every piece by (key, area-weighted values) so the sums do not depend on the
   // split between threads, then sum per voxel.
   std::vector<std::pair<VoxelKey, std::array<double, 4>>> all;
-  for (auto& a : per_thread) all.insert(all.end(), a.items.begin(), a.items.end());
+  std::size_t total = 0;
+  for (auto& a : per_thread) total += a.items.size();
+  all.reserve(total);
+  for (auto& a : per_thread) {
+    all.insert(all.end(), a.items.begin(), a.items.end());
+    std::vector<std::pair<VoxelKey, std::array<double, 4>>>().swap(a.items);  // freed as merged
+  }
   std::sort(all.begin(), all.end());
   std::vector<Vec3> out;
   for (std::size_t a = 0; a < all.size();) {

@@ -7,9 +7,9 @@
 //
 // Voxel set: voxel (i, j, k) covers [origin + i s, origin + (i + 1) s) per axis (voxel_grid.hpp).
 // Each non-degenerate triangle is clipped (Sutherland-Hodgman) against the closed cube of every
-// voxel its bounding box touches; a piece of positive area counts for the voxel that holds the
-// piece's centroid (so a piece lying in a shared face counts once, for the voxel whose lower
-// face it is). Against the paper's set (a voxel holds a densified vertex): every voxel of the
+// voxel its bounding box touches (voxel_key of its extreme vertices), by the planes between its
+// first and last voxel on each axis only (so a triangle lying in a voxel plane belongs to the
+// voxel layer voxel_key gives its vertices); a piece of positive area counts for that voxel. Against the paper's set (a voxel holds a densified vertex): every voxel of the
 // paper's set whose surface piece has positive area is in this set; this set may also hold
 // voxels that a triangle only grazes (a corner or sliver no densified vertex landed in), and it
 // lacks voxels that only a vertex on their lower face touches without area. The point differs:
