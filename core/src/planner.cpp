@@ -98,6 +98,8 @@ struct Planner::Impl {
   PathDistanceGrid path_grid;
   PathSegmentBlocks path_blocks;
   UnknownCostBounds unknown_bounds;
+  UnknownPointArrays unknown_arrays;  // PlannerConfig::unknown_linear_scan
+  UnknownCostBounds fine_bounds;      // PlannerConfig::unknown_fine_bound_groups
   PlainEvaluator plain;
   OnePassEvaluator one_pass;
   BestFirstEvaluator best_first;
@@ -188,6 +190,11 @@ struct Planner::Impl {
     ctx.camera_axis_B = vehicle.camera.optical_axis_B();
     const DistanceQuery* costs = cost_set(obstacles);  // the set the UnknownSet bounds are built from too
     ctx.unknown = costs && costs->size() > 0 ? costs : nullptr;
+    if (config.unknown_linear_scan && ctx.unknown && ctx.unknown->size() > kSmallUnknownSet) {
+      unknown_arrays.assign(ctx.unknown->points());  // allocates only when O_u grows
+      ctx.unknown_arrays = &unknown_arrays;
+    }
+    c.unknown_first = config.unknown_terms_first;
     ctx.field_radius_m = config.field_radius_m;
     ctx.clearance_min_distance_m = config.clearance_min_distance_m;
     c.w = weights.as_array();
@@ -208,6 +215,8 @@ struct Planner::Impl {
     if (unknown_terms_on && ctx.unknown && config.prune_by_cost_bound) {
       unknown_bounds.build(ctx.unknown->points(), ctx.field_radius_m, ctx.clearance_min_distance_m);
       c.unknown_bounds = &unknown_bounds;
+      if (config.unknown_terms_first && config.unknown_fine_bound_groups > 0 && ctx.unknown->size() > kSmallUnknownSet)
+        c.fine_bounds_storage = &fine_bounds;  // built by the evaluation once it pays (build_fine_bounds)
     }
     c.prune_margin = prune_margin(c.w);
     set_safety_constraints(config, vehicle, obstacles, state, out.mode, c);

@@ -109,16 +109,18 @@ double CycleContext::finish_pruned(std::size_t i, double* cst, double bound, boo
   const Quat qS = s.rollouts.orientation(i, K - 1);
   const Twist xi = s.twists.get(i);
   // Partial sum: each term's bound (kCostTerms[t].bound), in CostTermId order.
-  double P = 0.0;
-  for_each_cost_term([&](auto t) {
-    if constexpr (kCostTerms[t].bound == CostTermBound::EndPose) {
-      P += w[t] * cst[t];
-    } else if constexpr (kCostTerms[t].bound == CostTermBound::UnknownSet) {
-      P += unknown_bounds && w[t] != 0.0
-               ? w[t] * unknown_bounds->term_lower_bound(kCostTerms[t].id, pS, qS, cost.camera_axis_B)
-               : 0.0;
-    }
-  });
+  auto partial = [&](const UnknownCostBounds* bounds) {
+    double P = 0.0;
+    for_each_cost_term([&](auto t) {
+      if constexpr (kCostTerms[t].bound == CostTermBound::EndPose) {
+        P += w[t] * cst[t];
+      } else if constexpr (kCostTerms[t].bound == CostTermBound::UnknownSet) {
+        P += bounds && w[t] != 0.0 ? w[t] * bounds->term_lower_bound(kCostTerms[t].id, pS, qS, cost.camera_axis_B) : 0.0;
+      }
+    });
+    return P;
+  };
+  const double P = partial(unknown_bounds);
   auto prune = [&] {
     was_pruned = true;
     s.hit_static[i] = s.hit_unknown[i] = -1;
@@ -127,6 +129,22 @@ double CycleContext::finish_pruned(std::size_t i, double* cst, double bound, boo
     return kInf;
   };
   if (beyond(P, bound)) return prune();
+  // PlannerConfig::unknown_terms_first: the EndPoseUnknown terms now, exactly, and the partial
+  // sum again with them in place of their bounds, before the rollout, C_path and eq. 1.
+  const bool unknown_on = w[kClear] != 0.0 || w[kFace] != 0.0;
+  if (unknown_first && unknown_on && cost.unknown) {
+    if (unknown_fine_bounds && beyond(partial(unknown_fine_bounds), bound)) return prune();
+    double cl, fa;
+    cost_clear_face(pS, qS, cost, &cl, &fa);
+    if (w[kClear] != 0.0) cst[kClear] = cl;
+    if (w[kFace] != 0.0) cst[kFace] = fa;
+    double Q = 0.0;
+    for_each_cost_term([&](auto t) {
+      if constexpr (kCostTerms[t].bound == CostTermBound::EndPose || kCostTerms[t].input == CostTermInput::EndPoseUnknown)
+        Q += w[t] * cst[t];
+    });
+    if (beyond(Q, bound)) return prune();
+  }
   compute_rollout(T0, xi, {pS, qS}, H, s.rollouts, i);
   for_each_cost_term([&](auto t) {
     if constexpr (kCostTerms[t].input == CostTermInput::Rollout)
@@ -141,8 +159,8 @@ double CycleContext::finish_pruned(std::size_t i, double* cst, double bound, boo
     reject(i);
     return kInf;
   }
-  // The EndPoseUnknown terms, fused in one pass over O_u (cost_clear_face).
-  if (w[kClear] != 0.0 || w[kFace] != 0.0) {
+  // The EndPoseUnknown terms, fused in one pass over O_u (cost_clear_face), unless done above.
+  if (unknown_on && !(unknown_first && cost.unknown)) {
     double cl, fa;
     cost_clear_face(pS, qS, cost, &cl, &fa);
     if (w[kClear] != 0.0) cst[kClear] = cl;

@@ -17,6 +17,10 @@ void describe(StaticMapParams& c, V& v) {
             "budget: densified points of all known meshes (before de-duplication, 24 bytes each), checked before allocating");
   v.number("max_extent_m", c.max_extent_m, config::Range::in(1e-3, 1e6), "m",
            "plausibility: longest side of one placed known or unknown mesh (longer: an error naming the likely unit)");
+  v.flag("from_triangles", c.from_triangles,
+         "beyond the paper: one point per voxel the mesh surface passes through (area centroid), no densification");
+  v.flag("streamed", c.streamed,
+         "densify and voxelise slab by slab in parallel (the same points, memory of one slab); false = every densified point in memory");
 }
 
 }  // namespace omnidwa::io
