@@ -32,6 +32,7 @@ add_library(omnidwa_core
   src/evasion.cpp
   src/supervisor.cpp
   src/autonomy_stack.cpp
+  src/state_prediction.cpp
   src/tracking.cpp
   src/config/schema.cpp
   src/threat_memory.cpp

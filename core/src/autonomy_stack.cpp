@@ -44,6 +44,7 @@ AutonomyStack::~AutonomyStack() = default;
 
 std::vector<std::string> AutonomyStack::problems() const {
   std::vector<std::string> p = supervisor_.problems();
+  for (auto& e : config_.prediction.validate()) p.push_back(std::move(e));
   if (config_.unknown_obstacles)
     for (const auto& e : unknown_.problems()) p.push_back(e);
   for (auto& e : config_.facing.validate()) p.push_back(std::move(e));
@@ -106,7 +107,43 @@ void AutonomyStack::track_frame(double t_s, const std::vector<Vec3>& points_W, c
 
 void AutonomyStack::on_threats(const std::vector<ThreatMessage>& threats) { external_threats_ = threats; }
 
-CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& odometry) {
+CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& odometry) { return plan(t_s, odometry, t_s); }
+
+CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& measured, double t_odometry_s) {
+  // Issue 15: the odometry watchdog, then latency compensation (state_prediction.hpp).
+  const StatePredictionParams& pr = config_.prediction;
+  const double age_s = t_s - t_odometry_s;
+  odometry_lost_ = !(age_s <= pr.odometry_timeout_s && age_s >= -1e-9);  // NaN or a future stamp: lost too
+  if (odometry_lost_ && pr.odometry_loss == OdometryLoss::Brake) {
+    SupervisorOutput& out = record_.out;
+    out.command = Twist{};
+    out.planned = false;
+    out.evasion_evaluated = false;
+    out.threat_index = -1;
+    out.threats_at_risk = 0;
+    out.threats_invalid = 0;
+    out.transitions_this_step.clear();
+    out.message = "odometry lost: the newest is " + format_number(age_s) + " s old (robustness.odometry_timeout_s " +
+                  format_number(pr.odometry_timeout_s) + " s): braking to a hover (zero twist) until it returns";
+    commands_.push(t_s, out.command);
+    planned_state_ = measured;
+    record_.planning_time_s = 0.0;
+    record_.t = t_s;
+    record_.state = measured;
+    record_.threats = 0;
+    record_.unknown_points = unknown_.size();
+    record_.local_map_points = map_->local().size();
+    record_.cross_track_m.reset();
+    record_.clearance_m.reset();
+    return record_;
+  }
+  double t_plan = t_s;  // the time the command is planned for
+  planned_state_ = measured;
+  if (pr.latency_compensation && (pr.latency_s > 0.0 || t_odometry_s < t_s)) {
+    t_plan = t_s + pr.latency_s;
+    planned_state_ = predict_state(measured, t_odometry_s, t_plan, commands_, pr.latency_s);
+  }
+  const VehicleState& odometry = planned_state_;
   if (config_.unknown_obstacles) {
     unknown_.expire(t_s);                         // memory: ttl (the paper)
     unknown_.forget_outside(odometry.T_W_B.p_W);  // memory: raycast (no-op for ttl)
@@ -168,18 +205,19 @@ CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& odometry) {
     }
   }
   const auto c0 = std::chrono::steady_clock::now();
-  supervisor_.step(t_s, odometry, path_, obstacles, evasion_obstacles, threats_, rng_, record_.out);
+  supervisor_.step(t_plan, odometry, path_, obstacles, evasion_obstacles, threats_, rng_, record_.out);
   if (config_.recovery.enabled && path_recovery_) {  // issue 14: stall recovery
     if (config_.unknown_obstacles) observed_.expire(t_s);
-    recovery_.update(t_s, odometry, record_.out, path_recovery_, &map_->global(),
+    recovery_.update(t_plan, odometry, record_.out, path_recovery_, &map_->global(),
                      config_.unknown_obstacles ? &unknown_.query() : nullptr,
                      config_.unknown_obstacles ? &observed_ : nullptr, path_);
     if (recovery_.blocked() && record_.out.state != SupervisorState::Stalled)
-      supervisor_.block(t_s, odometry, recovery_.blocked_reason(), record_.out);
+      supervisor_.block(t_plan, odometry, recovery_.blocked_reason(), record_.out);
   }
+  commands_.push(t_s, record_.out.command);
   record_.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   record_.t = t_s;
-  record_.state = odometry;
+  record_.state = measured;
   record_.threats = threats_.size();
   record_.unknown_points = unknown_.size();
   record_.local_map_points = map_->local().size();

@@ -38,19 +38,41 @@ void UnknownObstacleMap::clear() {
 void UnknownObstacleMap::rebuild_query() {
   std::vector<Vec3> pts;
   pts.reserve(voxels_.size());
-  for (const auto& v : voxels_) pts.push_back(v.centroid_W);
+  for (const auto& v : voxels_)
+    if (confirmed(v)) pts.push_back(v.centroid_W);
+  confirmed_ = pts.size();
   query_ = std::make_unique<KdTreeMap>(std::move(pts));
   ++revision_;
 }
 
-std::size_t UnknownObstacleMap::expire(double now_s) {
-  if (!std::isfinite(now_s) || !problems_.empty() || params_.memory != ObstacleMemory::Ttl) return 0;
-  const double ttl = params_.ttl_s;
-  const auto end = std::remove_if(voxels_.begin(), voxels_.end(),
-                                  [&](const Voxel& v) { return now_s - v.stamp_s >= ttl; });
-  const std::size_t removed = static_cast<std::size_t>(voxels_.end() - end);
+template <class Pred>
+bool UnknownObstacleMap::remove_voxels(Pred pred, std::size_t& removed) {
+  bool confirmed_removed = false;
+  const auto end = std::remove_if(voxels_.begin(), voxels_.end(), [&](const Voxel& v) {
+    if (!pred(v)) return false;
+    if (confirmed(v)) confirmed_removed = true;
+    return true;
+  });
+  removed = static_cast<std::size_t>(voxels_.end() - end);
   voxels_.erase(end, voxels_.end());
-  if (removed > 0) rebuild_query();
+  return confirmed_removed;
+}
+
+std::size_t UnknownObstacleMap::drop_unconfirmed(double now_s) {
+  if (params_.confirm_frames <= 1) return 0;
+  const double window = params_.confirm_window_s;
+  std::size_t removed = 0;
+  (void)remove_voxels([&](const Voxel& v) { return !confirmed(v) && now_s - v.first_s >= window; }, removed);
+  return removed;
+}
+
+std::size_t UnknownObstacleMap::expire(double now_s) {
+  if (!std::isfinite(now_s) || !problems_.empty()) return 0;
+  (void)drop_unconfirmed(now_s);  // candidates were never in O_u: not counted, no rebuild
+  if (params_.memory != ObstacleMemory::Ttl) return 0;
+  const double ttl = params_.ttl_s;
+  std::size_t removed = 0;
+  if (remove_voxels([&](const Voxel& v) { return now_s - v.stamp_s >= ttl; }, removed)) rebuild_query();
   return removed;
 }
 
@@ -75,12 +97,9 @@ std::size_t UnknownObstacleMap::evict_over_capacity() {
 std::size_t UnknownObstacleMap::forget_outside(const Vec3& centre_W) {
   if (params_.memory != ObstacleMemory::Raycast || !problems_.empty() || !all_finite(centre_W)) return 0;
   const double h = params_.local_box_half_extent_m;
-  const auto end = std::remove_if(voxels_.begin(), voxels_.end(), [&](const Voxel& v) {
-    return !((v.centroid_W - centre_W).cwiseAbs().maxCoeff() <= h);
-  });
-  const std::size_t removed = static_cast<std::size_t>(voxels_.end() - end);
-  voxels_.erase(end, voxels_.end());
-  if (removed > 0) rebuild_query();
+  std::size_t removed = 0;
+  if (remove_voxels([&](const Voxel& v) { return !((v.centroid_W - centre_W).cwiseAbs().maxCoeff() <= h); }, removed))
+    rebuild_query();
   return removed;
 }
 
@@ -89,11 +108,12 @@ std::size_t UnknownObstacleMap::clear_seen_through(const DepthFrame& frame, doub
       !frame.valid())
     return 0;
   const std::size_t removed = remove_seen_through(frame, stamp_s);
-  if (removed > 0) rebuild_query();
+  if (confirmed_removed_) rebuild_query();
   return removed;
 }
 
 std::size_t UnknownObstacleMap::remove_seen_through(const DepthFrame& frame, double stamp_s) {
+  confirmed_removed_ = false;
   if (voxels_.empty()) return 0;
   const PinholeCamera& cam = frame.camera;
   pyramid_.build(frame);
@@ -132,9 +152,8 @@ std::size_t UnknownObstacleMap::remove_seen_through(const DepthFrame& frame, dou
     return pyramid_.all_deeper_than(static_cast<int>(pu0), static_cast<int>(pv0), static_cast<int>(pu1),
                                     static_cast<int>(pv1), threshold);
   };
-  const auto end = std::remove_if(voxels_.begin(), voxels_.end(), seen_through);
-  const std::size_t removed = static_cast<std::size_t>(voxels_.end() - end);
-  voxels_.erase(end, voxels_.end());
+  std::size_t removed = 0;
+  confirmed_removed_ = remove_voxels(seen_through, removed);
   return removed;
 }
 
@@ -167,20 +186,18 @@ const UnknownIntegrateStats& UnknownObstacleMap::integrate_impl(const std::vecto
     stats_.status = IntegrateStatus::InvalidInput;
     return stats_;
   }
-  bool changed = false;
+  bool changed = false;  // the confirmed set (the query) changed
   if (params_.memory == ObstacleMemory::Raycast) {
     // Clearing first, so a voxel seen through and re-observed in this frame is kept.
     if (frame) stats_.cleared = remove_seen_through(*frame, stamp_s);
-    changed = stats_.cleared > 0;
+    changed = stats_.cleared > 0 && confirmed_removed_;
   } else {
     // TTL first, so a voxel re-observed in this frame but older than the TTL is re-inserted.
     const double ttl = params_.ttl_s;
-    const auto end = std::remove_if(voxels_.begin(), voxels_.end(),
-                                    [&](const Voxel& v) { return stamp_s - v.stamp_s >= ttl; });
-    stats_.expired = static_cast<std::size_t>(voxels_.end() - end);
-    voxels_.erase(end, voxels_.end());
-    changed = stats_.expired > 0;
+    changed = remove_voxels([&](const Voxel& v) { return stamp_s - v.stamp_s >= ttl; }, stats_.expired);
   }
+  // Candidates whose window has passed go before the merge: a late re-observation starts over.
+  stats_.unconfirmed_dropped = drop_unconfirmed(stamp_s);
 
   // 1-2: finite and within the range of interest (squared ranges, inclusive bounds).
   const double rmin2 = params_.range_min_m * params_.range_min_m;
@@ -212,7 +229,7 @@ const UnknownIntegrateStats& UnknownObstacleMap::integrate_impl(const std::vecto
     if (static_map && static_map->any_closer_than(c, params_.static_detection_threshold_m)) {
       ++stats_.dropped_static;
     } else {
-      frame_.push_back({keyed_[i].first, c, stamp_s});
+      frame_.push_back({keyed_[i].first, c, stamp_s, 1, stamp_s});
     }
     i = j;
   }
@@ -226,13 +243,24 @@ const UnknownIntegrateStats& UnknownObstacleMap::integrate_impl(const std::vecto
     if (b == frame_.size() || (a < voxels_.size() && voxels_[a].key < frame_[b].key)) {
       merged_.push_back(voxels_[a++]);
     } else if (a == voxels_.size() || frame_[b].key < voxels_[a].key) {
+      if (confirmed(frame_[b])) changed = true;
       merged_.push_back(frame_[b++]);
       ++stats_.inserted;
-      changed = true;
     } else {  // same voxel: the newer observation wins
       if (frame_[b].stamp_s >= voxels_[a].stamp_s) {
-        if (frame_[b].centroid_W != voxels_[a].centroid_W) changed = true;
-        merged_.push_back(frame_[b]);
+        Voxel v = frame_[b];
+        const Voxel& old = voxels_[a];
+        v.hits = std::min(old.hits + 1, std::max(params_.confirm_frames, 1));
+        v.first_s = old.first_s;
+        if (confirmed(v)) {
+          if (!confirmed(old)) {
+            ++stats_.confirmed;
+            changed = true;
+          } else if (v.centroid_W != old.centroid_W) {
+            changed = true;
+          }
+        }
+        merged_.push_back(v);
         ++stats_.refreshed;
       } else {
         merged_.push_back(voxels_[a]);

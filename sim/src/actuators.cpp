@@ -156,6 +156,15 @@ ThrustAllocator::ThrustAllocator(const std::vector<RotorSpec>& rotors, const All
   for (int i = 0; i < n_; ++i) hi_[static_cast<std::size_t>(i)] = rotors[static_cast<std::size_t>(i)].max_thrust_N;
 }
 
+bool ThrustAllocator::disable_rotor(int i) {
+  if (i < 0 || i >= n_) return false;
+  disabled_[static_cast<std::size_t>(i)] = true;
+  any_disabled_ = true;
+  A_weighted_ = A_;
+  A_weighted_.bottomRows<3>() *= kTorquePriority;
+  return true;
+}
+
 Wrench ThrustAllocator::wrench(std::span<const double> thrusts_N) const {
   Vec6 w = Vec6::Zero();
   for (int i = 0; i < n_; ++i) w += A_.col(i) * thrusts_N[static_cast<std::size_t>(i)];
@@ -164,7 +173,11 @@ Wrench ThrustAllocator::wrench(std::span<const double> thrusts_N) const {
 
 AllocationResult ThrustAllocator::allocate(const Wrench& desired_B, std::span<double> thrusts_N) const {
   AllocationResult res;
-  const Vec6 w = desired_B.to_vector();
+  const Vec6 w_desired = desired_B.to_vector();
+  // A rotor out: torque first (disable_rotor); else the plain least squares.
+  const AllocationMatrix& A_ = any_disabled_ ? A_weighted_ : this->A_;
+  Vec6 w = w_desired;
+  if (any_disabled_) w.tail<3>() *= kTorquePriority;
   const int n = n_;
   if (!w.allFinite()) {
     for (int i = 0; i < n; ++i) thrusts_N[static_cast<std::size_t>(i)] = 0.0;
@@ -206,9 +219,13 @@ AllocationResult ThrustAllocator::allocate(const Wrench& desired_B, std::span<do
 
   // Start: the unconstrained minimiser clipped into the box; clipped rotors enter the
   // working set at the bound they were clipped to.
+  // A disabled rotor is fixed at 0 and never released (it is not a variable).
+  for (int i = 0; i < n; ++i)
+    if (disabled_[static_cast<std::size_t>(i)]) ws[static_cast<std::size_t>(i)] = kLower;
   solve_free();
   for (int i = 0; i < n; ++i) {
     const double hi = hi_[static_cast<std::size_t>(i)];
+    if (disabled_[static_cast<std::size_t>(i)]) continue;
     if (p(i) <= 0.0) x(i) = 0.0, ws[static_cast<std::size_t>(i)] = kLower;
     else if (p(i) >= hi) x(i) = hi, ws[static_cast<std::size_t>(i)] = kUpper;
     else x(i) = p(i);
@@ -253,7 +270,7 @@ AllocationResult ThrustAllocator::allocate(const Wrench& desired_B, std::span<do
     double worst = -grad_tol;
     for (int i = 0; i < n; ++i) {
       const Bound b = ws[static_cast<std::size_t>(i)];
-      if (b == kFree) continue;
+      if (b == kFree || disabled_[static_cast<std::size_t>(i)]) continue;
       const double g = A_.col(i).dot(r) + params_.thrust_regularization * x(i);
       const double lambda = b == kLower ? g : -g;
       if (lambda < worst) worst = lambda, release = i;
@@ -267,8 +284,8 @@ AllocationResult ThrustAllocator::allocate(const Wrench& desired_B, std::span<do
   }
 
   for (int i = 0; i < n; ++i) thrusts_N[static_cast<std::size_t>(i)] = x(i);
-  res.residual_norm = (A_ * x - w).norm();
-  res.saturated = res.residual_norm > params_.saturation_tolerance * (1.0 + w.norm());
+  res.residual_norm = (this->A_ * x - w_desired).norm();
+  res.saturated = res.residual_norm > params_.saturation_tolerance * (1.0 + w_desired.norm());
   res.converged = converged;
   res.iterations = it;
   return res;
@@ -292,9 +309,21 @@ Wrench RotorActuator::current_wrench_B() const { return allocator_.wrench(rotor_
 void RotorActuator::reset(const Wrench& produced_B) {
   const std::size_t n = static_cast<std::size_t>(allocator_.rotor_count());
   last_ = allocator_.allocate(produced_B, {command_.data(), n});
-  for (std::size_t i = 0; i < n; ++i) thrust_[i] = mean_[i] = command_[i];
+  for (std::size_t i = 0; i < n; ++i) thrust_[i] = mean_[i] = failed_[i] ? 0.0 : command_[i];
   last_desired_ = produced_B;
   have_desired_ = true;
+}
+
+bool RotorActuator::fail_rotor(int index, bool detected) {
+  if (index < 0 || index >= allocator_.rotor_count()) return false;
+  const auto i = static_cast<std::size_t>(index);
+  failed_[i] = true;
+  thrust_[i] = mean_[i] = 0.0;
+  if (detected) {
+    allocator_.disable_rotor(index);
+    have_desired_ = false;  // re-allocate at the next apply()
+  }
+  return true;
 }
 
 Wrench RotorActuator::apply(const Wrench& desired_B, double dt_s) {
@@ -307,6 +336,7 @@ Wrench RotorActuator::apply(const Wrench& desired_B, double dt_s) {
   }
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return current_wrench_B();
   for (std::size_t i = 0; i < n; ++i) {
+    if (failed_[i]) continue;  // stays at 0
     const LagStep s = lag_step(thrust_[i], command_[i], tau_s_[i], dt_s);
     thrust_[i] = s.end;
     mean_[i] = s.mean;

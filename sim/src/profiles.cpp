@@ -19,6 +19,9 @@ const std::vector<ScenarioProfile>& scenario_profiles() {
            "evasion.partial_fallback=false",     // all candidates blocked: brake
            "evasion.choice=first",               // e_opt first, then the rotations in order
            "recovery.enabled=false",             // a stall ends the flight (issue 14's recovery off)
+           "robustness.latency_compensation=false",  // issue 15: plan from the odometry as it comes
+           "robustness.odometry_loss=continue",      // issue 15: no odometry watchdog
+           "perception.unknown.confirm_frames=1",    // issue 15: one frame puts a voxel in O_u
        }},
   };
   return profiles;

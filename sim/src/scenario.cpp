@@ -81,6 +81,15 @@ std::vector<std::string> ScenarioSpec::validate() const {
     p.push_back("threats.source: tracker needs perception.camera: true");
   add(perception_problems(), "");
   add(recovery.validate(), "");
+  add(faults.validate(), "");
+  add(config::range_problems(robustness, "robustness"), "");
+  if (faults.rotor.active()) {
+    if (dynamics.kind != ActuatorKind::Rotors)
+      p.push_back("faults.rotor.index: the vehicle's actuator is not rotors (simulation.actuator: box); a rotor cannot fail");
+    else if (faults.rotor.rotor >= static_cast<int>(dynamics.rotors.size()))
+      p.push_back("faults.rotor.index must be < the vehicle's rotor count " + std::to_string(dynamics.rotors.size()) + ", got " +
+                  std::to_string(faults.rotor.rotor));
+  }
   if (recovery.enabled && !(recovery.trigger_time_s < supervisor.stall_time_s))
     p.push_back("recovery.trigger_time_s must be < supervisor.stall_time_s (" + format_number(supervisor.stall_time_s) +
                 "), got " + format_number(recovery.trigger_time_s));

@@ -15,6 +15,7 @@
 #include "omnidwa/io/mesh_io.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/sim/depth_camera.hpp"
+#include "omnidwa/sim/faults.hpp"
 #include "omnidwa/sim/ground_truth.hpp"
 #include "omnidwa/sim/vehicle_sim.hpp"
 #include "omnidwa/sim/world.hpp"
@@ -110,6 +111,8 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   stack_cfg.cluster_min_points = spec.threats.cluster_min_points;
   stack_cfg.tracker = spec.threats.tracker;
   stack_cfg.recovery = spec.recovery;
+  stack_cfg.prediction = spec.robustness;  // issue 15: the known latency is the fixed one
+  stack_cfg.prediction.latency_s = spec.sim.latency.mode == LatencySpec::Fixed ? spec.sim.latency.fixed_s : 0.0;
   AutonomyStack stack(std::move(stack_cfg), local_map, seed);
   // Stall recovery (issue 14): the OMPL detour planner, seeded per trial.
   global::GlobalPlannerParams detour_params;
@@ -152,6 +155,28 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   Rng sensor_rng(seed ^ 0x9E3779B97F4A7C15ull);
   MetricsAccumulator metrics;
   std::deque<std::pair<std::int64_t, Twist>> pending;
+  // ---- injected faults (issue 15, faults.hpp): all off = the loop above, bit for bit.
+  FaultInjector faults(spec.faults, seed);
+  struct LateFrame {
+    std::int64_t step;
+    double t;
+    DepthFrame frame;
+  };
+  std::deque<LateFrame> late_frames;  // faults.camera.delay_s
+  const auto frame_delay_steps = static_cast<std::int64_t>(std::llround(spec.faults.camera.delay_s / dt));
+  VehicleState odometry{s0.T_W_B, Twist{s0.v_B, s0.omega_B}};  // the planner's newest odometry
+  double odometry_t = 0.0;
+  struct Command {
+    std::int64_t step;
+    std::int64_t seq;
+    Twist command;
+  };
+  std::deque<Command> spiked;  // faults.latency: commands by the step they take effect
+  std::int64_t command_seq = 0, applied_seq = -1;
+  bool rotor_lost = false;
+  bool fault_tolerant = false;  // a detected rotor loss: hold a hover-capable attitude
+  Vec3 up_B = Vec3::UnitZ();
+  Twist in_effect = vehicle.command();
   std::vector<ThreatMessage> threats;
   double clearance_since_cycle = 1e300;
   const Vec3 camera_axis_B = spec.vehicle.camera.optical_axis_B();
@@ -164,7 +189,14 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
       const Pose T_W_C = st.T_W_B.compose(spec.vehicle.camera.T_B_C);
       camera->capture_depth_image(T_W_C, sensor_rng, image);
       to_depth_frame(spec.perception.camera_params, image, T_W_C, frame);
-      stack.on_depth_frame(t, frame);
+      if (!faults.drop_frame()) {
+        if (frame_delay_steps > 0) late_frames.push_back({step + frame_delay_steps, t, frame});
+        else stack.on_depth_frame(t, frame);
+      }
+    }
+    while (!late_frames.empty() && late_frames.front().step <= step) {  // stamped at capture
+      stack.on_depth_frame(late_frames.front().t, late_frames.front().frame);
+      late_frames.pop_front();
     }
     if (step % plan_every == 0) {
       const VehicleState vs{st.T_W_B, Twist{st.v_B, st.omega_B}};
@@ -184,13 +216,26 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
                              Mat6::Zero(), m.id});
         stack.on_threats(threats);
       }
-      CycleRecord& cycle = stack.plan(t, vs);
+      if (spec.faults.odometry.active()) {
+        if (faults.odometry(t, vs, odometry)) odometry_t = t;  // else a dropout: the last one stays
+      } else {
+        odometry = vs, odometry_t = t;
+      }
+      CycleRecord& cycle = stack.plan(t, odometry, odometry_t);
       const SupervisorOutput& out = cycle.out;
       const double compute_s = cycle.planning_time_s;
       const PlanResult& plan = out.plan;
       metrics.add_planning_time(compute_s);
       const double latency = spec.sim.latency.mode == LatencySpec::Fixed ? spec.sim.latency.fixed_s : compute_s;
-      pending.emplace_back(step + static_cast<std::int64_t>(std::ceil(latency / dt - 1e-9)), out.command);
+      if (spec.faults.latency.active()) {  // spikes: ordered by the step they take effect
+        const double late = latency + faults.latency_spike_s();
+        const Command c{step + static_cast<std::int64_t>(std::ceil(late / dt - 1e-9)), command_seq++, out.command};
+        auto at = spiked.end();
+        while (at != spiked.begin() && std::prev(at)->step > c.step) --at;
+        spiked.insert(at, c);
+      } else {
+        pending.emplace_back(step + static_cast<std::int64_t>(std::ceil(latency / dt - 1e-9)), out.command);
+      }
       const Planner& planner = stack.supervisor().planner();
       const Vec3 p_look = planner.tracker().path() ? planner.tracker().lookahead_point() : st.T_W_B.p_W;
       metrics.add_sample(spec.path, st.T_W_B, st.T_W_B.q_W_B * camera_axis_B, p_look);
@@ -242,8 +287,34 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
     }
     while (!pending.empty() && pending.front().first <= step) {
       vehicle.set_command(pending.front().second);
+      in_effect = pending.front().second;
       pending.pop_front();
     }
+    while (!spiked.empty() && spiked.front().step <= step) {
+      if (spiked.front().seq > applied_seq) {  // a command older than the one in effect is discarded
+        vehicle.set_command(spiked.front().command);
+        in_effect = spiked.front().command;
+        applied_seq = spiked.front().seq;
+      }
+      spiked.pop_front();
+    }
+    if (spec.faults.gusts.active()) vehicle.set_disturbance(faults.disturbance(t));
+    if (spec.faults.rotor.active() && !rotor_lost && t >= spec.faults.rotor.time_s) {
+      rotor_lost = true;
+      if (!vehicle.fail_rotor(spec.faults.rotor.rotor, spec.faults.rotor.detected))
+        throw std::runtime_error("faults.rotor.index " + std::to_string(spec.faults.rotor.rotor) + ": the vehicle has no such rotor");
+      std::string what = "rotor " + std::to_string(spec.faults.rotor.rotor) + " lost (" +
+                         (spec.faults.rotor.detected ? "detected: the allocation redistributes" : "undetected") + ")";
+      if (spec.faults.rotor.detected)
+        if (const auto* rotors = dynamic_cast<const RotorActuator*>(&vehicle.actuator())) {
+          fault_tolerant = true;
+          up_B = fault_tolerant_up_B(rotors->allocator(), spec.dynamics.body.mass_kg, spec.dynamics.body.gravity_mps2);
+          what += "; holding world up at " + format_vec(up_B) + " in B (" +
+                  format_number(std::acos(std::clamp(up_B.z(), -1.0, 1.0)) * 180.0 / kPi) + " deg tilt)";
+        }
+      res.events.push_back({t, what});
+    }
+    if (fault_tolerant) vehicle.set_command(fault_tolerant_command(in_effect, vehicle.state().T_W_B.q_W_B, up_B));
     const Vec3 p_before = vehicle.state().T_W_B.p_W;
     vehicle.advance(dt);
     world.advance_to((step + 1) * dt);

@@ -41,10 +41,11 @@ inline EvasionParams paper_evasion() {
   p.partial_fallback = false;
   return p;
 }
-//! The paper's O_u memory (TTL) and supervisor (no threat memory).
+//! The paper's O_u memory (TTL, one frame puts a voxel in O_u) and supervisor (no threat memory).
 inline UnknownObstacleParams ttl_memory() {
   UnknownObstacleParams p;
   p.memory = ObstacleMemory::Ttl;
+  p.confirm_frames = 1;
   return p;
 }
 inline SupervisorParams paper_supervisor() {

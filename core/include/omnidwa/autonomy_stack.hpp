@@ -28,6 +28,15 @@
 //
 // Options beyond the paper (issue 13; on by default, off in the `faithful` profile, and then
 // the order above is exact):
+//   prediction (state_prediction.hpp, issue 15): latency compensation and the odometry
+//     watchdog. plan(t, odometry, t_odometry): when the odometry is older than
+//     odometry_timeout_s and odometry_loss is Brake, steps 2-4 are skipped and the command is
+//     the zero twist (out.planned false, out.message says why; the supervisor's state is
+//     kept). Else, with latency_compensation and (latency_s > 0 or t_odometry < t), the
+//     supervisor (and stall recovery) get predict_state(odometry, t_odometry, t + latency_s)
+//     and the time t + latency_s: the command is planned for when it takes effect. Every
+//     command is remembered (CommandHistory) for the prediction. With latency_s 0 and fresh
+//     odometry the order above is exact.
 //   supervisor.threat_memory (threat_memory.hpp): in plan(), after step 3, ThreatMemory::
 //     update(t, threats, position) -> the supervisor gets the reported AND the remembered
 //     threats; the DWA's hard O_u set (Obstacles::unknown) becomes O_u plus the threats'
@@ -62,6 +71,7 @@
 #include "omnidwa/path_recovery.hpp"
 #include "omnidwa/planner.hpp"
 #include "omnidwa/sampler.hpp"
+#include "omnidwa/state_prediction.hpp"
 #include "omnidwa/supervisor.hpp"
 #include "omnidwa/threat_memory.hpp"
 #include "omnidwa/tracking.hpp"
@@ -97,6 +107,8 @@ struct AutonomyStackConfig {
   ObservedSpaceParams observed;
   //! Stall recovery (issue 14, path_recovery.hpp; off by default): needs set_path_recovery().
   RecoveryParams recovery;
+  //! Latency compensation and the odometry watchdog (issue 15, state_prediction.hpp).
+  StatePredictionParams prediction;
 };
 
 class AutonomyStack {
@@ -126,6 +138,13 @@ class AutonomyStack {
   //! until the next plan(); its out.command is the body twist to apply. The caller may fill
   //! the fields only it knows (cross_track_m, clearance_m) before writing it to the log.
   CycleRecord& plan(double t_s, const VehicleState& odometry);
+  //! The same with the odometry's own stamp t_odometry_s (<= t_s; the newest odometry the
+  //! robot has): older than prediction.odometry_timeout_s, it is lost (file comment).
+  CycleRecord& plan(double t_s, const VehicleState& odometry, double t_odometry_s);
+  //! Whether the last plan() found the odometry lost (and, with Brake, commanded zero).
+  bool odometry_lost() const { return odometry_lost_; }
+  //! The state the last plan() planned from (the odometry, or its prediction).
+  const VehicleState& planned_state() const { return planned_state_; }
 
   const Supervisor& supervisor() const { return supervisor_; }
   const UnknownObstacleMap& unknown_obstacles() const { return unknown_; }
@@ -179,6 +198,10 @@ class AutonomyStack {
   StallRecovery recovery_;
   PathRecovery* path_recovery_ = nullptr;
   std::uint64_t mission_id_ = 0;
+  // state prediction (issue 15)
+  CommandHistory commands_;
+  VehicleState planned_state_;
+  bool odometry_lost_ = false;
 };
 
 }  // namespace omnidwa

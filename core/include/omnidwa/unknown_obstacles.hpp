@@ -20,6 +20,15 @@
 // after the last unknown point was seen. If more than max_voxels remain, the oldest stamps
 // are evicted first (ties: lowest voxel key first).
 //
+// Phantom-obstacle rejection (issue 15, beyond the paper; confirm_frames 1 = the paper): a
+// voxel enters O_u (query(), points(), size()) only once confirm_frames depth frames have
+// observed it (a surviving centroid in that voxel; each frame counts once). Until then it is
+// a candidate: stored (voxels(), with its hit count) but invisible to the planner, cleared by
+// the memory's rules like any voxel, and dropped when it is still unconfirmed confirm_window_s
+// after its first observation (expire(now) and integrate(stamp), in both memories). A depth
+// outlier (noise) rarely lands in the same voxel in two frames; a real surface does in every
+// frame. Cost: a new obstacle appears (confirm_frames - 1) frames later.
+//
 // Static map reach: pass a map that holds every static point within range_max_m +
 // static_detection_threshold_m of the sensor (e.g. LocalMap::global(), not a local subset
 // smaller than the camera range), or static surfaces beyond it are taken as unknown.
@@ -82,6 +91,10 @@ struct UnknownObstacleParams {
   double local_box_half_extent_m = 5.0;
   double clear_margin_m = 0.1;       //!< Raycast: a pixel must see this far past a voxel's far corner
   double clear_margin_per_m2 = 0.0;  //!< Raycast: + this * depth^2 (depth noise grows as z^2) [1/m]
+  //! Phantom rejection: frames that must observe a voxel before it enters O_u (1 = the paper).
+  int confirm_frames = 2;
+  //! A candidate not confirmed this long after its first observation is dropped [s].
+  double confirm_window_s = 0.5;
   std::vector<std::string> validate() const;
 };
 
@@ -101,6 +114,8 @@ struct UnknownIntegrateStats {
   std::size_t expired = 0;             //!< removed by the TTL at stamp_s
   std::size_t cleared = 0;             //!< Raycast: removed because this frame saw through them
   std::size_t evicted = 0;             //!< removed by max_voxels
+  std::size_t confirmed = 0;           //!< candidates confirmed by this frame
+  std::size_t unconfirmed_dropped = 0; //!< candidates dropped (confirm_window_s) at stamp_s
 };
 
 class UnknownObstacleMap {
@@ -109,6 +124,8 @@ class UnknownObstacleMap {
     VoxelKey key;
     Vec3 centroid_W = Vec3::Zero();
     double stamp_s = 0.0;  //!< time of the last observation
+    int hits = 1;          //!< frames that observed it (counted up to confirm_frames)
+    double first_s = 0.0;  //!< time of the first observation (of this candidacy)
   };
 
   //! Invalid params are reported by problems(); integrate() then returns InvalidInput.
@@ -129,7 +146,8 @@ class UnknownObstacleMap {
   //! then steps 1-5 without a TTL; InvalidInput (nothing changes) also when !frame.valid().
   const UnknownIntegrateStats& integrate(const DepthFrame& frame, double stamp_s, const DistanceQuery* static_map);
   //! Ttl: removes voxels with now_s - stamp_s >= ttl_s; returns how many. Non-finite now:
-  //! none. Raycast: does nothing (returns 0).
+  //! none. Raycast: does nothing (returns 0). Both: drops the candidates whose
+  //! confirm_window_s has passed (not counted: they were not in O_u).
   std::size_t expire(double now_s);
   //! Raycast: removes the voxels `frame` sees through (file comment, (a)); returns how many.
   //! Ttl, invalid params or frame, or a non-finite stamp: does nothing (returns 0).
@@ -144,9 +162,12 @@ class UnknownObstacleMap {
   //! integrate / expire / clear.
   const DistanceQuery& query() const { return *query_; }
   const std::vector<Vec3>& points() const { return query_->points(); }
-  const std::vector<Voxel>& voxels() const { return voxels_; }  //!< sorted by key
-  std::size_t size() const { return voxels_.size(); }
-  bool empty() const { return voxels_.empty(); }
+  //! Every stored voxel, confirmed and candidates (hits < confirm_frames), sorted by key.
+  const std::vector<Voxel>& voxels() const { return voxels_; }
+  //! The confirmed voxels: |O_u| as the planner sees it (= points().size()).
+  std::size_t size() const { return confirmed_; }
+  bool empty() const { return confirmed_ == 0; }
+  bool confirmed(const Voxel& v) const { return v.hits >= params_.confirm_frames; }
   //! Incremented at every query rebuild.
   std::uint64_t revision() const { return revision_; }
   const UnknownIntegrateStats& last_stats() const { return stats_; }
@@ -160,6 +181,12 @@ class UnknownObstacleMap {
                                               double stamp_s, const DistanceQuery* static_map,
                                               const DepthFrame* frame);
   std::size_t remove_seen_through(const DepthFrame& frame, double stamp_s);  // no query rebuild
+  // Removes unconfirmed candidates first seen confirm_window_s or more before now_s; returns
+  // how many; no query rebuild (they were not in it).
+  std::size_t drop_unconfirmed(double now_s);
+  // Removes voxels_ entries matching pred; whether a confirmed one was among them.
+  template <class Pred>
+  bool remove_voxels(Pred pred, std::size_t& removed);
 
   UnknownObstacleParams params_;
   std::vector<std::string> problems_;
@@ -171,6 +198,8 @@ class UnknownObstacleMap {
   DepthMinPyramid pyramid_;         // scratch: Raycast clearing
   std::unique_ptr<KdTreeMap> query_;
   std::uint64_t revision_ = 0;
+  std::size_t confirmed_ = 0;  // confirmed voxels (= the query's points)
+  bool confirmed_removed_ = false;  // the last remove_seen_through removed a confirmed voxel
   UnknownIntegrateStats stats_;
 };
 

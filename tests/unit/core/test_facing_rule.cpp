@@ -89,6 +89,7 @@ TEST(FacingRule, ObstacleBehindIsIgnoredByTheCostsButNotByEquationOne) {
     cfg.planner.sampler.samples = 400;
     cfg.planner.prune_by_cost_bound = false;  // every rollout's validity is decided (counted)
     cfg.unknown_obstacles = true;
+    cfg.unknown.confirm_frames = 1;  // the one frame below puts the block in O_u
     cfg.facing.rule = rule;
     auto s = std::make_unique<AutonomyStack>(cfg, std::vector<Vec3>{Vec3(50, 50, 0)}, LocalMapParams{}, 7);
     EXPECT_TRUE(s->problems().empty());

@@ -9,13 +9,20 @@
 using namespace omnidwa;
 
 namespace {
+// These tests are about the paper's pipeline: one frame puts a voxel in O_u (phantom
+// rejection by confirmation has its own tests, test_unknown_obstacles_confirm.cpp).
+UnknownObstacleParams one_frame() {
+  UnknownObstacleParams p;
+  p.confirm_frames = 1;
+  return p;
+}
 bool contains_text(const std::vector<std::string>& v, const std::string& s) {
   return std::any_of(v.begin(), v.end(), [&](const std::string& e) { return e.find(s) != std::string::npos; });
 }
 }  // namespace
 
 TEST(UnknownObstacles, PointsNearTheStaticMapAreDroppedFarOnesKept) {
-  UnknownObstacleMap map;  // defaults: threshold 0.25 m, voxel 0.1 m
+  UnknownObstacleMap map(one_frame());  // defaults: threshold 0.25 m, voxel 0.1 m
   BruteForceMap static_map({Vec3(2, 0, 0), Vec3(1, 5, 0)});
   // Each point is alone in its voxel, so its centroid is itself.
   //   a = (2.05, 0.05, 0.05): |a - (2,0,0)| = sqrt(3 * 0.05^2) = 0.0866 < 0.25 -> known, dropped
@@ -36,12 +43,12 @@ TEST(UnknownObstacles, PointsNearTheStaticMapAreDroppedFarOnesKept) {
   EXPECT_TRUE(map.query().any_closer_than(b, 1e-6));
   EXPECT_FALSE(map.query().any_closer_than(a, 0.05));
   // Without a static map nothing is rejected.
-  UnknownObstacleMap map2;
+  UnknownObstacleMap map2(one_frame());
   EXPECT_EQ(map2.integrate({a, b, c}, Vec3(0, 3, 0), 0.0, nullptr).kept, 3u);
 }
 
 TEST(UnknownObstacles, OneCentroidPerVoxelOfTheFrame) {
-  UnknownObstacleMap map;
+  UnknownObstacleMap map(one_frame());
   // Voxel (10, 10, 10) = [1.0, 1.1)^3 holds three points; mean = (1.03, 1.04, 1.05).
   // (1.5, 1.0, 1.0) is alone in voxel (15, 10, 10).
   const std::vector<Vec3> cloud{Vec3(1.01, 1.02, 1.03), Vec3(1.5, 1.0, 1.0), Vec3(1.03, 1.04, 1.05),
@@ -61,7 +68,7 @@ TEST(UnknownObstacles, OneCentroidPerVoxelOfTheFrame) {
 }
 
 TEST(UnknownObstacles, TtlExpiryAndRefresh) {
-  UnknownObstacleParams ttl;
+  UnknownObstacleParams ttl = one_frame();
   ttl.memory = ObstacleMemory::Ttl;  // the paper's policy (the default is Raycast)
   UnknownObstacleMap map(ttl);  // ttl 2 s: a voxel lives while now - stamp < 2
   const Vec3 A(1.05, 0.05, 0.05), B(2.05, 0.05, 0.05);
@@ -100,7 +107,7 @@ TEST(UnknownObstacles, TtlExpiryAndRefresh) {
 }
 
 TEST(UnknownObstacles, NonFiniteInputIsRejected) {
-  UnknownObstacleMap map;
+  UnknownObstacleMap map(one_frame());
   const double nan = std::nan(""), inf = INFINITY;
   const std::vector<Vec3> cloud{Vec3(1.05, 0.05, 0.05), Vec3(nan, 0, 0), Vec3(0, inf, 1), Vec3(2.05, 0.05, 0.05)};
   const auto& s = map.integrate(cloud, Vec3::Zero(), 0.0, nullptr);
@@ -121,7 +128,7 @@ TEST(UnknownObstacles, NonFiniteInputIsRejected) {
 }
 
 TEST(UnknownObstacles, RangeFilterFromTheSensorOrigin) {
-  UnknownObstacleMap map;  // [0.2, 5.0] m
+  UnknownObstacleMap map(one_frame());  // [0.2, 5.0] m
   const Vec3 o(1, 1, 1);
   const std::vector<Vec3> cloud{o + Vec3(0.1, 0, 0),   // 0.1 m: too close
                                 o + Vec3(0, 1.0, 0),   // 1 m: kept
@@ -135,7 +142,7 @@ TEST(UnknownObstacles, RangeFilterFromTheSensorOrigin) {
 }
 
 TEST(UnknownObstacles, CapacityEvictsTheOldestFirst) {
-  UnknownObstacleParams p;
+  UnknownObstacleParams p = one_frame();
   p.max_voxels = 3;
   UnknownObstacleMap map(p);
   map.integrate({Vec3(1.05, 0.05, 0.05), Vec3(2.05, 0.05, 0.05)}, Vec3::Zero(), 0.0, nullptr);

@@ -102,6 +102,7 @@ const Pose kCam{Vec3::Zero(), kLookAlongX};
 UnknownObstacleParams raycast() {
   UnknownObstacleParams p;
   p.memory = ObstacleMemory::Raycast;
+  p.confirm_frames = 1;  // one frame puts a voxel in O_u (confirmation: test_unknown_obstacles_confirm.cpp)
   return p;
 }
 
@@ -295,6 +296,7 @@ TEST(UnknownObstacleMemory, TtlModeIsUnchanged) {
   // Raycast calls do nothing.
   UnknownObstacleParams ttl;
   ttl.memory = ObstacleMemory::Ttl;
+  ttl.confirm_frames = 1;
   UnknownObstacleMap by_frame(ttl), by_cloud(ttl);
   const Scene scenes[] = {{{kBox, kWall}, {}}, {{kWall}, {}}, {{}, {{Vec3(2.03, 0.6, 0.03), 0.25}}}, {{}, {}}};
   double t = 0.0;

@@ -40,6 +40,7 @@ std::size_t count_near(const UnknownObstacleMap& m, const Vec3& c, double r) {
 UnknownObstacleParams raycast() {
   UnknownObstacleParams p;
   p.memory = ObstacleMemory::Raycast;
+  p.confirm_frames = 1;  // one frame puts a voxel in O_u (confirmation: test_unknown_obstacles_confirm.cpp)
   return p;
 }
 

@@ -30,6 +30,10 @@ void describe(UnknownObstacleParams& c, V& v) {
            "raycast: a pixel clears a voxel only if its depth exceeds the voxel's far corner by this");
   v.number("clear_margin_per_m2", c.clear_margin_per_m2, Range::non_negative(), "1/m",
            "raycast: ... plus this times depth^2 (depth noise)");
+  v.integer("confirm_frames", c.confirm_frames, Range::in(1, 1000), "",
+            "phantom rejection: a voxel enters O_u once this many depth frames observed it (1 = the paper)");
+  v.number("confirm_window_s", c.confirm_window_s, Range::positive_at_most(1e5), "s",
+           "phantom rejection: a candidate not confirmed within this long after its first observation is dropped");
 }
 
 template <class V>

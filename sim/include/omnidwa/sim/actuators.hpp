@@ -92,9 +92,21 @@ class ThrustAllocator {
   const AllocationMatrix& matrix() const { return A_; }
   double max_thrust_N(int i) const { return hi_[static_cast<std::size_t>(i)]; }
 
+  //! Rotor i (0-based) is out (issue 15, a lost rotor): from now on its thrust is fixed at 0
+  //! and the others produce the wrench as far as they can, torque first: with a rotor out the
+  //! least squares weighs the torque rows kTorquePriority times the force rows (a wrench the
+  //! remaining rotors cannot produce then costs force, not attitude control). Returns false
+  //! for a bad index.
+  bool disable_rotor(int i);
+  static constexpr double kTorquePriority = 3.0;
+  bool rotor_disabled(int i) const { return disabled_[static_cast<std::size_t>(i)]; }
+
  private:
   AllocationMatrix A_;
   std::array<double, kMaxRotors> hi_{};
+  std::array<bool, kMaxRotors> disabled_{};
+  bool any_disabled_ = false;
+  AllocationMatrix A_weighted_;  // rows scaled by (1, 1, 1, kTorquePriority x 3) once a rotor is out
   AllocatorParams params_;
   int n_ = 0;
 };
@@ -116,6 +128,9 @@ class Actuator {
   virtual std::span<const double> rotor_thrusts_N() const = 0;
   //! The wrench produced at the end of the last step.
   virtual Wrench current_wrench_B() const = 0;
+  //! A lost rotor (issue 15): rotor `index` produces no thrust from now on; with `detected`
+  //! the allocation knows it and redistributes. False when the actuator has no such rotor.
+  virtual bool fail_rotor(int /*index*/, bool /*detected*/) { return false; }
 };
 
 //! Fixed unidirectional rotors: allocation (ThrustAllocator) of the desired wrench, then a
@@ -130,6 +145,10 @@ class RotorActuator final : public Actuator {
   bool saturated() const override { return last_.saturated; }
   std::span<const double> rotor_thrusts_N() const override;
   Wrench current_wrench_B() const override;
+  //! Its thrust drops to 0 at once (a stopped motor) and stays there; detected: the allocator
+  //! fixes it at 0 (ThrustAllocator::disable_rotor) and re-allocates at the next apply().
+  bool fail_rotor(int index, bool detected) override;
+  bool rotor_failed(int index) const { return failed_[static_cast<std::size_t>(index)]; }
 
   //! Rotor thrust commands [N] from the last allocation (within [0, max]).
   std::span<const double> rotor_commands_N() const;
@@ -142,6 +161,7 @@ class RotorActuator final : public Actuator {
   std::array<double, kMaxRotors> thrust_{};
   std::array<double, kMaxRotors> command_{};
   std::array<double, kMaxRotors> mean_{};
+  std::array<bool, kMaxRotors> failed_{};
   Wrench last_desired_;
   bool have_desired_ = false;
   AllocationResult last_;

@@ -17,10 +17,12 @@
 #include "omnidwa/observed_space.hpp"
 #include "omnidwa/path_recovery.hpp"
 #include "omnidwa/planner.hpp"
+#include "omnidwa/state_prediction.hpp"
 #include "omnidwa/supervisor.hpp"
 #include "omnidwa/tracking.hpp"
 #include "omnidwa/unknown_obstacles.hpp"
 #include "omnidwa/sim/depth_camera.hpp"
+#include "omnidwa/sim/faults.hpp"
 #include "omnidwa/sim/ground_truth.hpp"
 #include "omnidwa/sim/vehicle_sim.hpp"
 #include "omnidwa/vehicle.hpp"
@@ -150,6 +152,10 @@ struct ScenarioSpec {
   FacingParams facing;          //!< which O_u points the soft terms and the Agile switch see
   LogSpec log;                  //!< optional log content (rollouts, O_u sample)
   RecoveryParams recovery;      //!< stall recovery (issue 14; off: the paper)
+  FaultSpec faults;             //!< injected faults (issue 15, faults.hpp); all off by default
+  //! The stack's answers to late or missing odometry (issue 15, state_prediction.hpp);
+  //! latency_s is set by run_trial from simulation.latency (fixed mode).
+  StatePredictionParams robustness;
 
   //! Every problem of every part (vehicle, planner, map, simulation), naming the field.
   std::vector<std::string> validate() const;

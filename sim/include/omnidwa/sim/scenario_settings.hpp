@@ -6,6 +6,7 @@
 #include "omnidwa/config/planner_settings.hpp"
 #include "omnidwa/config/reactive_settings.hpp"
 #include "omnidwa/config/recovery_settings.hpp"
+#include "omnidwa/config/stack_settings.hpp"
 #include "omnidwa/io/map_settings.hpp"
 #include "omnidwa/sim/scenario.hpp"
 
@@ -88,6 +89,45 @@ void describe(RandomizationSpec& r, V& v) {
 }
 
 template <class V>
+void describe(FaultSpec& f, V& v) {
+  using config::Range;
+  v.section("odometry", "the planner's odometry (the flight controller's state stays true)", [&](auto& o) {
+    o.number("position_noise_m", f.odometry.position_noise_m, Range::in(0.0, 10.0), "m", "Gaussian noise std dev per world axis");
+    o.number("attitude_noise_deg", f.odometry.attitude_noise_deg, Range::in(0.0, 90.0), "deg",
+             "std dev of a small rotation per body axis");
+    o.number("velocity_noise_mps", f.odometry.velocity_noise_mps, Range::in(0.0, 10.0), "m/s",
+             "Gaussian noise std dev per body axis of the linear velocity");
+    o.vec3("position_bias_m", f.odometry.position_bias_m, Range::in(-10.0, 10.0), "m", "constant offset in W");
+    o.vec3("attitude_bias_deg", f.odometry.attitude_bias_deg, Range::in(-90.0, 90.0), "deg",
+           "constant rotation vector in B (roll, pitch, yaw)");
+    o.vec3("velocity_bias_mps", f.odometry.velocity_bias_mps, Range::in(-10.0, 10.0), "m/s", "constant offset in B");
+    o.number("dropout_probability", f.odometry.dropout_probability, Range::in(0.0, 1.0), "",
+             "per planning cycle: the chance that a dropout (no odometry) starts");
+    o.number("dropout_duration_s", f.odometry.dropout_duration_s, Range::positive_at_most(1e3), "s", "length of a dropout");
+  });
+  v.section("camera", "depth frames lost or late (depth noise: perception.camera_params)", [&](auto& c) {
+    c.number("drop_fraction", f.camera.drop_fraction, Range::in(0.0, 1.0), "", "chance that a depth frame is lost");
+    c.number("delay_s", f.camera.delay_s, Range::in(0.0, 10.0), "s", "every kept frame arrives this long after its capture");
+  });
+  v.section("latency", "latency spikes on top of simulation.latency", [&](auto& l) {
+    l.number("spike_probability", f.latency.spike_probability, Range::in(0.0, 1.0), "", "per command: the chance of a spike");
+    l.number("spike_s", f.latency.spike_s, Range::in(0.0, 10.0), "s", "extra latency of a spiked command");
+  });
+  v.section("gusts", "wind gusts: a disturbance on the rigid body (linear drag on the air velocity + quadratic drag)", [&](auto& g) {
+    g.number("speed_mps", f.gusts.speed_mps, Range::in(0.0, 50.0), "m/s", "peak air speed of a gust (horizontal, random direction)");
+    g.number("duration_s", f.gusts.duration_s, Range::in(0.01, 1e3), "s", "length of a gust (1 - cos profile)");
+    g.number("rate_hz", f.gusts.rate_hz, Range::in(0.0, 100.0), "Hz", "mean gust onsets per second after the previous gust ends");
+    g.number("drag_N_per_mps2", f.gusts.drag_N_per_mps2, Range::in(0.0, 100.0), "N/(m/s)^2",
+             "quadratic drag 0.5 rho C_d A: force = this * |w| * w");
+  });
+  v.section("rotor", "loss of one rotor", [&](auto& r) {
+    r.integer("index", f.rotor.rotor, Range::in(-1, 11), "", "0-based rotor that stops at time_s; -1 = none");
+    r.number("time_s", f.rotor.time_s, Range::in(0.0, 1e5), "s", "when it stops");
+    r.flag("detected", f.rotor.detected, "the allocation knows and redistributes to the other rotors (else it keeps commanding it)");
+  });
+}
+
+template <class V>
 void describe(ScenarioSpec& s, V& v) {
   using config::Range;
   v.text("name", s.name, "used in output folders and summaries: letters, digits and -_.+=,@, not starting with . (no /, no ..)");
@@ -112,6 +152,8 @@ void describe(ScenarioSpec& s, V& v) {
   v.group("supervisor", s.supervisor, "the supervisor state machine (SupervisorParams)");
   v.group("facing", s.facing, "beyond the paper: which O_u points eqs. 7-9 see (FacingParams)");
   v.group("recovery", s.recovery, "beyond the paper: stall recovery by a global detour (RecoveryParams, docs/global-planning.md)");
+  v.group("faults", s.faults, "injected faults (issue 15, FaultSpec, docs/reliability.md); all off by default");
+  v.group("robustness", s.robustness, "the stack's answers to late or lost odometry (StatePredictionParams, docs/reliability.md)");
   v.group("randomization", s.randomization, "per-trial jitter for `omnidwa trials` (RandomizationSpec)");
   v.group("log", s.log, "optional content of log.jsonl for `omnidwa view` (LogSpec, docs/log.md)");
 }

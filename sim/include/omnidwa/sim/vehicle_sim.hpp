@@ -54,6 +54,8 @@ class VehicleSimulator {
   void set_command(const Twist& command_B) { command_ = command_B; }
   //! External force / torque / wind, held until changed.
   void set_disturbance(const Disturbance& d) { disturbance_ = d; }
+  //! A lost rotor (issue 15, Actuator::fail_rotor); false for a wrench-level actuator or a bad index.
+  bool fail_rotor(int index, bool detected) { return actuator_->fail_rotor(index, detected); }
 
   //! Advances by duration_s [s] in whole physics steps; a remainder below one step carries
   //! over to the next call (so advance(1/physics_rate_hz) is exactly one step). Negative or

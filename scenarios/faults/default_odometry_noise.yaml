@@ -1,0 +1,27 @@
+# Issue 15 fault scenario: scenarios/default.yaml (default) with odometry noise 0.02 m / 1 deg / 0.05 m/s.
+# Generated from scenarios/default.yaml plus the block(s) at the end; the shipped defaults otherwise
+# (the planner's answers: robustness.*, perception.unknown.confirm_frames; docs/reliability.md).
+name: faults_default_odometry_noise
+experiment: faults
+labels: {base: default, fault: odometry_noise}
+seed: 1
+vehicle: ../../vehicles/omnicopter.yaml
+world:
+  known_meshes: [../worlds/default.stl]
+path:
+  spline:
+    control_points: [[1, 0, 1.5], [4, 0.85, 1.5], [7, -0.15, 1.5], [10, -0.05, 1.5], [12, 0, 1.5]]
+    step_m: 0.1
+    orientation: tangent_yaw
+    roll_deg: [0, 15, -15, 15, 0]
+planner:
+  sampler: {kind: adaptive, samples: 5000}
+  weights:
+    standard: {goal: 40, path: 20, head: 30, look: 10, clear: 0, face: 0}
+map:
+  spacing_m: 0.05
+  voxel_size_m: 0.1
+simulation:
+  timeout_s: 120
+faults:
+  odometry: {position_noise_m: 0.02, attitude_noise_deg: 1.0, velocity_noise_mps: 0.05}
