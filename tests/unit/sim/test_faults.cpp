@@ -120,25 +120,25 @@ TEST(Faults, SameSeedSameFaultsOtherSeedOthers) {
 TEST(Faults, DropoutsLastTheirDurationAndFramesDropAtTheirRate) {
   FaultSpec s;
   s.odometry.dropout_probability = 0.1;
-  s.odometry.dropout_duration_s = 0.6;
+  s.odometry.dropout_duration_s = 0.75;
   FaultInjector f(s, 2);
-  int lost = 0, dropouts = 0;
-  double lost_since = -1.0;
+  int dropouts = 0, run = 0;
   for (int i = 0; i < 5000; ++i) {
-    const double t = 0.2 * i;
+    const double t = 0.25 * i;  // exact binary fractions: no rounding at the dropout's end
     VehicleState out;
-    const bool got = f.odometry(t, truth_at(1.0), out);
-    if (!got) {
-      ++lost;
-      if (lost_since < 0) lost_since = t, ++dropouts;
-    } else if (lost_since >= 0) {
-      // A dropout of 0.6 s at a 0.2 s cycle: the messages at +0, +0.2, +0.4 are lost.
-      EXPECT_NEAR(t - lost_since, 0.6, 1e-9);
-      lost_since = -1.0;
+    if (!f.odometry(t, truth_at(1.0), out)) {
+      ++run;
+    } else if (run > 0) {
+      // A dropout of 0.75 s at a 0.25 s cycle loses 3 messages; one can start right after
+      // another ends, so a run of lost messages is a whole number of dropouts.
+      EXPECT_EQ(run % 3, 0) << "at t = " << t;
+      dropouts += run / 3;
+      run = 0;
     }
   }
-  EXPECT_NEAR(static_cast<double>(lost) / dropouts, 3.0, 1e-9);
-  EXPECT_GT(dropouts, 200);
+  // Each cycle outside a dropout starts one with p = 0.1: 5000 / (3 + 1 / 0.1) ~ 385.
+  EXPECT_GT(dropouts, 300);
+  EXPECT_LT(dropouts, 470);
   FaultSpec fr;
   fr.camera.drop_fraction = 0.2;
   FaultInjector g(fr, 2);
@@ -231,15 +231,19 @@ TEST(Faults, AFailedRotorStopsAtOnceDetectedOrNot) {
     Wrench hover;
     hover.force_B = Vec3(0, 0, 3.0 * 9.81);
     act.reset(hover);
-    ASSERT_GT(act.rotor_thrusts_N()[2], 0.0);
-    ASSERT_TRUE(act.fail_rotor(2, detected));
+    int k0 = 0;  // a rotor that carries thrust at hover
+    while (k0 < 8 && !(act.rotor_thrusts_N()[static_cast<std::size_t>(k0)] > 1.0)) ++k0;
+    ASSERT_LT(k0, 8);
+    const auto i0 = static_cast<std::size_t>(k0);
+    ASSERT_TRUE(act.fail_rotor(k0, detected));
     EXPECT_FALSE(act.fail_rotor(-1, detected));
-    EXPECT_TRUE(act.rotor_failed(2));
+    EXPECT_TRUE(act.rotor_failed(k0));
+    EXPECT_EQ(act.rotor_thrusts_N()[i0], 0.0);  // at once
     for (int k = 0; k < 50; ++k) (void)act.apply(hover, 1e-3);
-    EXPECT_EQ(act.rotor_thrusts_N()[2], 0.0);
+    EXPECT_EQ(act.rotor_thrusts_N()[i0], 0.0);
     // Detected: the allocation no longer commands it; undetected: it still does.
-    if (detected) EXPECT_EQ(act.rotor_commands_N()[2], 0.0);
-    else EXPECT_GT(act.rotor_commands_N()[2], 0.0);
+    if (detected) EXPECT_EQ(act.rotor_commands_N()[i0], 0.0);
+    else EXPECT_GT(act.rotor_commands_N()[i0], 0.0);
   }
   BoxWrenchActuator box;
   EXPECT_FALSE(box.fail_rotor(0, true));
