@@ -34,6 +34,7 @@ add_library(omnidwa_core
   src/supervisor.cpp
   src/blockage.cpp
   src/autonomy_stack.cpp
+  src/state_prediction.cpp
   src/tracking.cpp
   src/config/schema.cpp
   src/threat_memory.cpp
