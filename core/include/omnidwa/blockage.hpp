@@ -30,7 +30,8 @@ struct Blockage {
   std::size_t rejected_tilt = 0;
   std::size_t rejected_unobserved = 0;
   BlockedBy blocked_by = BlockedBy::None;
-  //! e.g. "static map (812 of 1004 rejected samples, 3 feasible per cycle) at (6.54, 0.23, 1.58), s = 6.54 m"
+  //! e.g. "the static map (11164 of 11164 rejected samples; 4 feasible per cycle over 51 cycles); at
+  //! (3.57, 0.03, 1.50), s = 3.58 m" (escape/box_centred with recovery off)
   std::string text() const;
 };
 
