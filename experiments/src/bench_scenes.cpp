@@ -106,6 +106,7 @@ CameraBoxScene make_camera_box_scene(std::size_t unknown_points, std::size_t sta
   auto voxelise = [&](double voxel_m) {
     UnknownObstacleParams up;
     up.memory = ObstacleMemory::Ttl;
+    up.confirm_frames = 1;  // one frame: every voxel of it is O_u (the scene is one frame)
     up.voxel_size_m = voxel_m;
     up.max_voxels = 10000000;
     auto map = std::make_unique<UnknownObstacleMap>(up);
