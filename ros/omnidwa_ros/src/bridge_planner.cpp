@@ -60,6 +60,9 @@ omnidwa::AutonomyStackConfig stack_config(const omnidwa::sim::ScenarioSpec& spec
   c.cluster_min_points = spec.threats.cluster_min_points;
   c.tracker = spec.threats.tracker;
   c.recovery = spec.recovery;
+  c.prediction = spec.robustness;  // issue 15: the known latency is the fixed one, as in run_trial
+  c.prediction.latency_s =
+      spec.sim.latency.mode == omnidwa::sim::LatencySpec::Fixed ? spec.sim.latency.fixed_s : 0.0;
   return c;
 }
 
@@ -142,7 +145,7 @@ PlannerBridge::PlannerBridge(const PlannerSettings& s) : impl_(std::make_unique<
                                       : s.cache_dir.empty()  ? omnidwa::io::default_cache_dir()
                                                              : std::filesystem::path(s.cache_dir);
     omnidwa::io::MapCacheOptions cache{dir, m.spec.map_cache && !dir.empty()};
-    static_points = omnidwa::io::build_static_map(m.spec.world.known_meshes, m.spec.map, cache);
+    static_points = omnidwa::io::build_static_map_entries(m.spec.world.known_meshes, m.spec.map, cache);
   }
   m.map = std::make_unique<omnidwa::LocalMap>(std::move(static_points), m.spec.local_map);
   m.standard = m.spec.planner.standard;

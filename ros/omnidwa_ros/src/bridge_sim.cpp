@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "omnidwa/io/map_cache.hpp"
+#include "omnidwa/io/mesh_entry.hpp"
 #include "omnidwa/io/mesh_io.hpp"
 #include "omnidwa/sim/depth_camera.hpp"
 #include "omnidwa/sim/ground_truth.hpp"
@@ -56,8 +57,8 @@ SimBridge::SimBridge(const std::string& file, const std::vector<std::string>& ov
   const omnidwa::sim::ScenarioSpec& spec = m.spec;
   const std::uint64_t seed = seed_in >= 0 ? static_cast<std::uint64_t>(seed_in) : spec.seed;
   (void)cache_dir;  // the simulator's world is the meshes themselves (no map build)
-  for (const auto& f : spec.world.known_meshes) m.world.add_static_mesh(omnidwa::io::load_mesh(f), true);
-  for (const auto& f : spec.world.unknown_meshes) m.world.add_static_mesh(omnidwa::io::load_mesh(f), false);
+  for (const auto& e : spec.world.known_meshes) m.world.add_static_mesh(omnidwa::io::load_mesh_entry(e, omnidwa::io::mesh_plausibility(spec.map)), true);
+  for (const auto& e : spec.world.unknown_meshes) m.world.add_static_mesh(omnidwa::io::load_mesh_entry(e, omnidwa::io::mesh_plausibility(spec.map)), false);
   for (const auto& b : spec.world.unknown_boxes) m.world.add_box(b.center_W, b.size_m, b.q_W, false);
   for (const auto& o : spec.world.moving) {
     if (o.kind == omnidwa::sim::MovingObstacleSpec::Sphere) m.world.add_moving_sphere(o.p0_W, o.v_W, o.radius_m, o.start_time_s);
@@ -206,7 +207,7 @@ std::vector<Vec3d> SimBridge::world_triangles_W(bool known) const {
   std::vector<Vec3d> out;
   const auto& files = known ? impl_->spec.world.known_meshes : impl_->spec.world.unknown_meshes;
   for (const auto& f : files) {
-    const omnidwa::TriangleMesh mesh = omnidwa::io::load_mesh(f);
+    const omnidwa::TriangleMesh mesh = omnidwa::io::load_mesh_entry(f);
     for (std::size_t i = 0; i < mesh.size(); ++i)
       for (const auto& v : mesh.triangle(i)) out.push_back(arr(v));
   }
