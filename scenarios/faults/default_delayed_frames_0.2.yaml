@@ -26,5 +26,7 @@ simulation:
   timeout_s: 120
 perception:
   camera: true
+  # phantom rejection over 2 frames, as the faults table was measured (docs/reliability.md)
+  unknown: {confirm_frames: 2}
 faults:
   camera: {delay_s: 0.2}

@@ -26,4 +26,6 @@ simulation:
   timeout_s: 120
 perception:
   camera: true
+  # phantom rejection over 2 frames, as the faults table was measured (docs/reliability.md)
+  unknown: {confirm_frames: 2}
   camera_params: {noise_stddev_m: 0.05}

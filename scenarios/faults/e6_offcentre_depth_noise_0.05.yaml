@@ -19,7 +19,8 @@ planner:
 perception:
   camera: true
   camera_params: {width_px: 80, height_px: 60, max_range_m: 5.0, rate_hz: 15, noise_stddev_m: 0.05}
-  unknown: {ttl_s: 2.0}
+  # phantom rejection over 2 frames, as the faults table was measured (docs/reliability.md)
+  unknown: {ttl_s: 2.0, confirm_frames: 2}
 simulation: {timeout_s: 60}
 supervisor: {stall_time_s: 10}
 randomization: {start_position_m: [0.2, 0.2, 0.05], start_yaw_deg: 10, obstacle_position_m: [0.2, 0.1, 0]}

@@ -91,8 +91,11 @@ struct UnknownObstacleParams {
   double local_box_half_extent_m = 5.0;
   double clear_margin_m = 0.1;       //!< Raycast: a pixel must see this far past a voxel's far corner
   double clear_margin_per_m2 = 0.0;  //!< Raycast: + this * depth^2 (depth noise grows as z^2) [1/m]
-  //! Phantom rejection: frames that must observe a voxel before it enters O_u (1 = the paper).
-  int confirm_frames = 2;
+  //! Phantom rejection: frames that must observe a voxel before it enters O_u (1 = the paper,
+  //! and the default: at 2, the voxels of a moving threat move on before a second frame sees
+  //! them, and safety/corridor_threat_twice collided in 1 of 20 trials that succeed at 1; the
+  //! fault scenarios with depth noise set 2, docs/reliability.md).
+  int confirm_frames = 1;
   //! A candidate not confirmed this long after its first observation is dropped [s].
   double confirm_window_s = 0.5;
   std::vector<std::string> validate() const;

@@ -22,9 +22,11 @@ const Vec3 kA(1.05, 0.05, 0.05), kB(2.05, 0.05, 0.05);
 
 }  // namespace
 
-TEST(UnknownObstacleConfirm, DefaultNeedsTwoFrames) {
+// The default is one frame (the paper): at 2 a moving threat's voxels move on before they are
+// confirmed (safety/corridor_threat_twice, docs/reliability.md); the fault scenarios set 2.
+TEST(UnknownObstacleConfirm, DefaultIsOneFrameAndRangesAreChecked) {
   const UnknownObstacleParams p;
-  EXPECT_EQ(p.confirm_frames, 2);
+  EXPECT_EQ(p.confirm_frames, 1);
   EXPECT_TRUE(p.validate().empty());
   UnknownObstacleParams bad;
   bad.confirm_frames = 0;
