@@ -32,14 +32,17 @@ RecoveryResult DetourPlanner::plan_detour(const RecoveryRequest& rq) {
   // The search is over level poses. Its start: the stalled pose's level pose, or (a tilted
   // vehicle wedged between obstacles, whose level pose collides, or from which no motion is
   // free) the nearest level pose within 0.5 m, yaw within 45 deg, that the vehicle reaches from
-  // its true pose by a straight motion valid by eq. 1 with both maps' inflation ramped in from
-  // what the true pose has (the DWA's margin recovery may have left it inside either inflation
-  // margin). Preferred: a start clear of both inflations and of the detour's margin from O_u
+  // its true pose by a straight motion valid by eq. 1 with the bare spheres (the DWA's margin
+  // recovery may have left it inside either inflation margin). Preferred: a start clear of both inflations and of the detour's margin from O_u
   // (out of the wedge); else the nearest reachable one. The detour's margin applies from there.
   const Pose actual = rq.T_W_B;
   const double res_m = base_.motion_resolution_m > 0 ? base_.motion_resolution_m : vehicle_.inflation_m;
-  PoseValidity leave(vehicle_, rq.static_map, rq.unknown, 0.0);
-  leave.ramp_margin_from(actual, 1.0, true);
+  // The leaving motion is checked with the bare spheres (eq. 1 without the inflation margin, the
+  // floor the DWA's margin recovery also keeps): levelling a tilted vehicle swings its outer
+  // spheres, which may pass closer to an obstacle than the inflation allows but never into it.
+  VehicleModel bare = vehicle_;
+  bare.inflation_m = 0.0;
+  const PoseValidity leave(bare, rq.static_map, rq.unknown, 0.0);
   const PoseValidity clear(vehicle_, rq.static_map, rq.unknown, P.unknown_margin_m);
   const Pose level = level_pose(actual);
   Pose start = level;
