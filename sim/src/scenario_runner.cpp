@@ -28,6 +28,28 @@ io::Json labels_json(const std::map<std::string, std::string>& labels) {
   return j;
 }
 
+AutonomyStackConfig autonomy_stack_config(const ScenarioSpec& spec) {
+  AutonomyStackConfig stack_cfg;
+  stack_cfg.vehicle = spec.vehicle;
+  stack_cfg.planner = spec.planner;
+  stack_cfg.evasion = spec.evasion;
+  stack_cfg.supervisor = spec.supervisor;
+  stack_cfg.facing = spec.facing;
+  stack_cfg.observed = spec.perception.observed;
+  stack_cfg.unknown_obstacles = spec.perception.camera;
+  stack_cfg.unknown = spec.perception.unknown;
+  stack_cfg.threat_source = spec.threats.source == ThreatSpec::Artificial ? ThreatSource::Artificial
+                            : spec.threats.source == ThreatSpec::Tracker  ? ThreatSource::Tracker
+                                                                          : ThreatSource::None;
+  stack_cfg.cluster_tolerance_m = spec.threats.cluster_tolerance_m;
+  stack_cfg.cluster_min_points = spec.threats.cluster_min_points;
+  stack_cfg.tracker = spec.threats.tracker;
+  stack_cfg.recovery = spec.recovery;
+  stack_cfg.prediction = spec.robustness;  // issue 15: the known latency is the fixed one
+  stack_cfg.prediction.latency_s = spec.sim.latency.mode == LatencySpec::Fixed ? spec.sim.latency.fixed_s : 0.0;
+  return stack_cfg;
+}
+
 io::Json summary_json(const TrialResult& r) {
   io::Json j;
   const TrialMetrics& m = r.metrics;
@@ -99,25 +121,7 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   LocalMap local_map(std::move(static_points), spec.local_map);
 
   // The robot's pipeline (O_u, clusters, tracker, supervisor with planner and evasion).
-  AutonomyStackConfig stack_cfg;
-  stack_cfg.vehicle = spec.vehicle;
-  stack_cfg.planner = spec.planner;
-  stack_cfg.evasion = spec.evasion;
-  stack_cfg.supervisor = spec.supervisor;
-  stack_cfg.facing = spec.facing;
-  stack_cfg.observed = spec.perception.observed;
-  stack_cfg.unknown_obstacles = spec.perception.camera;
-  stack_cfg.unknown = spec.perception.unknown;
-  stack_cfg.threat_source = spec.threats.source == ThreatSpec::Artificial ? ThreatSource::Artificial
-                            : spec.threats.source == ThreatSpec::Tracker  ? ThreatSource::Tracker
-                                                                          : ThreatSource::None;
-  stack_cfg.cluster_tolerance_m = spec.threats.cluster_tolerance_m;
-  stack_cfg.cluster_min_points = spec.threats.cluster_min_points;
-  stack_cfg.tracker = spec.threats.tracker;
-  stack_cfg.recovery = spec.recovery;
-  stack_cfg.prediction = spec.robustness;  // issue 15: the known latency is the fixed one
-  stack_cfg.prediction.latency_s = spec.sim.latency.mode == LatencySpec::Fixed ? spec.sim.latency.fixed_s : 0.0;
-  AutonomyStack stack(std::move(stack_cfg), local_map, seed);
+  AutonomyStack stack(autonomy_stack_config(spec), local_map, seed);
   // Stall recovery (issue 14): the OMPL detour planner, seeded per trial.
   global::GlobalPlannerParams detour_params;
   detour_params.seed = seed;

@@ -13,6 +13,7 @@
 #include "omnidwa/io/map_cache.hpp"
 #include "omnidwa/local_map.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
+#include "omnidwa/sim/scenario_runner.hpp"
 #include "omnidwa/validation.hpp"
 
 namespace omnidwa_ros {
@@ -41,29 +42,9 @@ Weights from_weights(const omnidwa::CostWeights& c) {
   return w;
 }
 
+// The same mapping as sim::run_trial (one function): the node flies what `omnidwa run` flies.
 omnidwa::AutonomyStackConfig stack_config(const omnidwa::sim::ScenarioSpec& spec) {
-  // The same mapping as sim::run_trial: the node flies what `omnidwa run` flies.
-  omnidwa::AutonomyStackConfig c;
-  c.vehicle = spec.vehicle;
-  c.planner = spec.planner;
-  c.evasion = spec.evasion;
-  c.supervisor = spec.supervisor;
-  c.facing = spec.facing;
-  c.observed = spec.perception.observed;
-  c.unknown_obstacles = spec.perception.camera;
-  c.unknown = spec.perception.unknown;
-  using TS = omnidwa::sim::ThreatSpec;
-  c.threat_source = spec.threats.source == TS::Artificial ? omnidwa::ThreatSource::Artificial
-                    : spec.threats.source == TS::Tracker  ? omnidwa::ThreatSource::Tracker
-                                                          : omnidwa::ThreatSource::None;
-  c.cluster_tolerance_m = spec.threats.cluster_tolerance_m;
-  c.cluster_min_points = spec.threats.cluster_min_points;
-  c.tracker = spec.threats.tracker;
-  c.recovery = spec.recovery;
-  c.prediction = spec.robustness;  // issue 15: the known latency is the fixed one, as in run_trial
-  c.prediction.latency_s =
-      spec.sim.latency.mode == omnidwa::sim::LatencySpec::Fixed ? spec.sim.latency.fixed_s : 0.0;
-  return c;
+  return omnidwa::sim::autonomy_stack_config(spec);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "omnidwa/autonomy_stack.hpp"
 #include "omnidwa/blockage.hpp"
 #include "omnidwa/io/json.hpp"
 #include "omnidwa/sim/metrics.hpp"
@@ -64,6 +65,10 @@ struct TrialResult {
 //! Deterministic for a given spec and seed when latency is Fixed. Throws for setup errors
 //! (unreadable meshes, invalid spec) with a message naming the file or field.
 TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialOptions& options = {});
+
+//! The AutonomyStack's configuration for a scenario: the one mapping from ScenarioSpec, used by
+//! run_trial and by the ROS planner node (so that both fly the same stack).
+AutonomyStackConfig autonomy_stack_config(const ScenarioSpec& spec);
 
 //! summary.json: outcome, collisions, metrics, planning_time_ms {mean, p99, max}, wall time,
 //! seed, scenario, experiment, labels.
