@@ -16,6 +16,8 @@ option(OMNIDWA_BUILD_SIM "Build the simulator (Embree, FCL)" ON)
 option(OMNIDWA_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(OMNIDWA_NATIVE "Compile with -march=native (not portable)" OFF)
 option(OMNIDWA_FUZZ "Build the libFuzzer targets in fuzz/ (clang; ASan + UBSan; scripts/fuzz.sh)" OFF)
+option(OMNIDWA_UNITY "Unity-build the test executables and the CLI (a third of the build time; docs/architecture.md)" ON)
+set(OMNIDWA_UNITY_BATCH 8 CACHE STRING "Source files per unity translation unit (0: one per target)")
 option(OMNIDWA_BUILD_ROS "Build the ROS 1 nodes and rostests in ros/omnidwa_ros (scripts/install-deps.sh --ros; docs/ros.md)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

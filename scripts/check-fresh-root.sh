@@ -16,6 +16,10 @@
 #                but ROOT keeps the installed packages and is no longer fresh)
 #   --keep       keep the throw-away copy of ROOT afterwards (printed at the end)
 #   --logs DIR   where to write test.log and demo.log (default /tmp/omnidwa-fresh-root.DATE)
+#   --ros        scripts/test.sh --ros (the ROS packages, nodes and rostests) instead of
+#                scripts/test.sh, and a third step: `roslaunch omnidwa_ros sim.launch` on the
+#                default scenario (as fast as it runs), which must end at the goal without a
+#                collision (log: ros.log)
 # JOBS=N is passed on to the scripts. Exit status 0 iff both scripts succeed.
 set -euo pipefail
 
@@ -24,12 +28,13 @@ stage() { printf '\n==== %s ====\n' "$*"; }
 die() { echo "check-fresh-root: $*" >&2; exit 2; }
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-mode=clone in_place=0 keep=0 logs="" root=""
+mode=clone in_place=0 keep=0 logs="" root="" ros=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --worktree) mode=worktree ;;
     --in-place) in_place=1 ;;
     --keep) keep=1 ;;
+    --ros) ros=1 ;;
     --logs) [[ $# -ge 2 ]] || die "--logs needs a directory"; logs=$2; shift ;;
     -h|--help) usage; exit 0 ;;
     -*) die "unknown option $1 (see --help)" ;;
@@ -142,11 +147,21 @@ for v in JOBS http_proxy https_proxy no_proxy HTTP_PROXY HTTPS_PROXY NO_PROXY; d
 done
 in_root() { chroot "${work_root}" /usr/bin/env -i "${env_vars[@]}" bash -c "cd /root/omnidwa && $1"; }
 
-declare -A result seconds
-for step in test demo; do
-  stage "chroot: scripts/${step}.sh (log: ${logs}/${step}.log)"
+declare -A result seconds command label
+steps=(test demo)
+command[test]=scripts/test.sh label[test]=scripts/test.sh
+command[demo]=scripts/demo.sh label[demo]=scripts/demo.sh
+if [[ ${ros} == 1 ]]; then
+  steps+=(ros)
+  command[test]="scripts/test.sh --ros" label[test]="scripts/test.sh --ros" label[ros]="roslaunch sim.launch"
+  # The README's ROS promise: after install-deps.sh --ros (run by test.sh --ros) and the build,
+  # sim.launch flies the default scenario; omnidwa_sim (required) ends roslaunch at the goal.
+  command[ros]="source build/ros/setup.sh && timeout 300 roslaunch omnidwa_ros sim.launch real_time_factor:=0 2>&1 | tee /tmp/ros-fly.log && grep -q 'reports GoalReached at t=.*collisions 0' /tmp/ros-fly.log"
+fi
+for step in "${steps[@]}"; do
+  stage "chroot: ${label[${step}]} (log: ${logs}/${step}.log)"
   t0=${SECONDS}
-  if in_root "scripts/${step}.sh" >"${logs}/${step}.log" 2>&1; then
+  if in_root "set -o pipefail; ${command[${step}]}" >"${logs}/${step}.log" 2>&1; then
     result[${step}]=PASS
   else
     result[${step}]="FAIL (exit $?)"
@@ -154,13 +169,13 @@ for step in test demo; do
     tail -n 40 "${logs}/${step}.log"
   fi
   seconds[${step}]=$((SECONDS - t0))
-  echo "scripts/${step}.sh: ${result[${step}]} in ${seconds[${step}]} s"
+  echo "${step}: ${result[${step}]} in ${seconds[${step}]} s"
 done
 
 stage "fresh-root check (${mode}, $(cat "${work_root}/etc/debian_version"), ${root})"
 status=0
-for step in test demo; do
-  printf '  scripts/%s.sh  %-14s %5d s   %s\n' "${step}" "${result[${step}]}" \
+for step in "${steps[@]}"; do
+  printf '  %-22s %-14s %5d s   %s\n' "${label[${step}]}" "${result[${step}]}" \
     "${seconds[${step}]}" "${logs}/${step}.log"
   [[ ${result[${step}]} == PASS ]] || status=1
 done

@@ -16,6 +16,15 @@ function(omnidwa_test_exe name glob)
   endif()
   add_executable(${name} ${srcs})
   target_link_libraries(${name} PRIVATE ${ARGN} omnidwa_test_support GTest::gtest GTest::gtest_main GTest::gmock)
+  # Unity build (OMNIDWA_UNITY): a test file keeps its helpers in
+  # `namespace { namespace OMNIDWA_UNITY_ID {`, a name unique per file, so that helpers of the
+  # same name in two files of one executable do not clash (docs/architecture.md, "Build").
+  if(OMNIDWA_UNITY)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${OMNIDWA_UNITY_BATCH}
+                                             UNITY_BUILD_UNIQUE_ID OMNIDWA_UNITY_ID)
+  else()
+    target_compile_definitions(${name} PRIVATE OMNIDWA_UNITY_ID=file_local)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
     PROPERTIES LABELS "${name}" DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -247,7 +247,7 @@ int bench_camera_box(const BenchArgs& a) {
   return 0;
 }
 
-Registrar reg{{"bench", "Planning time per cycle vs obstacle points (paper Fig. 1), per backend and thread count",
+Registrar reg_bench{{"bench", "Planning time per cycle vs obstacle points (paper Fig. 1), per backend and thread count",
                [](CLI::App& sub) -> std::function<int()> {
                  auto a = std::make_shared<BenchArgs>();
                  sub.add_option("--samples", a->samples, "Sample counts S")->delimiter(',')->check(integer_in("--samples", 1, kMaxSamples));

@@ -56,7 +56,7 @@ int check(const CheckPathArgs& a) {
   return r.collision_free() ? 0 : 2;
 }
 
-Registrar reg{{"check-path",
+Registrar reg_check_path{{"check-path",
                "Check a scenario's global path against its static map before flying it: clearance of the inflated "
                "sphere model along the path, first pose in collision, narrowest point (exit 2 on a collision)",
                [](CLI::App& sub) -> std::function<int()> {

@@ -74,7 +74,7 @@ int run(const ConfigArgs& a) {
   return 0;
 }
 
-Registrar reg{{"config", "Print the scenario settings' reference table (--schema) or the settings a scenario resolves to",
+Registrar reg_config{{"config", "Print the scenario settings' reference table (--schema) or the settings a scenario resolves to",
                [](CLI::App& sub) -> std::function<int()> {
                  auto a = std::make_shared<ConfigArgs>();
                  sub.add_option("scenario", a->scenario, "Scenario YAML file (prints its resolved settings)");

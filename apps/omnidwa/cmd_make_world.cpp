@@ -48,7 +48,7 @@ bool is_sdf(const std::string& k) {
 // The floor reaches at least 3 m past the last obstacle.
 void extend_floor(omnidwa::io::FloorParams& f, double last_x_m) { f.x_max_m = std::max(f.x_max_m, last_x_m + 3.0); }
 
-std::function<int()> setup(CLI::App& sub) {
+std::function<int()> setup_make_world(CLI::App& sub) {
   auto o = std::make_shared<MakeWorldOptions>();
   sub.add_option("kind", o->kind,
                  "world kind: wall | box | gaps | room | default | floor | doorway | corridor | poles | u_trap | "
@@ -189,6 +189,6 @@ std::function<int()> setup(CLI::App& sub) {
   };
 }
 
-static omnidwa::cli::Registrar reg{{"make-world", "write a procedural test world (wall, box, gaps, room, default, or a suite kind: floor, doorway, corridor, poles, u_trap, closed_room, wall_around) as binary STL", setup}};
+static omnidwa::cli::Registrar reg_make_world{{"make-world", "write a procedural test world (wall, box, gaps, room, default, or a suite kind: floor, doorway, corridor, poles, u_trap, closed_room, wall_around) as binary STL", setup_make_world}};
 
 }  // namespace

@@ -24,7 +24,7 @@ struct MapStatsOptions {
 
 bool is_sdf(const std::filesystem::path& f) { return f.extension() == ".sdf" || f.extension() == ".world"; }
 
-std::function<int()> setup(CLI::App& sub) {
+std::function<int()> setup_map_stats(CLI::App& sub) {
   auto o = std::make_shared<MapStatsOptions>();
   sub.add_option("files", o->files,
                  "mesh files (STL binary/ASCII or any format assimp reads) or Gazebo worlds (.sdf, .world)")
@@ -93,6 +93,6 @@ std::function<int()> setup(CLI::App& sub) {
   };
 }
 
-static omnidwa::cli::Registrar reg{{"map-stats", "build the static map O_obs from mesh files and print its statistics", setup}};
+static omnidwa::cli::Registrar reg_map_stats{{"map-stats", "build the static map O_obs from mesh files and print its statistics", setup_map_stats}};
 
 }  // namespace

@@ -51,7 +51,7 @@ int run(const MergeArgs& a) {
   return 0;
 }
 
-Registrar reg{{"merge", "Merge the shard result files of one `omnidwa sweep` into the full ranking",
+Registrar reg_merge{{"merge", "Merge the shard result files of one `omnidwa sweep` into the full ranking",
                [](CLI::App& sub) -> std::function<int()> {
                  auto a = std::make_shared<MergeArgs>();
                  sub.add_option("files", a->files, "Shard result files (omnidwa sweep --shard K/M --out ...)")

@@ -69,7 +69,7 @@ void write_path(const fs::path& out, const std::vector<omnidwa::Waypoint>& w, co
   fs::rename(tmp, out);  // never a half-written path file
 }
 
-std::function<int()> setup(CLI::App& sub) {
+std::function<int()> setup_plan_path(CLI::App& sub) {
   auto o = std::make_shared<PlanPathOptions>();
   sub.add_option("scenario", o->scenario, "scenario file: its vehicle, known meshes, map settings and path ends (default: scenarios/default.yaml)");
   sub.add_option("--world", o->world, "mesh files of the static map instead of the scenario's known meshes");
@@ -134,6 +134,6 @@ std::function<int()> setup(CLI::App& sub) {
   };
 }
 
-const omnidwa::cli::Registrar reg{{"plan-path", "plan a collision-free 6-D path with OMPL (RRT*, Informed RRT*, BIT*) and write a path file", setup}};
+const omnidwa::cli::Registrar reg_plan_path{{"plan-path", "plan a collision-free 6-D path with OMPL (RRT*, Informed RRT*, BIT*) and write a path file", setup_plan_path}};
 
 }  // namespace

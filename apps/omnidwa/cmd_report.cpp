@@ -122,7 +122,7 @@ int run(const ReportArgs& a) {
   return rc;
 }
 
-Registrar reg{{"report", "Plot a results folder (trials, runs, sweeps, bench) and write report.md (paper vs ours)",
+Registrar reg_report{{"report", "Plot a results folder (trials, runs, sweeps, bench) and write report.md (paper vs ours)",
                [](CLI::App& sub) -> std::function<int()> {
                  auto a = std::make_shared<ReportArgs>();
                  sub.add_option("dir", a->dir, "Results folder (e.g. results/paper)")->required();

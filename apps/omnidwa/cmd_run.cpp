@@ -159,7 +159,7 @@ int run(const RunArgs& a) {
   return r.outcome == sim::Outcome::Success ? 0 : 2;
 }
 
-Registrar reg{{"run", "Fly one closed-loop trial of a scenario (default: the shipped default scenario)",
+Registrar reg_run{{"run", "Fly one closed-loop trial of a scenario (default: the shipped default scenario)",
                [](CLI::App& sub) -> std::function<int()> {
                  auto a = std::make_shared<RunArgs>();
                  sub.add_option("scenario", a->scenario, "Scenario YAML file (default: scenarios/default.yaml)");

@@ -86,7 +86,7 @@ int run(const SweepArgs& a) {
   return 0;
 }
 
-Registrar reg{{"sweep", "Grid search over the cost weights (paper III-C): grade every configuration, average the top 2 %",
+Registrar reg_sweep{{"sweep", "Grid search over the cost weights (paper III-C): grade every configuration, average the top 2 %",
                [](CLI::App& sub) -> std::function<int()> {
                  auto a = std::make_shared<SweepArgs>();
                  sub.add_option("scenario", a->scenario, "Scenario YAML file")->required();

@@ -130,7 +130,7 @@ int run(const TrialsArgs& a) {
   return 0;
 }
 
-Registrar reg{{"trials", "Run N randomised closed-loop trials of a scenario in parallel; success rate and metric statistics",
+Registrar reg_trials{{"trials", "Run N randomised closed-loop trials of a scenario in parallel; success rate and metric statistics",
                [](CLI::App& sub) -> std::function<int()> {
                  auto a = std::make_shared<TrialsArgs>();
                  sub.add_option("scenario", a->scenario, "Scenario YAML file")->required();

@@ -376,7 +376,7 @@ int view(const ViewArgs& a) {
   return 0;
 }
 
-Registrar reg{{"view", "Write the 3-D replay page of a run (one self-contained HTML file: world, rollouts, costs, time slider)",
+Registrar reg_view{{"view", "Write the 3-D replay page of a run (one self-contained HTML file: world, rollouts, costs, time slider)",
                [](CLI::App& sub) -> std::function<int()> {
                  auto a = std::make_shared<ViewArgs>();
                  sub.add_option("run_dir", a->dir, "Run folder (omnidwa run --out) or trials folder (with --trial)")->required();

@@ -42,6 +42,7 @@ bool StallRecovery::update(double t_s, const VehicleState& state, SupervisorOutp
                            const DistanceQuery* static_map, const DistanceQuery* unknown, const ObservedSpace* observed,
                            GlobalPath& followed) {
   if (!params_.enabled || planner == nullptr || blocked_ || mission_.empty()) return false;
+  record_trail(state.T_W_B);
   if (followed.id() != followed_id_) {  // not our splice: a path we do not know, follow it as is
     followed_id_ = followed.id();
     ref_valid_ = false;
@@ -84,6 +85,23 @@ bool StallRecovery::update(double t_s, const VehicleState& state, SupervisorOutp
   return false;
 }
 
+void StallRecovery::record_trail(const Pose& T_W_B) {
+  if (params_.retreat_max_m <= 0.0) return;
+  if (!trail_.empty()) {
+    const double d = (T_W_B.p_W - trail_.back().p_W).norm();
+    if (d < kTrailSpacing) return;
+    trail_length_m_ += d;
+  }
+  trail_.push_back(T_W_B);
+  // Keep about twice the retreat length (the retreat is checked pose by pose against today's maps).
+  std::size_t drop = 0;
+  while (trail_.size() - drop > 2 && trail_length_m_ > 2.0 * params_.retreat_max_m + kTrailSpacing) {
+    trail_length_m_ -= (trail_[drop + 1].p_W - trail_[drop].p_W).norm();
+    ++drop;
+  }
+  if (drop > 0) trail_.erase(trail_.begin(), trail_.begin() + static_cast<std::ptrdiff_t>(drop));
+}
+
 bool StallRecovery::try_detour(double t_s, const VehicleState& state, SupervisorOutput& out, PathRecovery& planner,
                                const DistanceQuery* static_map, const DistanceQuery* unknown,
                                const ObservedSpace* observed, double s_stall, int k, const char* why_now,
@@ -97,6 +115,10 @@ bool StallRecovery::try_detour(double t_s, const VehicleState& state, Supervisor
   rq.unknown = unknown;
   rq.observed = observed;
   rq.params = &params_;
+  // The trail without the current pose (it is the request's T_W_B).
+  std::vector<Pose> trail = trail_;
+  if (!trail.empty() && (trail.back().p_W - state.T_W_B.p_W).norm() < 1e-9) trail.pop_back();
+  rq.trail = &trail;
   RecoveryResult r = planner.plan_detour(rq);
   if (!r.ok || r.detour.size() < 2) {
     *why = r.ok ? "a detour of fewer than 2 waypoints" : r.reason;

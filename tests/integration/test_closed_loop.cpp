@@ -8,6 +8,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 sim::TrialResult fly(const std::string& rel, std::uint64_t seed) {
@@ -53,3 +56,4 @@ TEST(ClosedLoop, SameSeedSameTrajectory) {
   ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
   for (std::size_t i = 0; i < a.trajectory.size(); ++i) EXPECT_EQ(a.trajectory[i].p_W, b.trajectory[i].p_W);
 }
+}  // namespace OMNIDWA_UNITY_ID

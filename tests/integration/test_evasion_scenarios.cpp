@@ -13,6 +13,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 constexpr int kSeeds = 20;
@@ -98,3 +101,4 @@ TEST(AgileScenarios, OffCentreAndCentredSuccessRates) {
     EXPECT_EQ(s.trials, 20);
   }
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -10,6 +10,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 sim::TrialResult fly(const std::string& rel, std::uint64_t seed, const std::vector<std::string>& sets = {}) {
@@ -80,3 +83,4 @@ TEST(FaultFlights, SameSeedSameFaultyFlight) {
   const auto c = sim::run_trial(s, 9, opt);
   EXPECT_NE(c.trajectory.back().p_W, a.trajectory.back().p_W);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -8,6 +8,9 @@
 #include "omnidwa_test_support.hpp"
 
 using namespace omnidwa;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(GazeboWorld, HouseIsFlownThroughBothDoorsAroundThePillar) {
   const auto spec = sim::load_scenario(std::filesystem::path(OMNIDWA_SOURCE_DIR) / "scenarios/gazebo/house.yaml");
@@ -27,3 +30,4 @@ TEST(GazeboWorld, HouseIsFlownThroughBothDoorsAroundThePillar) {
   // The map holds the ground plane (16 x 16 m at 0.1 m voxels: ~25,600 voxels) and the house.
   EXPECT_GT(r.static_points, 25'000u);
 }
+}  // namespace OMNIDWA_UNITY_ID

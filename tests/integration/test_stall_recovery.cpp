@@ -6,6 +6,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 const std::filesystem::path kSrc = OMNIDWA_SOURCE_DIR;
@@ -65,3 +68,4 @@ TEST(StallRecovery, FreeFlightIsUnchangedWithRecoveryOn) {
   }
   EXPECT_EQ(count_events(on, "detour"), 0);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -15,6 +15,9 @@
 //              same_place_m of the last stall (on the global path) starts at the next k;
 //   blocked    when attempt max_attempts - 1 fails (or would be needed): the reasons of the
 //              attempts are the Blocked transition's detail, and the supervisor brakes.
+//   retreat  each update keeps the vehicle's pose when it moved kTrailSpacing from the last
+//              kept one (about 2 retreat_max_m of them); the request carries them, so a
+//              PathRecovery that finds no way from the stalled pose can back out first;
 //   re-plan  with O_u on, a detour is flown only as far as the camera saw it free: when the
 //              progress along it reaches that length (less 0.5 m, or half of it), it is planned
 //              again from there (same stall, attempt 0; a failure keeps the current detour).
@@ -62,6 +65,11 @@ struct RecoveryParams {
   //! ... after the stalled pose's margins held unchanged for this distance (a vehicle wedged
   //! between two obstacles gains clearance in no direction at first, only sliding along them).
   double margin_hold_m = 0.3;
+  //! A stall from which no detour is found (a vehicle that crept into a pocket whose way out
+  //! passes closer to obstacles than the detour's margins allow) retreats first along the poses
+  //! it flew, up to this far back, to the first one clear of every margin, and searches from
+  //! there. 0: off.
+  double retreat_max_m = 3.0;
   std::vector<std::string> validate() const;
 };
 
@@ -75,6 +83,9 @@ struct RecoveryRequest {
   const DistanceQuery* unknown = nullptr;      //!< the current O_u (null when off)
   const ObservedSpace* observed = nullptr;     //!< the recent frames (null when O_u is off)
   const RecoveryParams* params = nullptr;
+  //! The poses the vehicle flew, oldest first, about kTrailSpacing apart (the current pose not
+  //! included); null or empty: no retreat.
+  const std::vector<Pose>* trail = nullptr;
 };
 
 struct RecoveryResult {
@@ -111,8 +122,12 @@ class StallRecovery {
   int detours() const { return detours_; }
   bool following_detour() const { return detour_active_; }
   const RecoveryParams& params() const { return params_; }
+  //! The flown poses kept for a retreat (oldest first).
+  const std::vector<Pose>& trail() const { return trail_; }
+  static constexpr double kTrailSpacing = 0.1;  //!< m between kept poses
 
  private:
+  void record_trail(const Pose& T_W_B);
   static constexpr double kNever = 1e300;
   double mission_arc(double followed_progress_m) const;
   bool try_detour(double t_s, const VehicleState& state, SupervisorOutput& out, PathRecovery& planner,
@@ -132,6 +147,8 @@ class StallRecovery {
   int detours_ = 0;
   bool blocked_ = false;
   std::string blocked_reason_;
+  std::vector<Pose> trail_;
+  double trail_length_m_ = 0.0;
 };
 
 }  // namespace omnidwa

@@ -9,6 +9,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 GlobalPath straight(double x0, double x1) { return test::straight_path(x0, x1); }
@@ -210,3 +213,4 @@ TEST(AutonomyStack, TrackedClusterOfTheFramesBecomesAThreat) {
   EXPECT_EQ(c.threats, 1u);
   EXPECT_GT(c.unknown_points, 0u);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -22,6 +22,9 @@
 using namespace omnidwa;
 using ::testing::HasSubstr;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
@@ -167,3 +170,4 @@ TEST(BadInputs, ThreatVolumeIsBounded) {
   EXPECT_GT(volume.size(), 0u);
   EXPECT_LE(volume.size(), 200000u);
 }
+}  // namespace OMNIDWA_UNITY_ID

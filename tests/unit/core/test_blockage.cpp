@@ -3,6 +3,9 @@
 #include "omnidwa/blockage.hpp"
 
 namespace omnidwa {
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 PlanCounts counts(std::size_t feasible, std::size_t stat, std::size_t unk, std::size_t tilt, std::size_t unobs) {
@@ -56,4 +59,5 @@ TEST(Blockage, NothingRejectedIsALocalMinimum) {
 }
 
 }  // namespace
+}  // namespace OMNIDWA_UNITY_ID
 }  // namespace omnidwa

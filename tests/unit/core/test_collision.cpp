@@ -7,6 +7,9 @@
 #include "omnidwa_test_vehicle.hpp"
 
 using namespace omnidwa;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 
 TEST(Collision, HandPlacedSingleSphere) {
@@ -97,3 +100,4 @@ TEST(Collision, EqualsBruteForceOracleOn100kRollouts) {
   EXPECT_LT(collisions, 90000);
   EXPECT_EQ(threshold_exact_hits, threshold_cases);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -22,6 +22,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 using test::log_uni;
@@ -644,3 +647,4 @@ TEST(CostBounds, FaceBoundWhenFacingAwayAlongTangent) {
     }
   }
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -19,6 +19,9 @@
 using namespace omnidwa;
 using namespace omnidwa::test;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 // Every per-term array of core's public types has kCostTermCount entries: a new row of the
@@ -181,3 +184,4 @@ TEST(CostTable, UnknownSetBoundsGoThroughTheTable) {
     }
   }
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -7,6 +7,9 @@
 #include <random>
 
 using namespace omnidwa;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(CostTerms, GoalIsEuclideanDistance) {
   // eq. 3: |(1,2,2) - 0| = 3
@@ -213,3 +216,4 @@ TEST(CostTerms, UnknownArraysScanSumsInFourLanesInPointOrder) {
   c.unknown_arrays = &wrong;
   EXPECT_EQ(cost_clear(Vec3::Zero(), c), 256.0);
 }
+}  // namespace OMNIDWA_UNITY_ID

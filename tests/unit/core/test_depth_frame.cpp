@@ -7,6 +7,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 bool contains_text(const std::vector<std::string>& v, const std::string& s) {
@@ -125,3 +128,4 @@ TEST(DepthFrame, MinPyramidIsExactForSmallRectanglesAndConservativeForLarge) {
           }
         }
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -8,6 +8,9 @@
 #include "omnidwa_test_vehicle.hpp"
 
 using namespace omnidwa;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(DistanceField, SinglePointHandComputed) {
   // One point at a cell centre: cells 0.1 m, box centre 0, half extent 1 -> 20^3 cells with
@@ -118,3 +121,4 @@ TEST(DistanceField, IdenticalDecisionsToKdTreeOn100kRollouts) {
   // The field decides most queries itself (otherwise it would be pointless).
   EXPECT_LT(undecided, queries / 2);
 }
+}  // namespace OMNIDWA_UNITY_ID

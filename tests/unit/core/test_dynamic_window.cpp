@@ -3,6 +3,9 @@
 #include "omnidwa/dynamic_window.hpp"
 
 using namespace omnidwa;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(DynamicWindow, InsideLimits) {
   Limits l;  // v_max 1 (all axes); a_max 1 linear, 1.5 angular
@@ -48,3 +51,4 @@ TEST(DynamicWindow, BrakingCommandIsClosestToZero) {
   EXPECT_DOUBLE_EQ(b.v_B.y(), 0.0);
   EXPECT_NEAR(b.omega_B.z(), -0.6, 1e-15);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -7,6 +7,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 ThreatMessage threat(const Vec3& p, const Vec3& v, double stamp = 0.0, double radius = 0.1, int id = 1) {
@@ -347,3 +350,4 @@ TEST(Evasion, CommandFollowsTheChosenDirectionInTheBodyFrame) {
   EXPECT_NEAR((evasion_command(plan, Pose{}, 0.4).v_B - Vec3(0, 0.4, 0)).norm(), 0.0, 1e-12);
   EXPECT_EQ(evasion_command(plan, T, std::nan("")).v_B, Vec3::Zero());
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -9,6 +9,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 GlobalPath straight(double x0, double x1) { return test::straight_path(x0, x1); }
@@ -167,3 +170,4 @@ TEST(FacingRule, CostSetIsExactUnderPruning) {
     EXPECT_EQ(c.command.v_B, d.command.v_B) << seed;
   }
 }
+}  // namespace OMNIDWA_UNITY_ID

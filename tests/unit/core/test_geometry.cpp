@@ -8,6 +8,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 // Reference: classical RK4 on dp/dt = R(q) v_B, dq/dt = 0.5 q (0, omega_B), fine steps,
@@ -113,3 +116,4 @@ TEST(Geometry, RotationAngleHandlesDoubleCover) {
   EXPECT_NEAR(rotation_angle(q, neg), 0.0, 1e-15);
   EXPECT_NEAR(rotation_angle(Quat::Identity(), q), 0.3, 1e-12);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -4,6 +4,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 GlobalPath straight(int n, double step) {
   std::vector<Waypoint> w;
@@ -97,3 +100,4 @@ TEST(PathTracker, GoalReachedNeedsPositionAndOrientation) {
   Pose far{Vec3(1.7, 0, 1), Quat::Identity()};
   EXPECT_FALSE(t.goal_reached(far));
 }
+}  // namespace OMNIDWA_UNITY_ID

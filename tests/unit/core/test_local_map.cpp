@@ -6,6 +6,9 @@
 #include "omnidwa_test_support.hpp"
 
 using namespace omnidwa;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(LocalMap, KeepsPointsWithinRadiusAndRefreshesOnMotion) {
   std::vector<Vec3> pts;
@@ -44,3 +47,4 @@ TEST(LocalMap, RejectsBadParams) {
   EXPECT_THROW(LocalMap({}, {.radius_m = -1.0}), std::invalid_argument);
   EXPECT_THROW(LocalMap({}, {.radius_m = 1.0, .refresh_distance_m = 2.0}), std::invalid_argument);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -11,6 +11,9 @@
 #include "omnidwa_test_support.hpp"
 
 using namespace omnidwa;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(MeshSampling, SmallTriangleKeepsItsVertices) {
   TriangleMesh m;
@@ -192,3 +195,4 @@ TEST(MeshSampling, TriangleVoxelsMatchTheDensifiedSet) {
   }
   EXPECT_THROW(voxelize_triangles({&random}, 0.0), std::invalid_argument);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -8,6 +8,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 // A 64 x 48 camera at c_W looking along world +x (camera x = world -y, y = world -z).
@@ -85,3 +88,4 @@ TEST(ObservedSpace, InvalidParamsAndFramesAreRefused) {
   EXPECT_FALSE(o.add(frame_at(Vec3::Zero(), 1.0), NAN));
   EXPECT_TRUE(o.empty());
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -6,6 +6,9 @@
 #include "omnidwa_test_support.hpp"
 
 using namespace omnidwa;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(ObstacleMap, BoundaryIsNotACollision) {
   // A point at exactly r (dyadic numbers, so the distance is exact): not closer than r.
@@ -45,3 +48,4 @@ TEST(ObstacleMap, KdTreeEqualsBruteForce) {
     }
   }
 }
+}  // namespace OMNIDWA_UNITY_ID

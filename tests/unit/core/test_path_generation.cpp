@@ -3,6 +3,9 @@
 #include "omnidwa/path_generation.hpp"
 
 using namespace omnidwa;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(PathGeneration, StraightLineSpacingAndEnds) {
   const auto p = make_spline_path({Vec3(0, 0, 1), Vec3(2, 0, 1)}, {.step_m = 0.1});
@@ -44,3 +47,4 @@ TEST(PathGeneration, RejectsBadInput) {
   g.roll_rad = {0.1};
   EXPECT_THROW(make_spline_path({Vec3::Zero(), Vec3(1, 0, 0)}, g), std::invalid_argument);
 }
+}  // namespace OMNIDWA_UNITY_ID

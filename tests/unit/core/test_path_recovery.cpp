@@ -5,14 +5,19 @@
 #include "omnidwa_test_support.hpp"
 
 namespace omnidwa {
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 // A PathRecovery that records its requests and answers with a fixed detour (or a failure).
 struct FakeRecovery final : PathRecovery {
   bool succeed = true;
   std::vector<RecoveryRequest> requests;
+  std::vector<std::vector<Pose>> trails;  // copies (the request's pointer is valid during the call only)
   RecoveryResult plan_detour(const RecoveryRequest& rq) override {
     requests.push_back(rq);
+    trails.push_back(rq.trail != nullptr ? *rq.trail : std::vector<Pose>{});
     RecoveryResult r;
     if (!succeed) {
       r.reason = "no path (fake)";
@@ -132,6 +137,51 @@ TEST(StallRecovery, OffOrEvadingDoesNothing) {
   EXPECT_TRUE(fake.requests.empty());
 }
 
+// The request carries the flown poses for a retreat: oldest first, kTrailSpacing apart, without
+// the current pose, about 2 retreat_max_m long; none with retreat_max_m 0.
+TEST(StallRecovery, RequestCarriesTheFlownTrail) {
+  const GlobalPath mission = test::straight_path(0, 10);
+  for (const double retreat : {3.0, 0.0}) {
+    RecoveryParams p = on();
+    p.retreat_max_m = retreat;
+    StallRecovery r(p);
+    r.set_mission(mission);
+    FakeRecovery fake;
+    GlobalPath followed = mission;
+    VehicleState s;
+    double t = 0;
+    for (int i = 0; i <= 160; ++i, t += 0.1) {  // 0.04 m per step to x = 6.4, then stuck there
+      s.T_W_B.p_W = Vec3(0.04 * i, 0, 1.5);
+      auto out = following(0.04 * i);
+      ASSERT_FALSE(r.update(t, s, out, &fake, nullptr, nullptr, nullptr, followed));
+    }
+    bool spliced = false;
+    for (; t < 30.0 && !spliced; t += 0.1) {
+      auto out = following(6.4);
+      spliced = r.update(t, s, out, &fake, nullptr, nullptr, nullptr, followed);
+    }
+    ASSERT_TRUE(spliced);
+    ASSERT_EQ(fake.trails.size(), 1u);
+    const auto& tr = fake.trails[0];
+    if (retreat == 0.0) {
+      EXPECT_TRUE(tr.empty());
+      continue;
+    }
+    ASSERT_GE(tr.size(), 20u);
+    double len = 0;
+    for (std::size_t i = 1; i < tr.size(); ++i) {
+      const double d = (tr[i].p_W - tr[i - 1].p_W).norm();
+      EXPECT_GE(d, StallRecovery::kTrailSpacing - 1e-9) << i;
+      EXPECT_GT(tr[i].p_W.x(), tr[i - 1].p_W.x()) << "oldest first, " << i;
+      len += d;
+    }
+    EXPECT_GT((s.T_W_B.p_W - tr.back().p_W).norm(), 1e-9) << "the current pose is the request's T_W_B, not in the trail";
+    EXPECT_LE((s.T_W_B.p_W - tr.back().p_W).norm(), StallRecovery::kTrailSpacing + 1e-9);
+    EXPECT_GE(len, 2 * retreat - 0.2);
+    EXPECT_LE(len, 2 * retreat + 0.2);
+  }
+}
+
 TEST(RecoveryParams, ValidateNamesTheField) {
   RecoveryParams p;
   p.max_attempts = 0;
@@ -141,4 +191,5 @@ TEST(RecoveryParams, ValidateNamesTheField) {
 }
 
 }  // namespace
+}  // namespace OMNIDWA_UNITY_ID
 }  // namespace omnidwa

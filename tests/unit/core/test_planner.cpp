@@ -9,6 +9,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 // A curved, dense-waypoint path (like RRT* output): waypoints every 0.1 m along an S-curve
@@ -302,3 +305,4 @@ TEST(Planner, AnytimeDeadlineReturnsTheBestSoFar) {
   EXPECT_FALSE(r2.deadline_hit);
   EXPECT_EQ(r2.counts.evaluated, 5002u);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -12,13 +12,19 @@
 #include "omnidwa_test_support.hpp"
 #include "omnidwa_test_vehicle.hpp"
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
+}  // namespace OMNIDWA_UNITY_ID
 
+// The replacements are global (they may not be declared within a namespace).
 void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (OMNIDWA_UNITY_ID::g_counting.load(std::memory_order_relaxed))
+    OMNIDWA_UNITY_ID::g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
@@ -28,6 +34,7 @@ void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
+namespace OMNIDWA_UNITY_ID {
 using namespace omnidwa;
 
 TEST(PlannerAllocation, NoHeapAllocationPerCycleAfterTheFirst) {
@@ -113,3 +120,4 @@ TEST(PlannerAllocation, RolloutLogNoHeapAllocationPerCycleAfterTheFirst) {
     EXPECT_EQ(g_allocations.load(), 0) << "evaluation " << mode;
   }
 }
+}  // namespace OMNIDWA_UNITY_ID

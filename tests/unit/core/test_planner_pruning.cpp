@@ -14,6 +14,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 GlobalPath wavy_path() {
@@ -198,3 +201,4 @@ TEST(PlannerPruning, FusedClearanceAndFacingEqualTheSeparateTerms) {
     EXPECT_EQ(fa, cost_face(p, q, ctx.camera_axis_B, &unknown));
   }
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -16,6 +16,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 double tilt_of(const Quat& q) {
@@ -408,3 +411,4 @@ TEST(PlannerSafety, VehicleTiltLimitBoundsBothModesWhenTighter) {
   Rng r3(3), r4(3);
   expect_same_decision(q.plan(s, path, {}, r3), q_ref.plan(s, path, {}, r4), 0);
 }
+}  // namespace OMNIDWA_UNITY_ID

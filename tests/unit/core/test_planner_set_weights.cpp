@@ -10,6 +10,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 GlobalPath straight() {
   std::vector<Waypoint> w;
@@ -65,3 +68,4 @@ TEST(PlannerSetWeights, InvalidSetIsRefusedWholeAndNamesTheField) {
   EXPECT_TRUE(sup.set_weights(CostWeights{1, 1, 1, 1, 1, 1}, CostWeights::agile_default()).empty());
   EXPECT_EQ(sup.planner().config().standard.look, 1.0);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -20,6 +20,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 using test::log_uni;
@@ -440,3 +443,4 @@ TEST(RolloutEndPoses, SineCosineOfHalfAngleAccurate) {
   }
   RecordProperty("worst_sincos_abs_error", sci(worst));
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -14,6 +14,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 enum class Eval { Plain, OnePass, BestFirst, RecordAll };
@@ -235,3 +238,4 @@ TEST(RolloutLog, EmptyWithoutAnEvaluationAndBuffersReused) {
   EXPECT_STREQ(to_string(RolloutRejection::StaticMap), "static");
   EXPECT_STREQ(to_string(LoggedRolloutKind::Rejected), "rejected");
 }
+}  // namespace OMNIDWA_UNITY_ID

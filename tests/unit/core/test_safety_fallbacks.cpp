@@ -13,6 +13,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 // A wall of points in the plane y = y0, x in [-3, 3], z in [0, 3], 2.5 cm apart.
@@ -217,3 +220,4 @@ TEST(EvasionChoice, FarthestPicksTheLargestMissDistanceFirstTakesTheOrder) {
   EXPECT_NE(far.chosen, 0);
   EXPECT_GT(miss_at_end(far), miss_at_end(first));
 }
+}  // namespace OMNIDWA_UNITY_ID

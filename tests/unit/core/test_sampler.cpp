@@ -9,6 +9,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 DynamicWindow test_window() {
   Limits l;
@@ -220,3 +223,4 @@ TEST(Sampler, StreamSamplesDependOnlyOnSeedAndIndex) {
   // vx: sigma 0.1 x width 0.4 = 0.04 m/s around 0.6, 750 samples: standard error 0.0015.
   EXPECT_NEAR(mean / focused, 0.6, 0.01);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -10,6 +10,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 VehicleState moving(const Vec3& p, const Vec3& v_B) {
@@ -174,3 +177,4 @@ TEST(StatePrediction, LostOdometryBrakesOrContinues) {
   EXPECT_TRUE(c.out.planned);
   EXPECT_NE(c.out.command.v_B, Vec3::Zero());
 }
+}  // namespace OMNIDWA_UNITY_ID

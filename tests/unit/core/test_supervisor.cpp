@@ -8,6 +8,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 GlobalPath straight(double x0, double x1) { return test::straight_path(x0, x1); }
@@ -291,3 +294,4 @@ TEST(Supervisor, InvalidInputAndInvalidThreats) {
   EXPECT_FALSE(out.message.empty());
   EXPECT_FALSE(out.planned);
 }
+}  // namespace OMNIDWA_UNITY_ID

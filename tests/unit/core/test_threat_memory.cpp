@@ -9,6 +9,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 GlobalPath straight(double x0, double x1) { return test::straight_path(x0, x1); }
@@ -325,3 +328,4 @@ TEST(ThreatMemory, EvasionCandidatesRejectedByACeilingWithTheirBraking) {
   EXPECT_GT(whole.chosen, 0);
   EXPECT_GE(whole.candidates[0].first_colliding_sample, 0);
 }
+}  // namespace OMNIDWA_UNITY_ID

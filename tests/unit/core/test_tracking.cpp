@@ -7,6 +7,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 const double kNaN = std::nan("");
 }  // namespace
@@ -286,3 +289,4 @@ TEST(Tracking, TrackerRejectsInvalidInput) {
   EXPECT_NE(broken.problems()[0].find("tracker.gate_chi2 must be finite and > 0, got -1"), std::string::npos);
   EXPECT_EQ(broken.update({}, {}, 0.0), TrackerStatus::InvalidInput);
 }
+}  // namespace OMNIDWA_UNITY_ID

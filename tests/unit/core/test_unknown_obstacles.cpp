@@ -8,6 +8,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 // These tests are about the paper's pipeline: one frame puts a voxel in O_u (phantom
 // rejection by confirmation has its own tests, test_unknown_obstacles_confirm.cpp).
@@ -187,3 +190,4 @@ TEST(UnknownObstacles, ValidateNamesFieldAndValue) {
   EXPECT_EQ(map.integrate({Vec3(1, 0, 0)}, Vec3::Zero(), 0.0, nullptr).status, IntegrateStatus::InvalidInput);
   EXPECT_TRUE(map.empty());
 }
+}  // namespace OMNIDWA_UNITY_ID

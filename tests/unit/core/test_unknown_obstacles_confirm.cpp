@@ -8,6 +8,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 UnknownObstacleParams confirming(int frames, ObstacleMemory memory) {
@@ -121,3 +124,4 @@ TEST(UnknownObstacleConfirm, NoiseOutliersAreRejectedARealSurfaceIsNot) {
   for (const Vec3& p : confirm.points()) confirmed_surface += p.x() < 2.2;
   EXPECT_EQ(confirmed_surface, surface.size());
 }
+}  // namespace OMNIDWA_UNITY_ID

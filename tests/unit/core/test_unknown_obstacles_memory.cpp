@@ -12,6 +12,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 // Looking along world +x: camera x = world -y, camera y = world -z, camera z = world +x.
@@ -395,3 +398,4 @@ TEST(UnknownObstacleMemory, InvalidFramesAndParams) {
   EXPECT_EQ(invalid.integrate(render({{kBox}, {}}, kCam), 0.0, nullptr).status, IntegrateStatus::InvalidInput);
   EXPECT_TRUE(invalid.empty());
 }
+}  // namespace OMNIDWA_UNITY_ID

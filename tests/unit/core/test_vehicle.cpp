@@ -10,6 +10,9 @@
 #include <string>
 
 namespace omnidwa {
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 using ::testing::HasSubstr;
@@ -154,4 +157,5 @@ TEST(VehicleModel, BoundingSphereOfOneSphereIsItself) {
 }
 
 }  // namespace
+}  // namespace OMNIDWA_UNITY_ID
 }  // namespace omnidwa

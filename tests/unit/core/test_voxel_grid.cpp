@@ -7,6 +7,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 // Grid points on the six faces of the unit cube [0,1]^3 at 0.1 m spacing: 11 x 11 per face,
 // shared edges and corners once: 6*121 - 12*11 + 8 = 602 points.
@@ -128,3 +131,4 @@ TEST(VoxelGrid, AccumulateInRangeEqualsThePointByPointFilter) {
     ASSERT_EQ(a[k].count, b[k].count);
   }
 }
+}  // namespace OMNIDWA_UNITY_ID

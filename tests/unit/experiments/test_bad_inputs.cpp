@@ -16,6 +16,9 @@
 using namespace omnidwa;
 using namespace omnidwa::experiments;
 using ::testing::HasSubstr;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace fs = std::filesystem;
 
 namespace {
@@ -162,3 +165,4 @@ TEST(BadInputs, ScenarioHashFollowsSettingsAndFiles) {
   b.sim.timeout_s += 1;
   EXPECT_NE(scenario_hash(a), scenario_hash(b));
 }
+}  // namespace OMNIDWA_UNITY_ID

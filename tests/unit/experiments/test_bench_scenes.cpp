@@ -12,6 +12,9 @@
 
 using namespace omnidwa;
 using namespace omnidwa::experiments;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(BenchScenes, VehicleIsTheSharedOmnicopter) {
   const VehicleModel v = bench_vehicle();
@@ -121,3 +124,4 @@ TEST(BenchScenes, HardCasesDecideExactlyAsTheFaithfulEvaluation) {
   EXPECT_GT(rejected_unknown, 100u);         // and O_u rejected rollouts (eq. 1)
   EXPECT_LT(2 * full_fast, full_before);     // the new options are in play: far fewer rollouts in full
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -9,6 +9,9 @@
 
 using namespace omnidwa::sim;
 using namespace omnidwa::experiments;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(Statistics, WilsonIntervalMatchesHandComputedValues) {
   // 8/10, z = 1.959964: centre (0.8 + z^2/20)/(1 + z^2/10) = 0.71674,
@@ -128,3 +131,4 @@ TEST(Statistics, GradingPresetsAndValidation) {
   EXPECT_NE(p[0].find("grading.heading"), std::string::npos);
   EXPECT_NE(p[1].find("grading.lookahead_ref_deg"), std::string::npos);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -10,6 +10,9 @@ using namespace omnidwa;
 using namespace omnidwa::sim;
 using namespace omnidwa::experiments;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 //! The message of the std::invalid_argument that parse_weight_grid(text) throws.
@@ -200,3 +203,4 @@ TEST(Sweep, ShardsMergeToExactlyTheUnshardedResult) {
   }
   EXPECT_THROW(sweep_from_json(io::Json::parse("{\"format\": \"x\"}", "x.json"), "x.json"), std::runtime_error);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -12,6 +12,9 @@
 using namespace omnidwa;
 using namespace omnidwa::sim;
 using namespace omnidwa::experiments;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(Trials, SeedsAreSplitmix64OfBasePlusIndex) {
   EXPECT_EQ(splitmix64(0), 0xe220a8397b1dcdafULL);  // first output of splitmix64 from state 0
@@ -163,3 +166,4 @@ TEST(Trials, ParallelTrialsAreIdenticalForOneAndTwoThreads) {
   EXPECT_THROW(run_trials(s, 1, 0, 1), std::invalid_argument);
   std::filesystem::remove_all(dir);
 }
+}  // namespace OMNIDWA_UNITY_ID

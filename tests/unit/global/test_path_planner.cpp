@@ -6,6 +6,9 @@
 #include "omnidwa_test_vehicle.hpp"
 
 namespace omnidwa::global {
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 // A wall x = 0 across |y| <= 2.5 (z in [0, 3]) with a door at y in [1.2, 2.4] (z in [0.6, 2.4]).
@@ -111,4 +114,5 @@ TEST(Densify, SpacingAndEnds) {
 }
 
 }  // namespace
+}  // namespace OMNIDWA_UNITY_ID
 }  // namespace omnidwa::global

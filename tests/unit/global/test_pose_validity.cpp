@@ -8,6 +8,9 @@
 #include "omnidwa_test_vehicle.hpp"
 
 namespace omnidwa::global {
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 // eq. 1 by hand: some inflated sphere centre strictly closer than r_inf to some point.
@@ -181,4 +184,5 @@ TEST(PoseValidity, HeldMarginLetsAWedgedStartSlideOut) {
   EXPECT_THROW(held.ramp_margin_from(start, 0.3, false, -1.0), std::invalid_argument);
 }
 
+}  // namespace OMNIDWA_UNITY_ID
 }  // namespace omnidwa::global

@@ -21,6 +21,9 @@ using namespace omnidwa;
 using namespace omnidwa::io;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace fs = std::filesystem;
 
 namespace {
@@ -198,3 +201,4 @@ TEST(BadInputs, PlyHeaderWithoutEndHeaderIsRefused) {
                                 "property float y\nproperty float z\nelement face 1\nproperty list uchar int vert 0\n0 1 0\n3 0 1 2\n");
   EXPECT_THAT(error_of([&] { load_mesh(dir / "open.ply"); }), HasSubstr("open.ply: malformed PLY header: no 'end_header' line"));
 }
+}  // namespace OMNIDWA_UNITY_ID

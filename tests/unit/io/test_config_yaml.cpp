@@ -10,6 +10,9 @@
 #include "omnidwa/io/config_yaml.hpp"
 
 namespace omnidwa::io {
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 using ::testing::HasSubstr;
@@ -155,4 +158,5 @@ TEST(ConfigYaml, SchemaRowsComeFromTheDefaults) {
 }
 
 }  // namespace
+}  // namespace OMNIDWA_UNITY_ID
 }  // namespace omnidwa::io

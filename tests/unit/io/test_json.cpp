@@ -7,6 +7,9 @@
 #include "omnidwa_test_support.hpp"
 
 using omnidwa::io::Json;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(Json, NestedKeysOrderAndNaN) {
   Json j;
@@ -45,3 +48,4 @@ TEST(Json, JsonLinesOneObjectPerLine) {
   EXPECT_EQ(n, 3);
   EXPECT_THROW(omnidwa::io::JsonLinesWriter(dir / "no/such/dir/x.jsonl"), std::runtime_error);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -3,6 +3,9 @@
 #include "omnidwa/io/log_schema.hpp"
 
 using namespace omnidwa;
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 
 TEST(LogSchema, TransitionWritesReasonByNameDetailAndNumbers) {
   Transition tr;
@@ -73,3 +76,4 @@ TEST(LogSchema, EvasionStatusNames) {
   EXPECT_STREQ(to_string(EvasionPlan::Status::Aborted), "aborted");
   EXPECT_STREQ(to_string(EvasionPlan::Status::InvalidInput), "invalid_input");
 }
+}  // namespace OMNIDWA_UNITY_ID

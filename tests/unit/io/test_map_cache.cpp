@@ -20,6 +20,9 @@
 #include "omnidwa/mesh_sampling.hpp"
 #include "omnidwa/voxel_grid.hpp"
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace fs = std::filesystem;
 using omnidwa::Vec3;
 using namespace omnidwa::io;
@@ -285,3 +288,4 @@ TEST(MapCache, DefaultCacheDirFollowsEnvironment) {
   ::unsetenv("HOME");
   EXPECT_TRUE(default_cache_dir().empty());
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -9,6 +9,9 @@
 #include "omnidwa/io/mesh_io.hpp"
 #include "omnidwa_test_support.hpp"
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace fs = std::filesystem;
 using namespace omnidwa;
 using ::testing::AllOf;
@@ -141,3 +144,4 @@ TEST(MeshEntry, StaticMapFromPlacedEntries) {
     EXPECT_THAT(e.what(), AllOf(HasSubstr(f.string()), HasSubstr("implausible mesh size"), HasSubstr("scale: 0.001")));
   }
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -17,6 +17,9 @@
 #include "omnidwa/io/mesh_io.hpp"
 #include "omnidwa/mesh.hpp"
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace fs = std::filesystem;
 using omnidwa::TriangleMesh;
 using omnidwa::Vec3;
@@ -388,3 +391,4 @@ TEST(MeshIo, GitLfsPointerIsNamed) {
                       HasSubstr("git lfs pull"), ::testing::Not(HasSubstr("not a mesh at all"))));
   }
 }
+}  // namespace OMNIDWA_UNITY_ID

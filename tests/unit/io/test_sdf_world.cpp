@@ -9,6 +9,9 @@
 #include "omnidwa/io/sdf_world.hpp"
 #include "omnidwa_test_support.hpp"
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace fs = std::filesystem;
 using namespace omnidwa;
 using ::testing::AllOf;
@@ -192,3 +195,4 @@ TEST(SdfWorld, ShapesContainTheTrueShapeAndFaceOutward) {
   EXPECT_GT(((p.vertices_W[1] - p.vertices_W[0]).cross(p.vertices_W[2] - p.vertices_W[0])).z(), 0.0);  // faces +normal
   EXPECT_THROW(io::make_cylinder_mesh(0.0, 1.0, 12), std::invalid_argument);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -10,6 +10,9 @@
 #include "omnidwa/io/yaml_util.hpp"
 
 namespace omnidwa::io {
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 namespace fs = std::filesystem;
@@ -336,4 +339,5 @@ TEST(VehicleIo, MissingFileNamesIt) {
 }
 
 }  // namespace
+}  // namespace OMNIDWA_UNITY_ID
 }  // namespace omnidwa::io

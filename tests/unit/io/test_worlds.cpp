@@ -12,6 +12,9 @@ using omnidwa::Vec3;
 using namespace omnidwa::io;
 using ::testing::HasSubstr;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 void expect_bounds(const omnidwa::TriangleMesh& m, const Vec3& lo, const Vec3& hi) {
@@ -435,3 +438,4 @@ TEST(SuiteWorlds, KindsByName) {
     EXPECT_THAT(e.what(), HasSubstr("wall_around"));
   }
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -9,6 +9,9 @@
 #include "omnidwa/sim/actuators.hpp"
 
 namespace omnidwa::sim {
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 constexpr double kMass = 3.0, kG = 9.81;
@@ -325,4 +328,5 @@ TEST(BoxWrench, ClipsPerAxisAndLags) {
 }
 
 }  // namespace
+}  // namespace OMNIDWA_UNITY_ID
 }  // namespace omnidwa::sim

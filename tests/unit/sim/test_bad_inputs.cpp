@@ -14,6 +14,9 @@
 using namespace omnidwa;
 using ::testing::HasSubstr;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 const std::string kVehicle = std::string(OMNIDWA_SOURCE_DIR) + "/vehicles/omnicopter.yaml";
@@ -86,3 +89,4 @@ TEST(BadInputs, AMeshListedManyTimesIsReadOnce) {
   const auto s = sim::parse_scenario_yaml(base_text() + "world:\n  known_meshes: [" + list + "]\n", "dup.yaml", ".");
   ASSERT_EQ(s.world.known_meshes.size(), 1u);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -6,6 +6,9 @@
 #include "omnidwa/sim/vehicle_sim.hpp"
 
 namespace omnidwa::sim {
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 struct StepMetrics {
@@ -236,4 +239,5 @@ TEST(VehicleSim, ValidateNamesFieldAndValue) {
 }
 
 }  // namespace
+}  // namespace OMNIDWA_UNITY_ID
 }  // namespace omnidwa::sim

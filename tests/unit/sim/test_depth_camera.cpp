@@ -10,6 +10,9 @@
 using namespace omnidwa;
 using namespace omnidwa::sim;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 // Camera looking along world +x (CameraMount's default T_B_C with the body at identity):
@@ -331,3 +334,4 @@ TEST(DepthCamera, FrameTimeIn100kTriangleWorld) {
   RecordProperty("frame_ms_160x120_101568_triangles", std::to_string(ms));
   std::printf("[ timing ] depth frame 160x120, 101568 triangles: %.3f ms\n", ms);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -13,6 +13,9 @@
 using namespace omnidwa;
 using namespace omnidwa::sim;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 // Camera looking along world +x (camera x = world -y, camera y = world -z).
@@ -171,3 +174,4 @@ TEST(DepthFrameBridge, RealCameraMovingSphereLeavesNoWallBehind) {
   EXPECT_EQ(count_near(map, A, 0.45), 0u) << "the vacated voxels are seen through";
   EXPECT_GT(count_near(map, B, 0.45), 10u);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -15,6 +15,9 @@ using namespace omnidwa;
 using namespace omnidwa::sim;
 using ::testing::HasSubstr;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 const std::string kVehicle = std::string(OMNIDWA_SOURCE_DIR) + "/vehicles/omnicopter.yaml";
@@ -248,3 +251,4 @@ TEST(Faults, AFailedRotorStopsAtOnceDetectedOrNot) {
   BoxWrenchActuator box;
   EXPECT_FALSE(box.fail_rotor(0, true));
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -10,6 +10,9 @@
 using namespace omnidwa;
 using namespace omnidwa::sim;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 // Farthest +x point of the default body (rotor axes = body z), by hand:
@@ -235,3 +238,4 @@ TEST(GroundTruth, CheckTimeIn100kTriangleWorld) {
   RecordProperty("check_us_101568_triangles_12_objects", std::to_string(us));
   std::printf("[ timing ] ground-truth check, 101568-triangle room + 12 objects: %.1f us\n", us);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -21,6 +21,9 @@
 using namespace omnidwa;
 using namespace omnidwa::sim;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 constexpr double kDt = 1e-3;  // 1 kHz, like the scenario runner
@@ -292,3 +295,4 @@ TEST(GroundTruthSkip, ScenarioYamlOption) {
   }
   EXPECT_THAT(err, ::testing::HasSubstr("simulation.ground_truth_contact_band_m must be finite and > 0, got -1"));
 }
+}  // namespace OMNIDWA_UNITY_ID

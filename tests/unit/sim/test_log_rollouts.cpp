@@ -18,6 +18,9 @@
 using namespace omnidwa;
 using namespace omnidwa::sim;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 std::vector<std::string> lines_of(const std::filesystem::path& f) {
@@ -143,3 +146,4 @@ TEST(LogRollouts, ThreatMessagesLogged) {
   }
   EXPECT_GT(with, 5u);
 }
+}  // namespace OMNIDWA_UNITY_ID

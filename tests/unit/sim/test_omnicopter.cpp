@@ -15,6 +15,9 @@
 using namespace omnidwa;
 using namespace omnidwa::sim;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 const std::filesystem::path kVehicleFile = std::filesystem::path(OMNIDWA_SOURCE_DIR) / "vehicles" / "omnicopter.yaml";
@@ -110,3 +113,4 @@ TEST(Omnicopter, FlightsTakeTheirRotorsAndBodyFromIt) {
     EXPECT_EQ(body.parts[i].length_m, expected.parts[i].length_m) << body.parts[i].name;
   }
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -12,6 +12,9 @@
 using namespace omnidwa;
 using ::testing::HasSubstr;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 VehicleModel two_spheres() {
@@ -98,3 +101,4 @@ TEST(PathCheck, GazeboHouse) {
   EXPECT_GT(hit.first_collision->obstacle_W.x(), 5.6);  // a voxel of the pillar
   EXPECT_LT(hit.first_collision->obstacle_W.x(), 6.4);
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -13,6 +13,9 @@
 using namespace omnidwa;
 using ::testing::HasSubstr;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 const std::string kVehicle = std::string(OMNIDWA_SOURCE_DIR) + "/vehicles/omnicopter.yaml";
@@ -109,3 +112,4 @@ TEST(ScenarioProfiles, VehicleFileTiltLimitIsRead) {
   std::ofstream(file) << text;
   EXPECT_THAT(error_of(scen), HasSubstr("limits.tilt_max_deg must be in [0, 180]"));
 }
+}  // namespace OMNIDWA_UNITY_ID

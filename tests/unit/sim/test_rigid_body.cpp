@@ -5,6 +5,9 @@
 #include "omnidwa/sim/rigid_body.hpp"
 
 namespace omnidwa::sim {
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 RigidBodyParams no_drag() {
@@ -190,4 +193,5 @@ TEST(RigidBody, ValidateNamesFieldAndValue) {
 }
 
 }  // namespace
+}  // namespace OMNIDWA_UNITY_ID
 }  // namespace omnidwa::sim

@@ -13,6 +13,9 @@ using namespace omnidwa;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 const std::string kVehicle = std::string(OMNIDWA_SOURCE_DIR) + "/vehicles/omnicopter.yaml";
@@ -303,3 +306,4 @@ TEST(ScenarioIo, ValidateRejectsEveryValueOutsideItsDescribedRange) {
   EXPECT_GT(p.probed, 60);
   EXPECT_TRUE(s.validate().empty());  // every value restored
 }
+}  // namespace OMNIDWA_UNITY_ID

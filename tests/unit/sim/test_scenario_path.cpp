@@ -8,6 +8,9 @@
 #include "omnidwa/sim/world.hpp"
 
 namespace omnidwa::sim {
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 const std::filesystem::path kSrc = OMNIDWA_SOURCE_DIR;
@@ -79,4 +82,5 @@ TEST(ScenarioPath, NamedErrors) {
 }
 
 }  // namespace
+}  // namespace OMNIDWA_UNITY_ID
 }  // namespace omnidwa::sim

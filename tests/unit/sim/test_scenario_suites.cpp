@@ -13,6 +13,9 @@
 
 using namespace omnidwa;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 
 std::vector<std::filesystem::path> suite_files(const char* folder) {
@@ -55,3 +58,4 @@ void check_suite(const char* folder, std::size_t at_least) {
 TEST(ScenarioSuites, SafetySuiteLoads) { check_suite("safety", 8); }
 
 TEST(ScenarioSuites, EscapeSuiteLoads) { check_suite("escape", 9); }
+}  // namespace OMNIDWA_UNITY_ID

@@ -7,6 +7,9 @@
 #include "omnidwa/sim/scenario_io.hpp"
 #include "omnidwa_test_support.hpp"
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace fs = std::filesystem;
 using namespace omnidwa;
 using ::testing::AllOf;
@@ -102,3 +105,4 @@ TEST(ScenarioWorld, SdfErrorsCarryTheScenarioLine) {
               HasSubstr("maybe"));
   EXPECT_THAT(error_of(base_text() + "world:\n  sdf: nowhere.sdf\n", kGazebo), AllOf(HasSubstr("bad.yaml:8"), HasSubstr("nowhere.sdf")));
 }
+}  // namespace OMNIDWA_UNITY_ID

@@ -9,6 +9,9 @@
 using namespace omnidwa;
 using namespace omnidwa::sim;
 
+// Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
+// files of one test executable do not clash.
+namespace OMNIDWA_UNITY_ID {
 namespace {
 void expect_vec_near(const Vec3& a, const Vec3& b, double tol) {
   EXPECT_NEAR(a.x(), b.x(), tol);
@@ -131,3 +134,4 @@ TEST(World, RejectsBadInput) {
   const int id = w.add_box(Vec3::Zero(), Vec3::Ones(), Quat(2, 0, 0, 0));
   EXPECT_NEAR(w.boxes()[w.ref(id).index].q_W_O.norm(), 1.0, 1e-15);
 }
+}  // namespace OMNIDWA_UNITY_ID

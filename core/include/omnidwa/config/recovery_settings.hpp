@@ -32,6 +32,8 @@ void describe(RecoveryParams& c, V& v) {
            "the margin grows from what the stalled pose has at this rate per metre travelled (< 1: leave a corner sideways)");
   v.number("margin_hold_m", c.margin_hold_m, Range::in(0.0, 10.0), "m",
            "... after the stalled pose's margins held for this distance (wedged between two obstacles: slide out)");
+  v.number("retreat_max_m", c.retreat_max_m, Range::in(0.0, 50.0), "m",
+           "no detour from the stalled pose: back out along the flown poses up to this far, then search (0: off)");
 }
 
 }  // namespace omnidwa

@@ -10,8 +10,13 @@
 //             between them, grown by search_margin_m (k + 1) on every axis;
 //   search    plan_path (path_planner.hpp) with the recovery's iterations and time budget, the
 //             planner kind, spacing and seed of the base params (the seed advanced per call);
+//   retreat   when that search fails and the request has a trail (RecoveryParams::retreat_max_m
+//             > 0): back along the flown poses, each step re-checked with the bare spheres, to
+//             the first pose at least 0.3 m back whose level pose is clear of every margin; the
+//             same search from there (and once more 1 m farther back); the detour is then the
+//             trail back to it followed by the searched path;
 //   observed  with O_u on (request.observed set), the detour's waypoints count as seen while
-//             within the vehicle's reach radius of the current position or observed free
+//             within the vehicle's reach radius of the current position, on the retreat, or observed free
 //             (ObservedSpace::observed_free with the inflated bounding radius as margin);
 //             observed_m is the detour length up to the first unseen waypoint, and an attempt
 //             with observed_m < min_observed_m fails.
