@@ -115,8 +115,10 @@ bool StallRecovery::try_detour(double t_s, const VehicleState& state, Supervisor
   rq.unknown = unknown;
   rq.observed = observed;
   rq.params = &params_;
-  // The trail without the current pose (it is the request's T_W_B).
-  std::vector<Pose> trail = trail_;
+  // The trail without the current pose (it is the request's T_W_B); only for a stall: a re-plan
+  // at the edge of the observed space is made while the detour progresses, never backwards.
+  const bool replan = *why_now != '\0';
+  std::vector<Pose> trail = replan ? std::vector<Pose>{} : trail_;
   if (!trail.empty() && (trail.back().p_W - state.T_W_B.p_W).norm() < 1e-9) trail.pop_back();
   rq.trail = &trail;
   RecoveryResult r = planner.plan_detour(rq);

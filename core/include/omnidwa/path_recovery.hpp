@@ -16,8 +16,9 @@
 //   blocked    when attempt max_attempts - 1 fails (or would be needed): the reasons of the
 //              attempts are the Blocked transition's detail, and the supervisor brakes.
 //   retreat  each update keeps the vehicle's pose when it moved kTrailSpacing from the last
-//              kept one (about 2 retreat_max_m of them); the request carries them, so a
-//              PathRecovery that finds no way from the stalled pose can back out first;
+//              kept one (about 2 retreat_max_m of them); a stall's requests carry them (a
+//              re-plan's do not), so a PathRecovery that finds no way from the stalled pose
+//              can back out first;
 //   re-plan  with O_u on, a detour is flown only as far as the camera saw it free: when the
 //              progress along it reaches that length (less 0.5 m, or half of it), it is planned
 //              again from there (same stall, attempt 0; a failure keeps the current detour).

@@ -13,6 +13,7 @@ namespace {
 // A PathRecovery that records its requests and answers with a fixed detour (or a failure).
 struct FakeRecovery final : PathRecovery {
   bool succeed = true;
+  double observed_m = 1e9;  // < the detour's length: re-planned at the edge of what was seen
   std::vector<RecoveryRequest> requests;
   std::vector<std::vector<Pose>> trails;  // copies (the request's pointer is valid during the call only)
   RecoveryResult plan_detour(const RecoveryRequest& rq) override {
@@ -27,7 +28,7 @@ struct FakeRecovery final : PathRecovery {
     r.detour = {{rq.T_W_B.p_W, Quat::Identity()}, {rq.T_W_B.p_W + Vec3(0, 1, 0), Quat::Identity()},
                 {Vec3(rq.stalled_at_m + 2.0, 0, 1.5), Quat::Identity()}};
     r.rejoin_arc_m = rq.stalled_at_m + 2.0;
-    r.observed_m = 1e9;
+    r.observed_m = observed_m;
     r.reason = "fake detour";
     return r;
   }
@@ -180,6 +181,39 @@ TEST(StallRecovery, RequestCarriesTheFlownTrail) {
     EXPECT_GE(len, 2 * retreat - 0.2);
     EXPECT_LE(len, 2 * retreat + 0.2);
   }
+}
+
+// A re-plan at the edge of the observed space is made while the detour progresses: its request
+// carries no trail (no retreat), the stall's did.
+TEST(StallRecovery, ReplanRequestCarriesNoTrail) {
+  const GlobalPath mission = test::straight_path(0, 10);
+  StallRecovery r(on());
+  r.set_mission(mission);
+  FakeRecovery fake;
+  fake.observed_m = 0.6;
+  GlobalPath followed = mission;
+  VehicleState s;
+  double t = 0;
+  for (int i = 0; i <= 75; ++i, t += 0.1) {
+    s.T_W_B.p_W = Vec3(0.04 * i, 0, 1.5);
+    auto out = following(0.04 * i);
+    ASSERT_FALSE(r.update(t, s, out, &fake, nullptr, nullptr, nullptr, followed));
+  }
+  bool spliced = false;
+  for (; t < 20.0 && !spliced; t += 0.1) {
+    auto out = following(3.0);
+    spliced = r.update(t, s, out, &fake, nullptr, nullptr, nullptr, followed);
+  }
+  ASSERT_TRUE(spliced);
+  ASSERT_EQ(fake.requests.size(), 1u);
+  EXPECT_FALSE(fake.trails[0].empty());
+  auto out = following(0.5);  // past the re-plan point max(0.3, 0.1) on the spliced path
+  s.T_W_B.p_W = Vec3(3.0, 0.5, 1.5);
+  EXPECT_TRUE(r.update(t, s, out, &fake, nullptr, nullptr, nullptr, followed));
+  ASSERT_EQ(fake.requests.size(), 2u);
+  ASSERT_EQ(out.transitions_this_step.size(), 1u);
+  EXPECT_NE(out.transitions_this_step[0].detail.find("re-planned at the edge of the observed space"), std::string::npos);
+  EXPECT_TRUE(fake.trails[1].empty());
 }
 
 TEST(RecoveryParams, ValidateNamesTheField) {
