@@ -19,7 +19,9 @@
 # wherever round 2 added a safety option: O_u by TTL, no tilt envelope, no braking rule, no
 # threat memory, the paper's facing rule, the dynamic-window brake, no stall recovery), so the
 # numbers stay those of the paper's system; E6 and E7 are also flown with the shipped defaults
-# (NAME_defaults), beside them.
+# (NAME_defaults), beside them; the E5 gaps and the paper's E6 grid also with `--profile paper`
+# (issue 20: the faithful profile plus the unstated settings that reproduce the paper best),
+# side by side with the faithful numbers in report.md.
 #
 # Size (PAPER_SIZE). paper_sh.txt in the results folder records the stage times of every run.
 #   small (default)  finishes in < 30 min on 2 cores: measured 7.3 min on 2026-12-15 with a
@@ -29,7 +31,8 @@
 #                      E3  the 625-configuration grid x 1 trial
 #                      E4  20 trials
 #                      E5  10 trials per scenario (also per gap scenario)
-#                      E6  22 sets: 30 trials per shipped scenario, 20 per weight variant
+#                      E6  22 sets: 30 trials per shipped scenario, 20 per weight variant,
+#                          and the paper's 12 with the `paper` profile, 30 trials each
 #                      E7  20 trials per e7 scenario, 10 of e8
 #   full             3 trials per E3 configuration (shard E3 across machines instead,
 #                    docs/experiments.md), 50 trials per E2 configuration and of E4, 30 per E5
@@ -143,6 +146,10 @@ if wants e5; then
     n="${n_e5}"
     [[ "${f}" == *gaps* ]] && n="${n_gaps}"
     run "${omnidwa}" trials "${f}" -n "${n}" -j "${jobs}" "${faithful[@]}" --out "${out}/e5/$(basename "${f}" .yaml)"
+    if [[ "${f}" == *gaps* ]]; then  # and with the `paper` profile (issue 20)
+      b="$(basename "${f}" .yaml)"
+      run "${omnidwa}" trials "${f}" -n "${n}" -j "${jobs}" --profile paper --set "name=${b}_paper" --out "${out}/e5/${b}_paper"
+    fi
   done
 fi
 
@@ -160,8 +167,9 @@ e6_run() {
   shift 3
   local sets=(--set "name=${name}")
   for kv in "$@"; do sets+=(--set "planner.weights.agile.${kv}"); done
-  run "${omnidwa}" trials "${src}" -n "${n}" -j "${jobs}" "${faithful[@]}" --out "${out}/e6/${name}" "${sets[@]}"
+  run "${omnidwa}" trials "${src}" -n "${n}" -j "${jobs}" "${e6_profile[@]}" --out "${out}/e6/${name}" "${sets[@]}"
 }
+e6_profile=("${faithful[@]}")
 
 if wants e6; then
   begin_stage E6 "E6 Agile mode, unknown box (${n_e6} trials per shipped scenario, ${n_e6_var} per weight variant)"
@@ -179,6 +187,15 @@ if wants e6; then
       e6_run "${n_e6_var}" "${src}" "e6_${geo}_clear${c}_head0" "clear=${c}" "head=0"
     done
     e6_run "${n_e6_var}" "${src}" "e6_${geo}_clear0.1_head30" "clear=0.1" "head=30"
+    # The paper's grid again with the `paper` profile (issue 20: the faithful profile with the
+    # unstated settings that reproduce the paper best; docs/experiments.md "Calibration").
+    e6_profile=(--profile paper)
+    for c in 1 2 5; do
+      for h in 30 0; do
+        e6_run "${n_e6}" "${src}" "e6_${geo}_paper_clear${c}_head${h}" "clear=${c}" "head=${h}"
+      done
+    done
+    e6_profile=("${faithful[@]}")
   done
   for fc in 2 30; do               # the paper's w_face remark, at the shipped weights
     e6_run "${n_e6_var}" scenarios/paper/e6_offcentre.yaml "e6_offcentre_face${fc}" "face=${fc}"

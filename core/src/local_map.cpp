@@ -76,7 +76,12 @@ bool LocalMap::update(const Vec3& p_W) {
     return true;
   }
   bool swapped = false;
-  if (pending_.valid() && pending_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+  // A background build is swapped in once the vehicle is half the slack from where it was
+  // started, waiting for it if needed: a point fixed by the trajectory, not by when the thread
+  // finished, so that the local set in use (and the log's local_map_points) is the same in
+  // every run of a flight. Decisions never depend on it (the class comment's exactness).
+  if (pending_.valid() && (p_W - pending_at_W_).norm() >= 0.5 * params_.background_slack_m) {
+    if (pending_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) ++waits_;
     swap_in(pending_.get());
     swapped = true;
   }
@@ -86,7 +91,10 @@ bool LocalMap::update(const Vec3& p_W) {
     swap_in(build(p_W));
     return true;
   }
-  if (!pending_.valid()) pending_ = std::async(std::launch::async, [this, p_W] { return build(p_W); });
+  if (!pending_.valid()) {
+    pending_at_W_ = p_W;
+    pending_ = std::async(std::launch::async, [this, p_W] { return build(p_W); });
+  }
   if (moved > params_.refresh_distance_m + params_.background_slack_m) {
     ++waits_;  // beyond the slack: the old set is no longer exact enough, wait for the new one
     swap_in(pending_.get());

@@ -113,7 +113,7 @@ RecoveryResult DetourPlanner::plan_detour(const RecoveryRequest& rq) {
     out.s = s = std::min(s, path.length());
     GlobalPlannerParams g = gp;
     g.seed = base_.seed * 1000003ull + static_cast<std::uint64_t>(calls_) + 7919ull * static_cast<std::uint64_t>(searches++);
-    Vec3 lo = from.p_W.cwiseMin(rejoin.p_W).cwiseMin(actual.p_W), hi = from.p_W.cwiseMax(rejoin.p_W).cwiseMax(actual.p_W);
+    Vec3 lo = from.p_W.cwiseMin(rejoin.p_W), hi = from.p_W.cwiseMax(rejoin.p_W);
     for (std::size_t i = 0; i < path.size(); ++i) {
       const double a = path.arc_length_at(i);
       if (a >= rq.stalled_at_m && a <= s) lo = lo.cwiseMin(path.waypoints()[i].p_W), hi = hi.cwiseMax(path.waypoints()[i].p_W);

@@ -30,6 +30,7 @@ from common import fmt, metric, name_of_set, safe_name
 from facts import bench_points, e6_candidates
 from load import Results
 from paper_table import table_rows
+from profile_table import profile_rows
 from plots import (plot_bench, plot_e6_success, plot_e6_trajectories, plot_sampling, plot_success, plot_trajectories,
                    plot_weights)
 
@@ -99,6 +100,15 @@ def main(argv):
              "## Paper vs ours", "", "| experiment | metric | paper | ours |", "| --- | --- | --- | --- |"]
     for exp, what, paper, ours in table_rows(res):
         lines.append(f"| {exp} | {what} | {paper} | {ours} |")
+    prof = profile_rows(res)
+    if prof:
+        lines += ["", "## E5 and E6: the faithful profile and the `paper` profile (issue 20)", "",
+                  "The `paper` profile (sim/profiles.cpp; docs/experiments.md, \"Calibration\") is the faithful",
+                  "profile with the unstated settings that reproduce the paper best. Each cell: successes, rate",
+                  "[95 % Wilson], and where the paper's figure lies against that interval.", "",
+                  "| experiment | metric | paper | ours (faithful) | ours (`paper` profile) |", "| --- | --- | --- | --- | --- |"]
+        for exp, what, paper, faithful, calibrated in prof:
+            lines.append(f"| {exp} | {what} | {paper} | {faithful} | {calibrated} |")
     if res.trial_sets:
         lines += ["", "## Trial sets", "",
                   "| scenario | trials | success (95 % Wilson) | outcomes s/c/t/st/b | cross-track mean [m] | heading [deg] | look-ahead [deg] | min clearance [m] |",

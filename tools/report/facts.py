@@ -56,7 +56,8 @@ def e6_candidates(res):
         d = t["data"]
         cands.append({"off": labels_of(t).get("geometry") == "offcentre", "clear": w.get("clear"), "head": w.get("head"),
                       "face": w.get("face"), "succ": int(d.get("successes", 0)), "n": int(d.get("trials", 0)),
-                      "label": name_of_set(t), "trials": [r for r, _, _ in trial_pairs(t)], "ts": t, "shipped": is_shipped(t)})
+                      "label": name_of_set(t), "trials": [r for r, _, _ in trial_pairs(t)], "ts": t, "shipped": is_shipped(t),
+                      "profile": t.get("profile")})
     for p, d in res.sweeps:
         n = str(d.get("scenario", ""))
         experiment, labels = scenario_file_keys(str(d.get("scenario_file", "")))
@@ -67,7 +68,8 @@ def e6_candidates(res):
             trials = c.get("trials", [])
             cands.append({"off": labels.get("geometry") == "offcentre", "shipped": False, "clear": agile.get("clear"), "head": agile.get("head"), "face": agile.get("face"),
                           "succ": sum(1 for tr in trials if tr.get("outcome") == "success"), "n": len(trials),
-                          "label": f"{n} #{c.get('index')} in {os.path.basename(p)}", "trials": trials, "ts": None})
+                          "label": f"{n} #{c.get('index')} in {os.path.basename(p)}", "trials": trials, "ts": None,
+                          "profile": None})
     return cands
 
 

@@ -1,6 +1,7 @@
 """Discovery of a results folder: trial sets (trials.json), single runs (log.jsonl +
 summary.json), bench.json and sweep files; each with its recorded scenario (scenario.json)."""
 
+import json
 import os
 import re
 
@@ -43,7 +44,8 @@ class Results:
                 data = load_json(os.path.join(d, "trials.json"))
                 if isinstance(data, dict) and "per_trial" in data:
                     trial_dirs.add(os.path.abspath(d))
-                    self.trial_sets.append({"dir": d, "data": data, "scenario": find_scenario(d, root), "logs": []})
+                    self.trial_sets.append({"dir": d, "data": data, "scenario": find_scenario(d, root), "logs": [],
+                                            "profile": profile_of_dir(d)})
             for f in sorted(files):
                 if not f.endswith(".json") or f in ("trials.json", "summary.json", "scenario.json"):
                     continue
@@ -116,6 +118,21 @@ def labels_of(ts):
 def is_of(ts, experiment, labels):
     got = labels_of(ts)
     return experiment_of(ts) == experiment and all(str(got.get(k)) == str(v) for k, v in labels.items())
+
+
+def profile_of_dir(d):
+    """The settings profile the set was flown with (`--profile NAME`, recorded as profile=NAME in
+    invocation.json's `set`), or None."""
+    inv = os.path.join(d, "invocation.json")
+    if not os.path.exists(inv):
+        return None
+    try:
+        with open(inv, "r", encoding="utf-8") as fh:
+            sets = json.load(fh).get("set") or []
+    except (OSError, ValueError):
+        return None
+    found = [str(x)[len("profile="):] for x in sets if str(x).startswith("profile=")]
+    return found[-1] if found else None
 
 
 def recorded(ts, *keys):

@@ -14,6 +14,8 @@ from facts import (INFLATION_M, bench_groups, bench_points, box_of, e6_candidate
                    num, ours_trials, own_fit, passes_box, rate_text, same)
 from load import labels_of, recorded, trial_pairs
 
+PAPER_PROFILE = "paper"  # sim/profiles.cpp: the calibrated reproduction (issue 20)
+
 
 def ratios(ts):
     """(e_r, f_r, b_r, sigma) of the set's sampler as recorded (None where not recorded)."""
@@ -190,7 +192,8 @@ def table_rows(res, figures=None):
             f"mean {fmt(metric(t, 'cross_track_mean_m'), 3, ' m')}; min clearance {fmt(metric(t, 'min_clearance_m'), 3, ' m')}")
     else:
         row("e5.detour", NOT_RUN)
-    gaps = res.experiment_sets("e5", obstacle="gaps")
+    # Sets flown with the `paper` profile (issue 20) have their own table (profile_table.py).
+    gaps = [t for t in res.experiment_sets("e5", obstacle="gaps") if t.get("profile") != PAPER_PROFILE]
     if gaps:
         def head_of(t):  # the recorded Standard w_head
             h = recorded(t, "planner", "weights", "standard", "head")
@@ -218,7 +221,7 @@ def table_rows(res, figures=None):
         row("e5.gaps_near", NOT_RUN, inflation_m=INFLATION_M)
     # E6 (III-E): the configurations of e6_candidates (trial sets of e6_* scenarios, else sweep
     # configurations over them), matched on their Agile weights; w_face 10 unless a row says.
-    cands[:] = e6_candidates(res)
+    cands[:] = [c for c in e6_candidates(res) if c["profile"] != PAPER_PROFILE]
     with_logs = [c for c in cands if c["ts"] is not None]
 
     def e6_rate(off, clear, head=None, face=10.0, label_head=False):

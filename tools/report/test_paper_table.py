@@ -83,6 +83,38 @@ class RecognisedByFields(unittest.TestCase):
                               "threat pre-empts the 6D-DWA, avoided without contact")].startswith("evaded in 0 of 1"))
 
 
+class ProfileTable(unittest.TestCase):
+    """Issue 20: sets flown with `--profile paper` (invocation.json) go to the side-by-side table,
+    not the main one, and every numeric figure gets a verdict against our interval."""
+
+    def test_paper_profile_sets_side_by_side_with_verdicts(self):
+        import profile_table
+        with tempfile.TemporaryDirectory() as d:
+            for name, profile, outs in (("faith", "faithful", ["stalled"] * 30),
+                                        ("calib", "paper", ["success"] * 24 + ["collision"] * 6)):
+                write(f"{d}/{name}/trials.json", trials_json(name, "e6", {"geometry": "offcentre"}, outs))
+                write(f"{d}/{name}/scenario.json", {"name": name, "file": "/x/e6_offcentre.yaml", "experiment": "e6",
+                                                      "labels": {"geometry": "offcentre"},
+                                                      "planner": {"weights": {"agile": {"clear": 1.0, "head": 0.0, "face": 10.0}}}})
+                write(f"{d}/{name}/invocation.json", {"scenario_file": "/x/e6_offcentre.yaml", "set": [f"profile={profile}"]})
+            res = Results(d)
+            main = {(r[0], r[1]): r[3] for r in paper_table.table_rows(res)}
+            prof = {(r[0], r[1]): (r[3], r[4]) for r in profile_table.profile_rows(res)}
+        # The main table holds the faithful set only.
+        self.assertEqual(main[("E6 Agile mode", "off-centre: success, w_clear 1, w_head 0")], "0.0 % [0.0, 11.4] (0/30)")
+        faithful, calibrated = prof[("E6 Agile mode", "off-centre: success, w_clear 1, w_head 0")]
+        # 79.3 % against [0, 11.4] %: 67.9 pp above; against 24/30 = 80 % [62.7, 90.5] %: inside.
+        self.assertEqual(faithful, "0/30, 0.0 % [0.0, 11.4]: 67.9 pp above our interval")
+        self.assertEqual(calibrated, "24/30, 80.0 % [62.7, 90.5]: inside our interval")
+        self.assertEqual(prof[("E6 Agile mode", "off-centre: success, w_clear 5 (w_head 0 and 30)")], ("not run", "not run"))
+        self.assertEqual(profile_table.verdict(30, 30, 72.2), "16.4 pp below our interval")
+
+    def test_no_paper_profile_no_table(self):
+        import profile_table
+        with tempfile.TemporaryDirectory() as d:
+            self.assertEqual(profile_table.profile_rows(Results(d)), [])
+
+
 class EvasionFacts(unittest.TestCase):
     def test_read_from_the_log_schema_fields(self):
         recs = [

@@ -28,9 +28,11 @@ struct LocalMapParams {
   //! KD-tree, and points outside the box still count (DistanceFieldParams::clip_to_box), so
   //! decisions never depend on it: only the build time (cells ~ extent^3) and the fallbacks do.
   double field_half_extent_m = 3.0;
-  //! Rebuild in a background thread and swap it in when ready. The old local set stays in
-  //! use meanwhile; only if the vehicle gets background_slack_m beyond refresh_distance_m
-  //! before the new one is ready does update() wait for it.
+  //! Rebuild in a background thread; the old local set stays in use meanwhile. The new one
+  //! is swapped in when the vehicle is background_slack_m / 2 from where the build started
+  //! (waiting for it if it is not ready: the swap point depends on the trajectory only, so
+  //! every run of a flight uses the same local sets), or at once if the vehicle gets
+  //! background_slack_m beyond refresh_distance_m.
   bool background = true;
   double background_slack_m = 0.5;
   //! Query balls centred within this of the vehicle see every static point (class LocalMap).
@@ -77,6 +79,7 @@ class LocalMap {
   std::shared_ptr<KdTreeMap> global_;
   std::shared_ptr<const DistanceQuery> local_;
   std::future<Built> pending_;
+  Vec3 pending_at_W_ = Vec3::Zero();  // where the pending build was started
   Vec3 center_W_ = Vec3::Zero();
   bool initialised_ = false;
   std::size_t rebuilds_ = 0, waits_ = 0;

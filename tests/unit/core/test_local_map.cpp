@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <random>
+#include <thread>
 
 #include "omnidwa/local_map.hpp"
 #include "omnidwa_test_support.hpp"
@@ -23,6 +25,31 @@ TEST(LocalMap, KeepsPointsWithinRadiusAndRefreshesOnMotion) {
   EXPECT_EQ(map.local().size(), 7u);
   EXPECT_NEAR(map.local().points().front().x(), 1.5, 0);
   EXPECT_EQ(map.rebuilds(), 2u);
+}
+
+// A background build is swapped in where the trajectory says (half the slack past the point it
+// started), never when the thread happens to finish: the same updates give the same centres,
+// whether the build is slow or fast (here: a first update long after the build finished).
+TEST(LocalMap, BackgroundSwapPointDependsOnTheTrajectoryOnly) {
+  std::vector<Vec3> pts;
+  for (int i = -40; i <= 40; ++i) pts.emplace_back(0.5 * i, 0, 0);
+  LocalMapParams lp{.radius_m = 3.0, .refresh_distance_m = 0.5};
+  ASSERT_TRUE(lp.background);
+  const auto centres = [&](bool pause) {
+    LocalMap map(pts, lp);
+    std::vector<double> c;
+    for (int i = 0; i <= 40; ++i) {
+      map.update(Vec3(0.05 * i, 0, 0));
+      if (pause) std::this_thread::sleep_for(std::chrono::milliseconds(2));  // every build done by the next update
+      c.push_back(map.center_W().x());
+    }
+    return c;
+  };
+  const auto fast = centres(false), slow = centres(true);
+  EXPECT_EQ(fast, slow);
+  // Started at x = 0.55 (moved > 0.5), swapped in at x = 0.8 (0.25 = slack / 2 later).
+  EXPECT_DOUBLE_EQ(slow[15], 0.0);
+  EXPECT_DOUBLE_EQ(slow[16], 0.55);
 }
 
 TEST(LocalMap, LocalQueriesEqualGlobalWithinExactReach) {
