@@ -32,7 +32,8 @@
 #                      E4  20 trials
 #                      E5  10 trials per scenario (also per gap scenario)
 #                      E6  22 sets: 30 trials per shipped scenario, 20 per weight variant,
-#                          and the paper's 12 with the `paper` profile, 30 trials each
+#                          and the paper's 12 with the `paper` profile and with the shipped
+#                          defaults, 30 trials each (E5 gaps too, 10 each)
 #                      E7  20 trials per e7 scenario, 10 of e8
 #   full             3 trials per E3 configuration (shard E3 across machines instead,
 #                    docs/experiments.md), 50 trials per E2 configuration and of E4, 30 per E5
@@ -146,9 +147,10 @@ if wants e5; then
     n="${n_e5}"
     [[ "${f}" == *gaps* ]] && n="${n_gaps}"
     run "${omnidwa}" trials "${f}" -n "${n}" -j "${jobs}" "${faithful[@]}" --out "${out}/e5/$(basename "${f}" .yaml)"
-    if [[ "${f}" == *gaps* ]]; then  # and with the `paper` profile (issue 20)
+    if [[ "${f}" == *gaps* ]]; then  # and with the `paper` profile (issue 20) and the shipped defaults
       b="$(basename "${f}" .yaml)"
       run "${omnidwa}" trials "${f}" -n "${n}" -j "${jobs}" --profile paper --set "name=${b}_paper" --out "${out}/e5/${b}_paper"
+      run "${omnidwa}" trials "${f}" -n "${n}" -j "${jobs}" --set "name=${b}_defaults" --out "${out}/e5/${b}_defaults"
     fi
   done
 fi
@@ -189,10 +191,13 @@ if wants e6; then
     e6_run "${n_e6_var}" "${src}" "e6_${geo}_clear0.1_head30" "clear=0.1" "head=30"
     # The paper's grid again with the `paper` profile (issue 20: the faithful profile with the
     # unstated settings that reproduce the paper best; docs/experiments.md "Calibration").
-    e6_profile=(--profile paper)
+    # And with the shipped defaults (no profile), for the same side-by-side table.
     for c in 1 2 5; do
       for h in 30 0; do
+        e6_profile=(--profile paper)
         e6_run "${n_e6}" "${src}" "e6_${geo}_paper_clear${c}_head${h}" "clear=${c}" "head=${h}"
+        e6_profile=()
+        e6_run "${n_e6}" "${src}" "e6_${geo}_defaults_clear${c}_head${h}" "clear=${c}" "head=${h}"
       done
     done
     e6_profile=("${faithful[@]}")

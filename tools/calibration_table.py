@@ -178,7 +178,7 @@ def plot(e6, png):
               (("centred", 1, 0), 41.4, "tab:green", "centred, w_clear 1, w_head 0")]
     fig, axes = plt.subplots(2, 3, figsize=(15, 8.5), sharey=True)
     for ax, (prefix, label, base_v) in zip(axes.flat, GROUPS):
-        facs = [("base", base_v)] + [(f, factor_value(f, prefix)) for f in e6 if f.startswith(prefix)]
+        facs = [("base", base_v)] + [(f, factor_value(f, prefix)) for f in e6 if f.startswith(prefix) and "+" not in f]
         facs = sorted((f, v) for f, v in facs if f in e6)
         facs.sort(key=lambda fv: fv[1])
         for key, paper, col, name in series:

@@ -172,3 +172,6 @@ set_tests_properties(report.trials_json_only_json PROPERTIES FIXTURES_REQUIRED r
 add_test(NAME report.sweep_bad_grid_fails
   COMMAND $<TARGET_FILE:omnidwa_cli> sweep ${omnidwa_report_inputs}/short.yaml --grid goal=10:x:5 --no-cache)
 set_tests_properties(report.sweep_bad_grid_fails PROPERTIES PASS_REGULAR_EXPRESSION "token 'goal=10:x:5'")
+# Issue 20: the calibration study's table (tools/calibration_table.py): verdicts against the
+# Wilson interval, pooling, ranking, E5 gap passes from logs, the empty-folder error.
+add_test(NAME calibration.table COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/test_calibration_table.py)

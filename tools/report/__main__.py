@@ -102,13 +102,15 @@ def main(argv):
         lines.append(f"| {exp} | {what} | {paper} | {ours} |")
     prof = profile_rows(res)
     if prof:
-        lines += ["", "## E5 and E6: the faithful profile and the `paper` profile (issue 20)", "",
+        lines += ["", "## E5 and E6: the faithful profile, the `paper` profile and the shipped defaults (issue 20)", "",
                   "The `paper` profile (sim/profiles.cpp; docs/experiments.md, \"Calibration\") is the faithful",
-                  "profile with the unstated settings that reproduce the paper best. Each cell: successes, rate",
-                  "[95 % Wilson], and where the paper's figure lies against that interval.", "",
-                  "| experiment | metric | paper | ours (faithful) | ours (`paper` profile) |", "| --- | --- | --- | --- | --- |"]
-        for exp, what, paper, faithful, calibrated in prof:
-            lines.append(f"| {exp} | {what} | {paper} | {faithful} | {calibrated} |")
+                  "profile with the unstated settings that reproduce the paper best; the shipped defaults are what",
+                  "we fly (the paper's weights here). Each cell: successes, rate [95 % Wilson], and where the",
+                  "paper's figure lies against that interval.", "",
+                  "| experiment | metric | paper | ours (faithful) | ours (`paper` profile) | ours (shipped defaults) |",
+                  "| --- | --- | --- | --- | --- | --- |"]
+        for exp, what, paper, faithful, calibrated, defaults in prof:
+            lines.append(f"| {exp} | {what} | {paper} | {faithful} | {calibrated} | {defaults} |")
     if res.trial_sets:
         lines += ["", "## Trial sets", "",
                   "| scenario | trials | success (95 % Wilson) | outcomes s/c/t/st/b | cross-track mean [m] | heading [deg] | look-ahead [deg] | min clearance [m] |",

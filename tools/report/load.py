@@ -122,7 +122,8 @@ def is_of(ts, experiment, labels):
 
 def profile_of_dir(d):
     """The settings profile the set was flown with (`--profile NAME`, recorded as profile=NAME in
-    invocation.json's `set`), or None."""
+    invocation.json's `set`); "" when its invocation.json names none (the shipped defaults);
+    None when there is no invocation.json (taken as faithful, like results from before)."""
     inv = os.path.join(d, "invocation.json")
     if not os.path.exists(inv):
         return None
@@ -132,7 +133,13 @@ def profile_of_dir(d):
     except (OSError, ValueError):
         return None
     found = [str(x)[len("profile="):] for x in sets if str(x).startswith("profile=")]
-    return found[-1] if found else None
+    return found[-1] if found else ""
+
+
+def is_faithful(profile):
+    """A set of the paper-vs-ours table: flown with the faithful profile (or recorded before
+    profiles were)."""
+    return profile is None or profile == "faithful"
 
 
 def recorded(ts, *keys):

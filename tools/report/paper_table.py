@@ -12,9 +12,7 @@ import numpy as np
 from common import NOT_RUN, fmt, metric, name_of_set, per_trial_values
 from facts import (INFLATION_M, bench_groups, bench_points, box_of, e6_candidates, e6_match, evasion_facts, gap_passes,
                    num, ours_trials, own_fit, passes_box, rate_text, same)
-from load import labels_of, recorded, trial_pairs
-
-PAPER_PROFILE = "paper"  # sim/profiles.cpp: the calibrated reproduction (issue 20)
+from load import is_faithful, labels_of, recorded, trial_pairs
 
 
 def ratios(ts):
@@ -192,8 +190,9 @@ def table_rows(res, figures=None):
             f"mean {fmt(metric(t, 'cross_track_mean_m'), 3, ' m')}; min clearance {fmt(metric(t, 'min_clearance_m'), 3, ' m')}")
     else:
         row("e5.detour", NOT_RUN)
-    # Sets flown with the `paper` profile (issue 20) have their own table (profile_table.py).
-    gaps = [t for t in res.experiment_sets("e5", obstacle="gaps") if t.get("profile") != PAPER_PROFILE]
+    # The faithful sets only: those flown with the `paper` profile or the shipped defaults have
+    # their own table (profile_table.py).
+    gaps = [t for t in res.experiment_sets("e5", obstacle="gaps") if is_faithful(t.get("profile"))]
     if gaps:
         def head_of(t):  # the recorded Standard w_head
             h = recorded(t, "planner", "weights", "standard", "head")
@@ -221,7 +220,7 @@ def table_rows(res, figures=None):
         row("e5.gaps_near", NOT_RUN, inflation_m=INFLATION_M)
     # E6 (III-E): the configurations of e6_candidates (trial sets of e6_* scenarios, else sweep
     # configurations over them), matched on their Agile weights; w_face 10 unless a row says.
-    cands[:] = [c for c in e6_candidates(res) if c["profile"] != PAPER_PROFILE]
+    cands[:] = [c for c in e6_candidates(res) if is_faithful(c["profile"])]
     with_logs = [c for c in cands if c["ts"] is not None]
 
     def e6_rate(off, clear, head=None, face=10.0, label_head=False):

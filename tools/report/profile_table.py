@@ -1,17 +1,19 @@
-"""The paper's numeric E5 / E6 figures against our runs in the faithful profile and in the
-`paper` profile (issue 20, sim/profiles.cpp), side by side, each with its verdict: "inside our
-interval" when the paper's figure lies in our 95 % Wilson interval, else how far (percentage
-points) it lies below or above it. A set's profile is the `--profile` it was flown with
-(load.profile_of_dir); sets without one count as faithful (scripts/paper.sh flies every
-reproduction set with one). E6 sets are matched on their recorded Agile weights (w_face 10),
+"""The paper's numeric E5 / E6 figures against our runs with the faithful profile, the `paper`
+profile (issue 20, sim/profiles.cpp) and the shipped defaults, side by side, each with its
+verdict: "inside our interval" when the paper's figure lies in our 95 % Wilson interval, else
+how far (percentage points) it lies below or above it. A set's profile is the `--profile` it
+was flown with (load.profile_of_dir): "faithful" (or no invocation.json), "paper", or none
+given (the shipped defaults). E6 sets are matched on their recorded Agile weights (w_face 10),
 E5 gap sets on their recorded Standard w_head; a figure stated for both w_head (or for every
 configuration) pools the matching sets."""
 
 from common import wilson
 from facts import e6_candidates, e6_match, gap_passes
-from load import recorded
+from load import is_faithful, recorded
 
 PAPER_PROFILE = "paper"
+# The three columns: which sets each holds, by their recorded profile.
+COLUMNS = [is_faithful, lambda p: p == PAPER_PROFILE, lambda p: p == ""]
 
 # (experiment, what, the paper's figure as printed, its value in %, how to find our sets)
 E6_FIGURES = [
@@ -51,8 +53,8 @@ def _head_of(t):
 
 
 def profile_rows(res):
-    """[(experiment, what, paper, ours faithful, ours `paper` profile)]; [] when no set was flown
-    with the `paper` profile."""
+    """[(experiment, what, paper, ours faithful, ours `paper` profile, ours shipped defaults)]; []
+    when no set was flown with the `paper` profile."""
     cands = e6_candidates(res)
     gaps = res.experiment_sets("e5", obstacle="gaps")
     if not any(c["profile"] == PAPER_PROFILE for c in cands) and not any(t.get("profile") == PAPER_PROFILE for t in gaps):
@@ -60,8 +62,8 @@ def profile_rows(res):
     rows = []
     for exp, what, paper, pct, (off, clear, head) in E6_FIGURES:
         cells = []
-        for want in (False, True):
-            found = [c for c in e6_match(cands, off, clear, head) if (c["profile"] == PAPER_PROFILE) == want]
+        for member in COLUMNS:
+            found = [c for c in e6_match(cands, off, clear, head) if member(c["profile"])]
             if head is not None:
                 found = found[:1]
             else:  # one set per w_head
@@ -70,17 +72,17 @@ def profile_rows(res):
                     by_head.setdefault(c["head"], c)
                 found = list(by_head.values())
             cells.append(cell(sum(c["succ"] for c in found), sum(c["n"] for c in found), pct))
-        rows.append((exp, what, paper, cells[0], cells[1]))
+        rows.append((exp, what, paper, *cells))
     for what, paper, pct, which, heads in GAP_FIGURES:
         cells = []
-        for want in (False, True):
+        for member in COLUMNS:
             k = n = 0
             for t in gaps:
-                if (t.get("profile") == PAPER_PROFILE) != want or _head_of(t) not in heads:
+                if not member(t.get("profile")) or _head_of(t) not in heads:
                     continue
                 n1, n2, m = gap_passes(t)
                 k += n1 if which == 1 else n2
                 n += m
             cells.append(cell(k, n, pct))
-        rows.append(("E5 slot gaps", what, paper, cells[0], cells[1]))
+        rows.append(("E5 slot gaps", what, paper, *cells))
     return rows

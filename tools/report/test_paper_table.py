@@ -91,22 +91,25 @@ class ProfileTable(unittest.TestCase):
         import profile_table
         with tempfile.TemporaryDirectory() as d:
             for name, profile, outs in (("faith", "faithful", ["stalled"] * 30),
-                                        ("calib", "paper", ["success"] * 24 + ["collision"] * 6)):
+                                        ("calib", "paper", ["success"] * 24 + ["collision"] * 6),
+                                        ("dflt", None, ["success"] * 30)):
                 write(f"{d}/{name}/trials.json", trials_json(name, "e6", {"geometry": "offcentre"}, outs))
                 write(f"{d}/{name}/scenario.json", {"name": name, "file": "/x/e6_offcentre.yaml", "experiment": "e6",
                                                       "labels": {"geometry": "offcentre"},
                                                       "planner": {"weights": {"agile": {"clear": 1.0, "head": 0.0, "face": 10.0}}}})
-                write(f"{d}/{name}/invocation.json", {"scenario_file": "/x/e6_offcentre.yaml", "set": [f"profile={profile}"]})
+                write(f"{d}/{name}/invocation.json", {"scenario_file": "/x/e6_offcentre.yaml",
+                                                       "set": [f"profile={profile}"] if profile else ["name=" + name]})
             res = Results(d)
             main = {(r[0], r[1]): r[3] for r in paper_table.table_rows(res)}
-            prof = {(r[0], r[1]): (r[3], r[4]) for r in profile_table.profile_rows(res)}
-        # The main table holds the faithful set only.
+            prof = {(r[0], r[1]): r[3:] for r in profile_table.profile_rows(res)}
+        # The main table holds the faithful set only (not the paper profile's, not the defaults').
         self.assertEqual(main[("E6 Agile mode", "off-centre: success, w_clear 1, w_head 0")], "0.0 % [0.0, 11.4] (0/30)")
-        faithful, calibrated = prof[("E6 Agile mode", "off-centre: success, w_clear 1, w_head 0")]
+        faithful, calibrated, defaults = prof[("E6 Agile mode", "off-centre: success, w_clear 1, w_head 0")]
         # 79.3 % against [0, 11.4] %: 67.9 pp above; against 24/30 = 80 % [62.7, 90.5] %: inside.
         self.assertEqual(faithful, "0/30, 0.0 % [0.0, 11.4]: 67.9 pp above our interval")
         self.assertEqual(calibrated, "24/30, 80.0 % [62.7, 90.5]: inside our interval")
-        self.assertEqual(prof[("E6 Agile mode", "off-centre: success, w_clear 5 (w_head 0 and 30)")], ("not run", "not run"))
+        self.assertEqual(defaults, "30/30, 100.0 % [88.6, 100.0]: 9.3 pp below our interval")
+        self.assertEqual(prof[("E6 Agile mode", "off-centre: success, w_clear 5 (w_head 0 and 30)")], ("not run",) * 3)
         self.assertEqual(profile_table.verdict(30, 30, 72.2), "16.4 pp below our interval")
 
     def test_no_paper_profile_no_table(self):

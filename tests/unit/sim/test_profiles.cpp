@@ -1,6 +1,8 @@
 // Scenario profiles (sim/profiles.hpp): `profile: NAME` / `--profile NAME` fills in the settings
 // a scenario does not give; the file and --set win; an unknown name is an error naming it.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <gmock/gmock.h>
 
 #include <fstream>
@@ -69,6 +71,26 @@ TEST(ScenarioProfiles, FaithfulTurnsEveryIssue13OptionOff) {
     EXPECT_EQ(s.evasion.choice, EvasionChoice::First);
     EXPECT_FALSE(s.recovery.enabled);
   }
+}
+
+// paper = every faithful setting plus the calibrated O_u voxel (issue 20); the file still wins.
+TEST(ScenarioProfiles, PaperIsFaithfulPlusTheCalibratedVoxel) {
+  const auto* f = sim::find_profile("faithful");
+  const auto* p = sim::find_profile("paper");
+  ASSERT_NE(f, nullptr);
+  ASSERT_NE(p, nullptr);
+  for (auto kv : f->settings) EXPECT_NE(std::find(p->settings.begin(), p->settings.end(), kv), p->settings.end()) << kv;
+  EXPECT_EQ(p->settings.size(), f->settings.size() + 1);
+  const auto s = sim::parse_scenario_yaml(base_text(), "t.yaml", ".", {"profile=paper"});
+  EXPECT_EQ(s.profile, "paper");
+  EXPECT_EQ(s.perception.unknown.memory, ObstacleMemory::Ttl);
+  EXPECT_FALSE(s.recovery.enabled);
+  EXPECT_DOUBLE_EQ(s.perception.unknown.voxel_size_m, 0.25);
+  const auto own = sim::parse_scenario_yaml(base_text() + "perception: {unknown: {voxel_size_m: 0.2}}\n", "t.yaml", ".",
+                                            {"profile=paper"});
+  EXPECT_DOUBLE_EQ(own.perception.unknown.voxel_size_m, 0.2);
+  const auto none = sim::parse_scenario_yaml(base_text(), "t.yaml", ".", {"profile=faithful"});
+  EXPECT_DOUBLE_EQ(none.perception.unknown.voxel_size_m, 0.1);
 }
 
 TEST(ScenarioProfiles, TheFileAndSetWinOverTheProfile) {

@@ -8,6 +8,9 @@
 //             window's braking, no threat memory, the paper's facing rule, braking checked at once
 //             after an evasion. This is the configuration scripts/paper.sh's reproduction was
 //             measured with (docs/experiments.md); the shipped defaults are safer.
+//   paper     faithful plus the settings the paper does not state that reproduce its figures
+//             best (issue 20's calibration study, scripts/calibrate.sh; docs/experiments.md
+//             "Calibration"): for reproduction only, not for flying.
 #include <string>
 #include <string_view>
 #include <vector>
