@@ -122,6 +122,9 @@ fi
 
 # ---- what a real machine has and a bare debootstrap root may lack
 [[ -s "${work_root}/etc/resolv.conf" ]] || cp -L /etc/resolv.conf "${work_root}/etc/resolv.conf"
+# debootstrap writes no /etc/hosts; an installed Debian has one (ROS resolves `localhost`).
+grep -qs '^127\.0\.0\.1[[:space:]].*\blocalhost\b' "${work_root}/etc/hosts" ||
+  printf '127.0.0.1\tlocalhost\n::1\tlocalhost ip6-localhost ip6-loopback\n' >>"${work_root}/etc/hosts"
 if [[ ${in_place} == 0 && -f /etc/apt/sources.list.d/debian.sources &&
       ! -e "${work_root}/etc/apt/sources.list.d/debian.sources" ]]; then
   # Like an installed Debian 12 (or the debian:bookworm image): main + updates + security.
