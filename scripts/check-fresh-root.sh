@@ -158,8 +158,9 @@ if [[ ${ros} == 1 ]]; then
   steps+=(ros)
   command[test]="scripts/test.sh --ros" label[test]="scripts/test.sh --ros" label[ros]="roslaunch sim.launch"
   # The README's ROS promise: after install-deps.sh --ros (run by test.sh --ros) and the build,
-  # sim.launch flies the default scenario; omnidwa_sim (required) ends roslaunch at the goal.
-  command[ros]="source build/ros/setup.sh && timeout 300 roslaunch omnidwa_ros sim.launch real_time_factor:=0 2>&1 | tee /tmp/ros-fly.log && grep -q 'reports GoalReached at t=.*collisions 0' /tmp/ros-fly.log"
+  # sim.launch flies the default scenario; with exit_at_end omnidwa_sim (required) ends
+  # roslaunch at the goal, and the sim's verdict is in roslaunch's output (output="screen").
+  command[ros]="source build/ros/setup.sh && timeout 300 roslaunch omnidwa_ros sim.launch real_time_factor:=0 exit_at_end:=true >/tmp/ros-fly.log 2>&1; cat /tmp/ros-fly.log; grep -q 'reports GoalReached at t=.*collisions 0' /tmp/ros-fly.log"
 fi
 for step in "${steps[@]}"; do
   stage "chroot: ${label[${step}]} (log: ${logs}/${step}.log)"

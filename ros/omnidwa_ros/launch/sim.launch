@@ -10,6 +10,8 @@
   <!-- lockstep:=false cycle_trigger:=timer flies like a real vehicle: the planner on its timer,
        the sim free-running at real_time_factor (results then depend on timing) -->
   <arg name="cycle_trigger" default="odometry"/>
+  <!-- exit_at_end:=true ends omnidwa_sim (and so the launch) at the goal or the timeout -->
+  <arg name="exit_at_end" default="false"/>
   <include file="$(find omnidwa_ros)/launch/planner.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="overrides" value="$(arg overrides)"/>
@@ -22,6 +24,7 @@
     <rosparam param="overrides" subst_value="true">$(arg overrides)</rosparam>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="exit_at_end" value="$(arg exit_at_end)"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find omnidwa_ros)/rviz/omnidwa.rviz"/>
 </launch>

@@ -137,10 +137,15 @@ class PlannerNode {
 
   void on_odometry(const nav_msgs::Odometry::ConstPtr& msg) {
     const double t = msg->header.stamp.toSec();
-    // The watchdog's time of this odometry: its receipt, or its stamp when that is later by
-    // less than the timeout (simulated time: the /clock tick may be processed after it).
+    // The watchdog's time of this odometry: its receipt, or its stamp when that is later
+    // (simulated time: this node's /clock may lag the simulator's stamps, by more than the
+    // timeout on a loaded machine, and a lagging clock must not make fresh odometry look old),
+    // but at most kMaxStampLead_s ahead (a stamp far in the future cannot silence the watchdog
+    // for longer than that).
     const ros::Time rx = ros::Time::now();
-    last_odom_rx_ = msg->header.stamp > rx && (msg->header.stamp - rx).toSec() < odom_timeout_s_ ? msg->header.stamp : rx;
+    ros::Time when = rx;
+    if (msg->header.stamp > rx) when = std::min(msg->header.stamp, rx + ros::Duration(kMaxStampLead_s));
+    last_odom_rx_ = std::max(last_odom_rx_, when);
     odom_received_ = true;
     clear_fault("odometry_timeout");
     PoseD T = to_pose(msg->pose.pose);
@@ -456,6 +461,7 @@ class PlannerNode {
   bool odom_twist_in_world_ = false, trigger_on_odometry_ = false, drop_nan_points_ = false, sync_threats_ = false;
   bool publish_markers_ = true, paused_ = false;
   double odom_timeout_s_ = 0.5, cloud_max_age_s_ = 0.5, period_s_ = 0.1;
+  static constexpr double kMaxStampLead_s = 10.0;
   std::map<std::string, std::string> faults_;
   bool odom_received_ = false, odom_valid_ = false, pending_cycle_ = false;
   ros::Time last_odom_rx_, odom_stamp_;

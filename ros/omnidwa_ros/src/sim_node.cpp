@@ -61,6 +61,7 @@ class SimNode {
     pnh_.param("real_time_factor", real_time_factor_, 0.0);
     pnh_.param("publish_path", publish_path_, true);
     pnh_.param("stop_at_goal", stop_at_goal_, true);
+    pnh_.param("exit_at_end", exit_at_end_, false);
     pnh_.param("wait_for_start", wait_for_start_, false);
     sim_ = std::make_unique<SimBridge>(scenario, overrides, cache_dir, seed);
 
@@ -124,6 +125,11 @@ class SimNode {
       }
     }
     if (sim_->step_index() > sim_->max_steps()) ROS_WARN("omnidwa_sim: simulation.timeout_s reached");
+    if (exit_at_end_) {  // scripted runs: the node ends, and with it a launch that requires it
+      publish_status(sim_->time_s());
+      ros::spinOnce();
+      return;
+    }
     // Keep the final state on the topics (latched path/world) until shut down.
     while (ros::ok()) {
       publish_status(sim_->time_s());
@@ -332,6 +338,7 @@ class SimNode {
   tf2_ros::StaticTransformBroadcaster static_tf_;
   std::string world_frame_, body_frame_, camera_frame_;
   bool lockstep_ = true, publish_path_ = true, stop_at_goal_ = true, goal_reached_ = false, collision_logged_ = false;
+  bool exit_at_end_ = false;
   double lockstep_timeout_s_ = 10.0, real_time_factor_ = 0.0;
   geometry_msgs::TwistStamped last_cmd_;
   bool have_cmd_ = false;
