@@ -35,6 +35,7 @@ add_library(omnidwa_core
   src/blockage.cpp
   src/autonomy_stack.cpp
   src/state_prediction.cpp
+  src/disturbance_observer.cpp
   src/tracking.cpp
   src/config/schema.cpp
   src/threat_memory.cpp

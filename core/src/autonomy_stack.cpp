@@ -25,7 +25,8 @@ AutonomyStack::AutonomyStack(AutonomyStackConfig config, LocalMap& static_map, s
       rng_(seed),
       memory_(config_.supervisor.memory),
       observed_(config_.observed),
-      recovery_(config_.recovery) {}
+      recovery_(config_.recovery),
+      disturbance_(config_.prediction.disturbance) {}
 
 AutonomyStack::AutonomyStack(AutonomyStackConfig config, std::vector<Vec3> static_points_W, LocalMapParams map_params,
                              std::uint64_t seed)
@@ -38,7 +39,8 @@ AutonomyStack::AutonomyStack(AutonomyStackConfig config, std::vector<Vec3> stati
       rng_(seed),
       memory_(config_.supervisor.memory),
       observed_(config_.observed),
-      recovery_(config_.recovery) {}
+      recovery_(config_.recovery),
+      disturbance_(config_.prediction.disturbance) {}
 
 AutonomyStack::~AutonomyStack() = default;
 
@@ -112,6 +114,9 @@ CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& odometry) { ret
 CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& measured, double t_odometry_s) {
   // Issue 15: the odometry watchdog, then latency compensation (state_prediction.hpp).
   const StatePredictionParams& pr = config_.prediction;
+  const bool compensate = pr.disturbance.compensation;
+  if (compensate) disturbance_.update(t_odometry_s, measured, sent_, pr.latency_s);
+  record_.disturbance_W.reset();
   const double age_s = t_s - t_odometry_s;
   odometry_lost_ = !(age_s <= pr.odometry_timeout_s && age_s >= -1e-9);  // NaN or a future stamp: lost too
   if (odometry_lost_ && pr.odometry_loss == OdometryLoss::Brake) {
@@ -126,6 +131,7 @@ CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& measured, doubl
     out.message = "odometry lost: the newest is " + format_number(age_s) + " s old (robustness.odometry_timeout_s " +
                   format_number(pr.odometry_timeout_s) + " s): braking to a hover (zero twist) until it returns";
     commands_.push(t_s, out.command);
+    if (compensate) sent_.push(t_s, out.command);
     planned_state_ = measured;
     record_.planning_time_s = 0.0;
     record_.t = t_s;
@@ -220,7 +226,12 @@ CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& measured, doubl
     if (recovery_.blocked() && record_.out.state != SupervisorState::Stalled)
       supervisor_.block(t_plan, odometry, recovery_.blocked_reason(), record_.out);
   }
-  commands_.push(t_s, record_.out.command);
+  commands_.push(t_s, record_.out.command);  // the prediction: the vehicle flies what was planned
+  if (compensate) {  // disturbance compensation: send the planned twist minus the estimated offset
+    record_.out.command = disturbance_.compensate(record_.out.command, odometry.T_W_B.q_W_B, config_.vehicle.limits);
+    sent_.push(t_s, record_.out.command);
+    record_.disturbance_W = disturbance_.compensation_W();
+  }
   record_.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   record_.t = t_s;
   record_.state = measured;

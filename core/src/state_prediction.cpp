@@ -17,6 +17,7 @@ const char* to_string(OdometryLoss a) {
 
 std::vector<std::string> StatePredictionParams::validate() const {
   std::vector<std::string> p = config::range_problems(*this, "robustness");
+  for (auto& e : disturbance.validate()) p.push_back(std::move(e));
   if (!(std::isfinite(latency_s) && latency_s >= 0.0 && latency_s <= 10.0))
     p.push_back("robustness.latency_s must be in [0, 10], got " + format_number(latency_s));
   return p;

@@ -156,6 +156,7 @@ Json cycle_json(const CycleRecord& c) {
   r.set("threats", c.threats);
   r.set("unknown_points", c.unknown_points);
   r.set("planning_time_ms", c.planning_time_s * 1e3);
+  if (c.disturbance_W) r.set("disturbance_mps", vec3(*c.disturbance_W));
   if (c.cross_track_m) r.set("cross_track_m", *c.cross_track_m);
   if (c.clearance_m) r.set("clearance_m", *c.clearance_m);
   r.set("local_map_points", c.local_map_points);

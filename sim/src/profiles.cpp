@@ -22,6 +22,7 @@ const std::vector<ScenarioProfile>& scenario_profiles() {
            "robustness.latency_compensation=false",  // issue 15: plan from the odometry as it comes
            "robustness.odometry_loss=continue",      // issue 15: no odometry watchdog
            "perception.unknown.confirm_frames=1",    // issue 15: one frame puts a voxel in O_u
+           "robustness.disturbance.compensation=false",  // issue 15: the command is sent as planned
        }},
   };
   return profiles;

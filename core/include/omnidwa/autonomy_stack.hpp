@@ -37,6 +37,12 @@
 //     and the time t + latency_s: the command is planned for when it takes effect. Every
 //     command is remembered (CommandHistory) for the prediction. With latency_s 0 and fresh
 //     odometry the order above is exact.
+//   prediction.disturbance.compensation (disturbance_observer.hpp, issue 15): at the start of
+//     plan(), DisturbanceObserver::update(t_odometry, odometry, the commands sent); at the
+//     end, the command (planned by the supervisor, remembered for the prediction as planned)
+//     is sent minus the estimated offset (DisturbanceObserver::compensate, at the planned
+//     state's attitude) and CycleRecord::disturbance_W is set. An estimate within the dead
+//     band sends the planned command bit for bit. The brake of a lost odometry is not changed.
 //   supervisor.threat_memory (threat_memory.hpp): in plan(), after step 3, ThreatMemory::
 //     update(t, threats, position) -> the supervisor gets the reported AND the remembered
 //     threats; the DWA's hard O_u set (Obstacles::unknown) becomes O_u plus the threats'
@@ -63,6 +69,7 @@
 
 #include "omnidwa/cycle_record.hpp"
 #include "omnidwa/depth_frame.hpp"
+#include "omnidwa/disturbance_observer.hpp"
 #include "omnidwa/evasion.hpp"
 #include "omnidwa/facing_rule.hpp"
 #include "omnidwa/global_path.hpp"
@@ -143,6 +150,8 @@ class AutonomyStack {
   CycleRecord& plan(double t_s, const VehicleState& odometry, double t_odometry_s);
   //! Whether the last plan() found the odometry lost (and, with Brake, commanded zero).
   bool odometry_lost() const { return odometry_lost_; }
+  //! The disturbance estimate (prediction.disturbance).
+  const DisturbanceObserver& disturbance_observer() const { return disturbance_; }
   //! The state the last plan() planned from (the odometry, or its prediction).
   const VehicleState& planned_state() const { return planned_state_; }
 
@@ -204,8 +213,11 @@ class AutonomyStack {
   PathRecovery* path_recovery_ = nullptr;
   std::uint64_t mission_id_ = 0;
   // state prediction (issue 15)
-  CommandHistory commands_;
+  CommandHistory commands_;  // the commands planned (what the prediction assumes is flown)
   VehicleState planned_state_;
+  // disturbance compensation (issue 15)
+  DisturbanceObserver disturbance_;
+  CommandHistory sent_;  // the commands sent (planned minus the compensation)
   bool odometry_lost_ = false;
 };
 

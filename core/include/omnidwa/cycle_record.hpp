@@ -27,6 +27,9 @@ struct CycleRecord {
   //! (the ones eqs. 7-9 see) and the "ahead" axis d (W, unit; zero when undefined). Written when set.
   std::optional<std::size_t> relevant_unknown_points;
   Vec3 facing_axis_W = Vec3::Zero();
+  //! robustness.disturbance.compensation on: the velocity offset subtracted from the planned
+  //! command this cycle [m/s, W] (zero within the dead band; out.command is the command sent).
+  std::optional<Vec3> disturbance_W;
   //! Known to a simulator only (the stack leaves them empty; written when set):
   std::optional<double> cross_track_m;  //!< distance of the vehicle to the path [m]
   std::optional<double> clearance_m;    //!< ground-truth minimum clearance since the last cycle [m]

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "omnidwa/disturbance_observer.hpp"
 #include "omnidwa/geometry.hpp"
 #include "omnidwa/planner.hpp"
 
@@ -42,6 +43,9 @@ struct StatePredictionParams {
   //! Odometry older than this at a planning cycle counts as lost [s].
   double odometry_timeout_s = 0.3;
   OdometryLoss odometry_loss = OdometryLoss::Brake;
+  //! Disturbance compensation (disturbance_observer.hpp): the scenario block
+  //! robustness.disturbance.
+  DisturbanceParams disturbance;
   std::vector<std::string> validate() const;
 };
 

@@ -8,6 +8,24 @@
 namespace omnidwa {
 
 template <class V>
+void describe(DisturbanceParams& c, V& v) {
+  using config::Range;
+  v.flag("compensation", c.compensation,
+         "estimate the velocity offset an external force (wind) causes from the odometry and the commands sent (a "
+         "first-order velocity loop), and send the planned command minus it, so the vehicle flies the rollout the "
+         "planner checked; off: the paper");
+  v.number("tracking_time_constant_s", c.tracking_time_constant_s, Range::in(1e-3, 10.0), "s",
+           "the time constant of the vehicle's velocity loop (the simulator's controller: 1/7 s)");
+  v.number("deadband_mps", c.deadband_mps, Range::in(0.0, 10.0), "m/s",
+           "an estimated offset up to this is not compensated (model error, odometry noise); above it, the excess");
+  v.number("filter_gain", c.filter_gain, Range::positive_at_most(1.0), "",
+           "weight of the newest estimate in the low-pass filter (1 = none)");
+  v.number("max_mps", c.max_mps, Range::in(0.0, 10.0), "m/s", "the largest compensation");
+  v.number("max_gap_s", c.max_gap_s, Range::positive_at_most(1e3), "s",
+           "odometry messages further apart than this restart the estimate");
+}
+
+template <class V>
 void describe(StatePredictionParams& c, V& v) {
   using config::Range;
   v.flag("latency_compensation", c.latency_compensation,
@@ -18,6 +36,7 @@ void describe(StatePredictionParams& c, V& v) {
   v.choice("odometry_loss", c.odometry_loss, {{"brake", OdometryLoss::Brake}, {"continue", OdometryLoss::Continue}},
            "odometry lost: brake (command the zero twist: brake to a hover until it returns) or continue (plan from the "
            "stale odometry, the paper)");
+  v.group("disturbance", c.disturbance, "disturbance compensation (DisturbanceParams, disturbance_observer.hpp)");
 }
 
 }  // namespace omnidwa
