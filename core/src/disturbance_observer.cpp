@@ -15,7 +15,10 @@ std::vector<std::string> DisturbanceParams::validate() const {
 
 void DisturbanceObserver::reset() {
   have_previous_ = false;
+  have_raw_ = false;
   offset_W_ = Vec3::Zero();
+  raw_previous_W_ = Vec3::Zero();
+  noise_variance_ = 0.0;
 }
 
 void DisturbanceObserver::update(double t_s, const VehicleState& odometry, const CommandHistory& sent, double latency_s) {
@@ -33,6 +36,7 @@ void DisturbanceObserver::update(double t_s, const VehicleState& odometry, const
   v_previous_B_ = odometry.twist_B.v_B;
   if (!had_previous || t_s - t0 > params_.max_gap_s) {
     offset_W_ = Vec3::Zero();
+    have_raw_ = false;
     return;
   }
   // The first-order loop carried from (t0, v0) to t_s through the commands in effect.
@@ -58,12 +62,26 @@ void DisturbanceObserver::update(double t_s, const VehicleState& odometry, const
   const double gain = 1.0 - std::exp(-(t_s - t0) / tau);
   const Vec3 raw_W = odometry.T_W_B.q_W_B * ((odometry.twist_B.v_B - v) / gain);
   offset_W_ += params_.filter_gain * (raw_W - offset_W_);
+  if (have_raw_) {  // the residual's noise: half the squared change between two estimates, per axis
+    const double sample = (raw_W - raw_previous_W_).squaredNorm() / 6.0;
+    noise_variance_ += kNoiseGain * (sample - noise_variance_);
+  }
+  raw_previous_W_ = raw_W;
+  have_raw_ = true;
+}
+
+double DisturbanceObserver::deadband_mps() const {
+  // The filtered estimate's standard deviation per axis under white noise of the raw one.
+  const double g = params_.filter_gain;
+  const double sigma = std::sqrt(noise_variance_ * g / (2.0 - g));
+  return params_.deadband_mps + params_.noise_factor * sigma;
 }
 
 Vec3 DisturbanceObserver::compensation_W() const {
   const double n = offset_W_.norm();
-  if (!params_.compensation || !(n > params_.deadband_mps)) return Vec3::Zero();
-  const double m = std::min(n - params_.deadband_mps, params_.max_mps);
+  const double db = deadband_mps();
+  if (!params_.compensation || !(n > db)) return Vec3::Zero();
+  const double m = std::min(n - db, params_.max_mps);
   return offset_W_ * (m / n);
 }
 

@@ -21,12 +21,16 @@
 // constant a_d adds exactly a_d tau (1 - exp(-(t1 - t0) / tau)) to it, whatever the commands
 // were. So the residual r = v1 - v_exp gives the steady offset D = a_d tau = r / (1 - exp(-(t1 -
 // t0) / tau)) (B, turned into W with the odometry's attitude). D_raw is low-pass filtered
-// (D <- D + filter_gain (D_raw - D)); the compensation is D shrunk by the dead band
-// (|D| <= deadband_mps: none) and capped at max_mps; the command sent is the planned body
+// (D <- D + filter_gain (D_raw - D)); the compensation is D shrunk by the dead band and capped
+// at max_mps. The dead band is deadband_mps (the model's error) plus noise_factor standard
+// deviations of the filtered estimate, measured online (an average over ~10 cycles of half
+// the squared change between consecutive raw estimates): noisy odometry (0.05 m/s velocity
+// noise gives raw estimates of ~0.07 m/s noise per axis) widens it instead of being sent to
+// the vehicle; the command sent is the planned body
 // twist with v_B - R^T D_comp (clamped to the vehicle's velocity limits), the angular part
 // unchanged. The model ignores the controller's integrator and acceleration saturation and the
 // motor lag: on the unfaulted scenarios the residual stays below 0.04 m/s (D < 0.054 m/s
-// before the filter), which the dead band absorbs.
+// before the filter), which the dead band mostly absorbs.
 //
 // An odometry message with the stamp of the previous one (a dropout repeats it) adds nothing;
 // a gap longer than max_gap_s, a non-finite message or a missing command restarts the
@@ -47,10 +51,14 @@ struct DisturbanceParams {
   bool compensation = true;
   //! tau: the time constant of the vehicle's velocity loop [s] (the simulator's 7/s: 1/7 s).
   double tracking_time_constant_s = 1.0 / 7.0;
-  //! |D| up to this is not compensated (model error, odometry noise); above it, D - deadband.
-  double deadband_mps = 0.05;
+  //! The dead band's fixed part [m/s] (the model's error): |D| up to the dead band is not
+  //! compensated; above it, the excess is.
+  double deadband_mps = 0.02;
+  //! The dead band's noise part: this many standard deviations of the filtered estimate, from
+  //! the measured noise of the raw estimates (odometry velocity noise).
+  double noise_factor = 3.0;
   //! Weight of the newest estimate in the low-pass filter (1 = no filter).
-  double filter_gain = 0.5;
+  double filter_gain = 0.7;
   //! The largest compensation [m/s].
   double max_mps = 0.5;
   //! Two odometry messages further apart than this [s] restart the estimate.
@@ -69,6 +77,8 @@ class DisturbanceObserver {
   void update(double t_odometry_s, const VehicleState& odometry, const CommandHistory& sent, double latency_s);
   //! The filtered offset D [m/s, W] (before the dead band).
   const Vec3& offset_W() const { return offset_W_; }
+  //! The dead band in use: deadband_mps + noise_factor x the filtered estimate's noise [m/s].
+  double deadband_mps() const;
   //! The compensation applied: D shrunk by the dead band and capped [m/s, W].
   Vec3 compensation_W() const;
   //! The command to send for the planned body twist at attitude q_W_B: v_B minus the
@@ -82,6 +92,12 @@ class DisturbanceObserver {
   double t_previous_s_ = 0.0;
   Vec3 v_previous_B_ = Vec3::Zero();
   Vec3 offset_W_ = Vec3::Zero();
+  // The raw estimates' noise: an exponential average (weight kNoiseGain, ~10 cycles) of half
+  // the squared change between consecutive raw estimates, per axis [(m/s)^2].
+  static constexpr double kNoiseGain = 0.1;
+  bool have_raw_ = false;
+  Vec3 raw_previous_W_ = Vec3::Zero();
+  double noise_variance_ = 0.0;
 };
 
 }  // namespace omnidwa

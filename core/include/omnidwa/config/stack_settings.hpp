@@ -17,7 +17,11 @@ void describe(DisturbanceParams& c, V& v) {
   v.number("tracking_time_constant_s", c.tracking_time_constant_s, Range::in(1e-3, 10.0), "s",
            "the time constant of the vehicle's velocity loop (the simulator's controller: 1/7 s)");
   v.number("deadband_mps", c.deadband_mps, Range::in(0.0, 10.0), "m/s",
-           "an estimated offset up to this is not compensated (model error, odometry noise); above it, the excess");
+           "the dead band's fixed part (the model's error): an estimated offset within the dead band is not "
+           "compensated; above it, the excess");
+  v.number("noise_factor", c.noise_factor, Range::in(0.0, 100.0), "",
+           "the dead band's noise part: this many standard deviations of the filtered estimate, measured online "
+           "(noisy odometry widens the dead band)");
   v.number("filter_gain", c.filter_gain, Range::positive_at_most(1.0), "",
            "weight of the newest estimate in the low-pass filter (1 = none)");
   v.number("max_mps", c.max_mps, Range::in(0.0, 10.0), "m/s", "the largest compensation");
