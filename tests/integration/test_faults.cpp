@@ -45,6 +45,18 @@ TEST(FaultFlights, ConfirmationRejectsTheDepthNoisePhantoms) {
   EXPECT_EQ(confirm.collisions, 0);
 }
 
+TEST(FaultFlights, DisturbanceCompensationAvoidsTheGustCollision) {
+  // Gusts of 2 m/s: the default scenario collided in 5 of 20 trials (trial 2 at 14.1 s, on a
+  // pillar): each gust leaves a velocity offset the planner's rollouts do not have. The
+  // compensation (robustness.disturbance) sends the planned command minus the estimated offset.
+  const std::uint64_t seed = 2092789425003139053ull;  // trial 2 of `omnidwa trials` (base seed 1)
+  const auto paper = fly("scenarios/faults/default_gusts_2.yaml", seed, {"robustness.disturbance.compensation=false"});
+  EXPECT_EQ(paper.outcome, sim::Outcome::Collision);
+  const auto comp = fly("scenarios/faults/default_gusts_2.yaml", seed);
+  EXPECT_EQ(comp.outcome, sim::Outcome::Success);
+  EXPECT_EQ(comp.collisions, 0);
+}
+
 TEST(FaultFlights, OdometryDropoutsNoiseGustsAndSpikesOnAShortFlight) {
   // The small scenario (1.5 m straight) with every odometry fault, gusts and latency spikes
   // at once: it arrives without contact, with brake and continue alike.

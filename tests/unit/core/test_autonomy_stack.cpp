@@ -24,6 +24,9 @@ AutonomyStackConfig small_config() {
   c.unknown = test::ttl_memory();
   c.evasion = test::paper_evasion();
   c.supervisor = test::paper_supervisor();
+  // The odometry of these tests does not follow the commands (a held hover): the disturbance
+  // compensation would read that as a push (its tests: test_disturbance_observer.cpp).
+  c.prediction.disturbance.compensation = false;
   return c;
 }
 
