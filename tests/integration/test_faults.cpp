@@ -36,11 +36,15 @@ TEST(FaultFlights, LatencyCompensationAvoidsTheCollisionsOfA04sLatency) {
 TEST(FaultFlights, ConfirmationRejectsTheDepthNoisePhantoms) {
   // Depth noise 0.05 m: with one frame per voxel (the paper) phantom voxels in front of the
   // walls block the approach to the goal; two frames reject them.
+  // Both flights without the disturbance compensation (the flights this test was written on:
+  // its small corrections of the velocity loop's model error change where the phantoms fall,
+  // and with it on, this seed's one-frame flight is not blocked).
   const std::uint64_t seed = 1227844342346046657ull;  // trial 0 of `omnidwa trials` (base seed 1)
-  const auto paper = fly("scenarios/faults/default_depth_noise_0.05.yaml", seed, {"perception.unknown.confirm_frames=1"});
+  const auto paper = fly("scenarios/faults/default_depth_noise_0.05.yaml", seed,
+                         {"perception.unknown.confirm_frames=1", "robustness.disturbance.compensation=false"});
   EXPECT_NE(paper.outcome, sim::Outcome::Success);
   EXPECT_EQ(paper.collisions, 0);
-  const auto confirm = fly("scenarios/faults/default_depth_noise_0.05.yaml", seed);
+  const auto confirm = fly("scenarios/faults/default_depth_noise_0.05.yaml", seed, {"robustness.disturbance.compensation=false"});
   EXPECT_EQ(confirm.outcome, sim::Outcome::Success);
   EXPECT_EQ(confirm.collisions, 0);
 }
