@@ -83,6 +83,7 @@ std::vector<std::string> ScenarioSpec::validate() const {
   add(recovery.validate(), "");
   add(faults.validate(), "");
   add(config::range_problems(robustness, "robustness"), "");
+  add(robustness.disturbance.validate(), "");  // a group: range_problems does not enter it
   if (faults.rotor.active()) {
     if (dynamics.kind != ActuatorKind::Rotors)
       p.push_back("faults.rotor.index: the vehicle's actuator is not rotors (simulation.actuator: box); a rotor cannot fail");
