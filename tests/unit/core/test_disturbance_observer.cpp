@@ -52,6 +52,7 @@ TEST(DisturbanceObserver, AConstantPushIsEstimatedExactlyWhateverTheCommands) {
   // every 0.2 s and a latency of 0.07 s (each interval has two commands): the raw estimate is
   // a_d tau exactly, from the second message on.
   DisturbanceParams p;
+  p.compensation = true;  // opt-in (off by default)
   p.filter_gain = 1.0;
   DisturbanceObserver obs(p);
   CommandHistory sent;
@@ -122,6 +123,7 @@ TEST(DisturbanceObserver, NoisyOdometryWidensTheDeadBandInsteadOfReachingTheComm
   // band's fixed part alone most cycles would send noise; the measured noise keeps them quiet.
   for (double factor : {0.0, 3.0}) {
     DisturbanceParams p;
+    p.compensation = true;  // opt-in (off by default)
     p.noise_factor = factor;
     DisturbanceObserver obs(p);
     CommandHistory sent;
