@@ -61,8 +61,7 @@ bool StallRecovery::update(double t_s, const VehicleState& state, SupervisorOutp
   if (detour_active_ && p >= replan_at_m_) {
     replan_at_m_ = kNever;
     std::string why;
-    return try_detour(t_s, state, out, *planner, static_map, unknown, observed, stall_arc_m_, 0,
-                      " (re-planned at the edge of the observed space)", followed, &why);
+    return try_detour(t_s, state, out, *planner, static_map, unknown, observed, stall_arc_m_, 0, true, followed, &why);
   }
   if (t_s - ref_time_s_ < params_.trigger_time_s) return false;
   ref_valid_ = false;
@@ -75,7 +74,7 @@ bool StallRecovery::update(double t_s, const VehicleState& state, SupervisorOutp
   std::string reasons;
   for (; k < params_.max_attempts; ++k) {
     std::string why;
-    if (try_detour(t_s, state, out, *planner, static_map, unknown, observed, s_stall, k, "", followed, &why)) return true;
+    if (try_detour(t_s, state, out, *planner, static_map, unknown, observed, s_stall, k, false, followed, &why)) return true;
     reasons += "attempt " + std::to_string(k + 1) + ": " + why + "; ";
   }
   if (!reasons.empty()) reasons.resize(reasons.size() - 2);
@@ -104,7 +103,7 @@ void StallRecovery::record_trail(const Pose& T_W_B) {
 
 bool StallRecovery::try_detour(double t_s, const VehicleState& state, SupervisorOutput& out, PathRecovery& planner,
                                const DistanceQuery* static_map, const DistanceQuery* unknown,
-                               const ObservedSpace* observed, double s_stall, int k, const char* why_now,
+                               const ObservedSpace* observed, double s_stall, int k, bool replan,
                                GlobalPath& followed, std::string* why) {
   RecoveryRequest rq;
   rq.T_W_B = state.T_W_B;
@@ -115,9 +114,7 @@ bool StallRecovery::try_detour(double t_s, const VehicleState& state, Supervisor
   rq.unknown = unknown;
   rq.observed = observed;
   rq.params = &params_;
-  // The trail without the current pose (it is the request's T_W_B); only for a stall: a re-plan
-  // at the edge of the observed space is made while the detour progresses, never backwards.
-  const bool replan = *why_now != '\0';
+  // The trail without the current pose (it is the request's T_W_B); only for a stall.
   std::vector<Pose> trail = replan ? std::vector<Pose>{} : trail_;
   if (!trail.empty() && (trail.back().p_W - state.T_W_B.p_W).norm() < 1e-9) trail.pop_back();
   rq.trail = &trail;
@@ -151,7 +148,7 @@ bool StallRecovery::try_detour(double t_s, const VehicleState& state, Supervisor
   tr.from = tr.to = out.state;
   tr.reason = TransitionReason::Detour;
   tr.time_s = t_s;
-  tr.detail = std::string("detour") + why_now + ": stalled at s=" + fmt2(s_stall) + " m of " + fmt2(mission_.length()) +
+  tr.detail = std::string("detour") + (replan ? " (re-planned at the edge of the observed space)" : "") + ": stalled at s=" + fmt2(s_stall) + " m of " + fmt2(mission_.length()) +
               " m; attempt " + std::to_string(k + 1) + " of " + std::to_string(params_.max_attempts) + ": " + r.reason;
   return true;
 }

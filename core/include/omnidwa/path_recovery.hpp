@@ -131,9 +131,11 @@ class StallRecovery {
   void record_trail(const Pose& T_W_B);
   static constexpr double kNever = 1e300;
   double mission_arc(double followed_progress_m) const;
+  //! A stall's attempt k (replan false: the request carries the trail) or a re-plan at the edge
+  //! of the observed space (replan true: no trail, the detour progresses, never backwards).
   bool try_detour(double t_s, const VehicleState& state, SupervisorOutput& out, PathRecovery& planner,
                   const DistanceQuery* static_map, const DistanceQuery* unknown, const ObservedSpace* observed,
-                  double s_stall, int k, const char* why_now, GlobalPath& followed, std::string* why);
+                  double s_stall, int k, bool replan, GlobalPath& followed, std::string* why);
   RecoveryParams params_;
   GlobalPath mission_;
   std::uint64_t followed_id_ = 0;

@@ -37,10 +37,8 @@ struct Pocket {
   }
 };
 
-TEST(DetourPlanner, RetreatsAlongTheFlownPosesOutOfAPocket) {
-  const Pocket k;
-  const KdTreeMap stat(k.walls), unk(k.front);
-  RecoveryParams P;
+// The stall's request in the pocket (no trail: the tests add it).
+RecoveryRequest pocket_request(const Pocket& k, const DistanceQuery& stat, const DistanceQuery& unk, const RecoveryParams& P) {
   RecoveryRequest rq;
   rq.T_W_B = k.stalled;
   rq.path = &k.path;
@@ -48,6 +46,14 @@ TEST(DetourPlanner, RetreatsAlongTheFlownPosesOutOfAPocket) {
   rq.static_map = &stat;
   rq.unknown = &unk;
   rq.params = &P;
+  return rq;
+}
+
+TEST(DetourPlanner, RetreatsAlongTheFlownPosesOutOfAPocket) {
+  const Pocket k;
+  const KdTreeMap stat(k.walls), unk(k.front);
+  RecoveryParams P;
+  RecoveryRequest rq = pocket_request(k, stat, unk, P);
 
   DetourPlanner no_trail(k.v);
   const RecoveryResult direct = no_trail.plan_detour(rq);
@@ -106,14 +112,8 @@ TEST(DetourPlanner, RetreatStopsWhereTheTrailIsNoLongerFree) {
   for (double y = -k.w; y <= k.w + 1e-9; y += 0.05)
     for (double z = -2.0; z <= 4.0 + 1e-9; z += 0.05) behind.push_back(Vec3(-0.5, y, z));  // across the channel
   const KdTreeMap stat(k.walls), unk(behind);
-  RecoveryParams P;
-  RecoveryRequest rq;
-  rq.T_W_B = k.stalled;
-  rq.path = &k.path;
-  rq.stalled_at_m = 3.4;
-  rq.static_map = &stat;
-  rq.unknown = &unk;
-  rq.params = &P;
+  const RecoveryParams P;
+  RecoveryRequest rq = pocket_request(k, stat, unk, P);
   rq.trail = &k.trail;
   DetourPlanner dp(k.v);
   const RecoveryResult r = dp.plan_detour(rq);
