@@ -13,7 +13,9 @@
 #     range_R       perception.camera_params.max_range_m = R (3, 8)
 #     ang_K         the vehicle's angular velocity and acceleration limits x K (0.5, 2): a copy
 #                   of vehicles/omnicopter.yaml written to OUT/vehicles/
-#     horizon_H     planner.horizon_s = H with poses_per_rollout 10 H (0.5, 2)
+#     horizon_H     planner.horizon_s = H with poses_per_rollout 10 H (0.5, 2; 2 s also
+#                   map.local_radius_m 5.5, which its rollouts need)
+#     poses_20      poses_per_rollout 20 at the 1 s horizon (the pose count alone)
 #     and a second stage: ou_voxel_0.25, and ou_voxel_0.3 with rfield_1, ang_2, horizon_2
 #   each with planner.weights.agile.clear in {1, 2, 5} x head in {0, 30} (the paper's grid).
 #   O_u de-duplication against the static map does not apply: E6's static map is empty.
@@ -70,13 +72,14 @@ for k in 0.5 2; do sets[ang_${k}]="vehicle=$(vehicle_ang "${k}")"; done
 sets[horizon_0.5]="planner.horizon_s=0.5 planner.poses_per_rollout=5"
 sets[horizon_2]="planner.horizon_s=2 planner.poses_per_rollout=20 map.local_radius_m=5.5"  # the rollouts reach 4.1 m
 sets[horizon_1]="planner.horizon_s=1 planner.poses_per_rollout=10"
+sets[poses_20]="planner.poses_per_rollout=20"  # the pose count alone (1 s horizon)
 sets[ang_2+horizon_1]="${sets[ang_2]} ${sets[horizon_1]}"
 sets[ou_voxel_0.25]="perception.unknown.voxel_size_m=0.25"
 # Second stage: the best single factor (O_u voxel 0.3 m) with each of the others that moved a
 # rate (r_field) or might move w_head 30's (the angular limits, the horizon).
 for g in rfield_1 ang_2 horizon_2; do sets[ou_voxel_0.3+${g}]="${sets[ou_voxel_0.3]} ${sets[${g}]}"; done
 e6_factors=(base ou_voxel_0.2 ou_voxel_0.3 ou_voxel_0.4 rfield_0.5 rfield_1 rfield_3 cam_40x30 cam_160x120
-            range_3 range_8 ang_0.5 ang_2 horizon_0.5 horizon_2
+            range_3 range_8 ang_0.5 ang_2 horizon_0.5 horizon_2 poses_20
             ou_voxel_0.25 ou_voxel_0.3+rfield_1 ou_voxel_0.3+ang_2 ou_voxel_0.3+horizon_2)
 e5_factors=(base horizon_1 ang_2 ang_2+horizon_1 ang_0.5)
 wanted() { [[ -z "${CAL_FACTORS:-}" ]] || [[ " ${CAL_FACTORS} " == *" $1 "* ]]; }
