@@ -55,9 +55,18 @@ def load_e6(out):
             f = os.path.join(root, factor, d, "trials.json")
             if not os.path.isfile(f):
                 continue
-            geo, c, h = d.split("_")
-            t = json.load(open(f))
-            res.setdefault(factor, {})[(geo, int(c[1:]), int(h[1:]))] = (t["successes"], t["trials"])
+            try:
+                geo, c, h = d.split("_")
+                with open(f, encoding="utf-8") as fh:
+                    t = json.load(fh)
+                k, n = int(t["successes"]), int(t["trials"])
+                key = (geo, int(c[1:]), int(h[1:]))
+            except (ValueError, KeyError, TypeError) as e:
+                sys.exit(f"calibration_table: {f}: not a set of scripts/calibrate.sh "
+                         f"(folder GEO_cC_hH with trials.json holding successes and trials): {e}")
+            if not 0 <= k <= n:
+                sys.exit(f"calibration_table: {f}: successes {k} outside [0, trials {n}]")
+            res.setdefault(factor, {})[key] = (k, n)
     return res
 
 

@@ -67,6 +67,16 @@ class Table(unittest.TestCase):
         # Gap passes from the logs' largest x: 45 deg (x > 3.3) in 2 of 2, 90 deg (x > 7.3) in 1.
         self.assertIn("| base | 2/2 / 1/2 |", md)
 
+    def test_malformed_set_names_the_file(self):
+        with tempfile.TemporaryDirectory() as d:
+            write(f"{d}/e6/base/offcentre_c1_h0/trials.json", "{not json")
+            r = subprocess.run([sys.executable, os.path.join(HERE, "calibration_table.py"), d], capture_output=True, text=True)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("offcentre_c1_h0/trials.json: not a set", r.stderr)
+            write(f"{d}/e6/base/offcentre_c1_h0/trials.json", {"successes": 5, "trials": 3})
+            r = subprocess.run([sys.executable, os.path.join(HERE, "calibration_table.py"), d], capture_output=True, text=True)
+            self.assertIn("successes 5 outside [0, trials 3]", r.stderr)
+
     def test_empty_folder_is_a_clear_error(self):
         with tempfile.TemporaryDirectory() as d:
             r = subprocess.run([sys.executable, os.path.join(HERE, "calibration_table.py"), d], capture_output=True, text=True)
