@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "omnidwa/validation.hpp"
+#include "simd_clones.hpp"
 
 namespace omnidwa {
 namespace {
@@ -79,6 +80,22 @@ std::size_t depth_image_from_points(const std::vector<Vec3>& points_W, DepthFram
   return landed;
 }
 
+namespace {
+// out[i] = the minimum of r0[2i], r0[2i + 1], r1[2i], r1[2i + 1] for i < n (no NaN: level 0
+// stores them as 0). Branch-free, so it vectorises.
+OMNIDWA_SIMD_CLONES void min_of_pairs(const double* r0, const double* r1, int n, double* out) {
+  for (int i = 0; i < n; ++i) {
+    const double a = r0[2 * i] < r0[2 * i + 1] ? r0[2 * i] : r0[2 * i + 1];
+    const double b = r1[2 * i] < r1[2 * i + 1] ? r1[2 * i] : r1[2 * i + 1];
+    out[i] = a < b ? a : b;
+  }
+}
+// Level 0: the image with no information (0, negative, NaN) stored as 0.
+OMNIDWA_SIMD_CLONES void sanitise(const double* d, std::size_t n, double* out) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = d[i] > 0.0 ? d[i] : 0.0;
+}
+}  // namespace
+
 void DepthMinPyramid::build(const DepthFrame& frame) {
   levels_.clear();
   int w = frame.camera.width_px, h = frame.camera.height_px;
@@ -95,23 +112,19 @@ void DepthMinPyramid::build(const DepthFrame& frame) {
     h = (h + 1) / 2;
   }
   data_.resize(total);
-  for (std::size_t i = 0; i < frame.depth_m.size(); ++i) {
-    const double d = frame.depth_m[i];
-    data_[i] = d > 0.0 ? d : 0.0;  // NaN, negative and 0: no information
-  }
+  sanitise(frame.depth_m.data(), frame.depth_m.size(), data_.data());  // NaN, negative, 0: no information
   for (std::size_t l = 1; l < levels_.size(); ++l) {
     const Level& lo = levels_[l - 1];
     const Level& hi = levels_[l];
-    for (int j = 0; j < hi.h; ++j)
-      for (int i = 0; i < hi.w; ++i) {
-        double m = data_[lo.offset + static_cast<std::size_t>(2 * j) * lo.w + 2 * i];
-        const bool right = 2 * i + 1 < lo.w, down = 2 * j + 1 < lo.h;
-        if (right) m = std::min(m, data_[lo.offset + static_cast<std::size_t>(2 * j) * lo.w + 2 * i + 1]);
-        if (down) m = std::min(m, data_[lo.offset + static_cast<std::size_t>(2 * j + 1) * lo.w + 2 * i]);
-        if (right && down)
-          m = std::min(m, data_[lo.offset + static_cast<std::size_t>(2 * j + 1) * lo.w + 2 * i + 1]);
-        data_[hi.offset + static_cast<std::size_t>(j) * hi.w + i] = m;
-      }
+    const int full_w = lo.w / 2;  // cells of this level with a right neighbour below them
+    for (int j = 0; j < hi.h; ++j) {
+      const double* r0 = data_.data() + lo.offset + static_cast<std::size_t>(2 * j) * lo.w;
+      // The last row of an odd-height level has no row below: it is its own pair.
+      const double* r1 = 2 * j + 1 < lo.h ? r0 + lo.w : r0;
+      double* out = data_.data() + hi.offset + static_cast<std::size_t>(j) * hi.w;
+      min_of_pairs(r0, r1, full_w, out);
+      if (full_w < hi.w) out[full_w] = std::min(r0[2 * full_w], r1[2 * full_w]);  // odd width
+    }
   }
 }
 

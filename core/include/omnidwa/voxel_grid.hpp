@@ -31,14 +31,31 @@ class VoxelAccumulator {
   };
   void clear();  //!< forgets every voxel (keeps the capacity)
   void add(const VoxelKey& key, const Vec3& p);
+  //! The index of key's cell, inserted empty if new. Indices are stable until sorted() or
+  //! clear(); references to cells are not (insertion). Points in pixel order meet their voxels
+  //! in runs, and a run ends mostly in the voxel that followed the same one last time (the next
+  //! voxel of the row, as in the row above): the previous cell and that successor are tried
+  //! before the hash.
+  std::size_t find_or_insert(const VoxelKey& key) {
+    if (!cells_.empty()) {
+      if (cells_[last_].key == key) return last_;
+      const std::uint32_t h = next_[last_];
+      if (h != kNone && cells_[h].key == key) return last_ = h;
+    }
+    return find_or_insert_hashed(key);
+  }
+  Cell& cell(std::size_t index) { return cells_[index]; }
   std::size_t size() const { return cells_.size(); }
   //! The voxels sorted by key (sorts them in place; add() after it starts a new order).
   const std::vector<Cell>& sorted();
 
  private:
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  std::size_t find_or_insert_hashed(const VoxelKey& key);
   std::size_t slot_of(const VoxelKey& key) const;
   void grow();
   std::vector<Cell> cells_;
+  std::vector<std::uint32_t> next_;   // per cell: the cell met after it last time, or kNone
   std::vector<std::uint32_t> table_;  // cell index + 1; 0 = empty; size a power of 2
   std::size_t last_ = 0;              // the cell of the previous add() (if cells_ is not empty)
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "omnidwa/depth_frame.hpp"
 
@@ -127,5 +128,36 @@ TEST(DepthFrame, MinPyramidIsExactForSmallRectanglesAndConservativeForLarge) {
             if (exact) ASSERT_EQ(got, m > t) << u0 << " " << v0 << " " << u1 << " " << v1;
           }
         }
+}
+
+// Every level is the exact 2 x 2 minimum of the one below (odd sizes, random depths): the
+// answer for any rectangle equals the brute-force minimum over the cells the query reads, the
+// rectangle widened to the cell boundaries of the level where it spans at most 8 cells.
+TEST(DepthFrame, MinPyramidLevelsAreExactMinimaOfTheirBlocks) {
+  for (const auto& [w, h] : {std::pair{37, 23}, std::pair{64, 48}, std::pair{1, 9}, std::pair{33, 1}}) {
+    DepthFrame f;
+    f.camera = small_camera();
+    f.camera.width_px = w;
+    f.camera.height_px = h;
+    std::mt19937 g(static_cast<unsigned>(w * 100 + h));
+    std::uniform_real_distribution<double> d(0.5, 9.0);
+    for (int k = 0; k < w * h; ++k) f.depth_m.push_back(k % 17 == 3 ? DepthFrame::kNoInfo : d(g));
+    DepthMinPyramid p;
+    p.build(f);
+    for (int u0 = 0; u0 < w; u0 += 2)
+      for (int v0 = 0; v0 < h; v0 += 3)
+        for (int u1 = u0; u1 < w; u1 += 3)
+          for (int v1 = v0; v1 < h; v1 += 2) {
+            int l = 0;
+            while (((u1 >> l) - (u0 >> l) >= 8 || (v1 >> l) - (v0 >> l) >= 8)) ++l;
+            const int a0 = (u0 >> l) << l, a1 = std::min(w - 1, (((u1 >> l) + 1) << l) - 1);
+            const int b0 = (v0 >> l) << l, b1 = std::min(h - 1, (((v1 >> l) + 1) << l) - 1);
+            double m = INFINITY;
+            for (int v = b0; v <= b1; ++v)
+              for (int u = a0; u <= a1; ++u) m = std::min(m, std::max(f.at(u, v), 0.0));
+            for (double t : {0.0, m - 1e-9, m, 4.0})
+              ASSERT_EQ(p.all_deeper_than(u0, v0, u1, v1, t), m > t) << w << "x" << h << " " << u0 << " " << v0 << " " << u1 << " " << v1;
+          }
+  }
 }
 }  // namespace OMNIDWA_UNITY_ID

@@ -131,4 +131,40 @@ TEST(VoxelGrid, AccumulateInRangeEqualsThePointByPointFilter) {
     ASSERT_EQ(a[k].count, b[k].count);
   }
 }
+
+// The keys come from p * (1 / s) with a division only near voxel boundaries, and runs of
+// neighbouring points are summed in registers: both must give voxel_key()'s keys and add()'s
+// sums bit for bit, on the boundaries themselves and in long runs (a depth frame's rows).
+TEST(VoxelGrid, AccumulateInRangeKeysBoundariesAndRunsLikeVoxelKey) {
+  for (const double v : {0.1, 0.05, 0.037, 0.25, 1.0 / 3.0}) {
+    std::vector<Vec3> cloud;
+    // Rows of a "depth frame": ~15 consecutive points per voxel along x, rows in y and z.
+    for (int r = 0; r < 40; ++r)
+      for (int c = 0; c < 600; ++c) cloud.push_back(Vec3(-3.0 + 0.007 * c, 1.0 + 0.011 * r, 0.5 + 0.003 * r));
+    // Exact multiples of v and their neighbours one ulp away, near 0 and far out, both signs.
+    for (int k = -300; k <= 300; k += 7)
+      for (const double scale : {1.0, 100.0}) {
+        const double b = k * scale * v;
+        for (const double x : {b, std::nextafter(b, -INFINITY), std::nextafter(b, INFINITY)})
+          cloud.push_back(Vec3(x, -x, 0.5 * x)), cloud.push_back(Vec3(0.3, x, x));
+      }
+    // A run beyond the packed key range (|key| >= 2^16): keys compared in full.
+    for (int c = 0; c < 50; ++c) cloud.push_back(Vec3(7000.0 + 0.002 * c, -9000.0, 3.0 + 0.001 * (c / 10)));
+    cloud.push_back(Vec3(-0.0, 0.0, -0.0));
+    cloud.push_back(Vec3(1e-310, -1e-310, 0.0));  // subnormal coordinates
+    VoxelAccumulator fast, slow;
+    const InRangeCounts c = accumulate_in_range(cloud, Vec3::Zero(), 0.0, 1e12, v, fast);
+    EXPECT_EQ(c.non_finite + c.out_of_range, 0u);
+    for (const Vec3& p : cloud) slow.add(voxel_key(p, v), p);
+    const auto& a = fast.sorted();
+    const auto& b = slow.sorted();
+    ASSERT_EQ(a.size(), b.size()) << "v = " << v;
+    ASSERT_GT(a.size(), 500u);
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      ASSERT_EQ(a[k].key, b[k].key) << "v = " << v;
+      ASSERT_EQ(a[k].sum, b[k].sum) << "v = " << v;
+      ASSERT_EQ(a[k].count, b[k].count) << "v = " << v;
+    }
+  }
+}
 }  // namespace OMNIDWA_UNITY_ID
