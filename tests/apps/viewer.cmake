@@ -13,7 +13,7 @@ add_test(NAME viewer.flight
 set_tests_properties(viewer.flight PROPERTIES FIXTURES_REQUIRED viewer_clean FIXTURES_SETUP viewer_flight)
 add_test(NAME viewer.page COMMAND $<TARGET_FILE:omnidwa_cli> view ${omnidwa_view_dir}/run --out ${omnidwa_view_dir}/view.html)
 set_tests_properties(viewer.page PROPERTIES FIXTURES_REQUIRED viewer_flight FIXTURES_SETUP viewer_page
-  PASS_REGULAR_EXPRESSION "wrote .*view.html .*121 cycles \\(120 with rollouts\\)")
+  PASS_REGULAR_EXPRESSION "wrote .*view.html .*123 cycles \\(122 with rollouts\\)")
 add_test(NAME viewer.browser
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/scripts/check_viewer_page.py ${omnidwa_view_dir}/view.html
           ${omnidwa_view_dir}/run/log.jsonl ${omnidwa_view_dir}/browser --chromium "${OMNIDWA_CHROMIUM}")

@@ -119,9 +119,15 @@ TEST(BadInputs, StaticMapBeyondThePointBudgetIsRefusedBeforeAllocating) {
   EXPECT_THAT(error_of([&] { build_static_map({dir / "small.stl"}, p, no_cache); }),
               AllOf(HasSubstr("more than the limit of 100 voxels"), HasSubstr("raise map.max_points or map.voxel_size_m"),
                     ::testing::Not(HasSubstr("millimetres"))));
-  p.max_points = 1000;  // its voxels fit, its ~19,000 densified points do not
+  p.max_points = 1000;  // its voxels fit, its ~19,000 densified points do not (the paper's path)
+  p.from_triangles = false;
   EXPECT_THAT(error_of([&] { build_static_map({dir / "small.stl"}, p, no_cache); }),
               HasSubstr("more than map.max_points = 1000 points"));
+  p.from_triangles = true;  // from the triangles (the default) nothing is densified: it fits
+  MapBuildInfo info;
+  EXPECT_EQ(build_static_map({dir / "small.stl"}, p, no_cache, &info).size(), info.voxels);
+  EXPECT_GT(info.voxels, 300u);
+  EXPECT_LE(info.voxels, 1000u);
 }
 
 // The same mesh listed many times (1,001 copies ran for minutes): read and densified once.

@@ -18,6 +18,7 @@
 #include "omnidwa/io/mesh_io.hpp"
 #include "omnidwa/mesh.hpp"
 #include "omnidwa/mesh_sampling.hpp"
+#include "omnidwa/triangle_voxeliser.hpp"
 #include "omnidwa/voxel_grid.hpp"
 
 // Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
@@ -43,16 +44,25 @@ void write_bytes(const fs::path& p, const std::string& b) {
   out.write(b.data(), static_cast<std::streamsize>(b.size()));
 }
 
-// Coarse params keep the tests fast: a 1 m cube at 0.25 m spacing, 0.2 m voxels.
-StaticMapParams coarse() {
+// Coarse params keep the tests fast: a 1 m cube at 0.25 m spacing, 0.2 m voxels. Straight from
+// the triangles (the default) or the paper's densify-then-voxelise.
+StaticMapParams coarse(bool from_triangles = true) {
   StaticMapParams p;
   p.spacing_m = 0.25;
   p.voxel_size_m = 0.2;
+  p.from_triangles = from_triangles;
   return p;
 }
 
 // The pipeline computed directly, without the cache.
 std::vector<Vec3> reference(const std::vector<fs::path>& files, const StaticMapParams& p) {
+  if (p.from_triangles) {
+    std::vector<omnidwa::TriangleMesh> meshes;
+    for (const auto& f : files) meshes.push_back(load_mesh(f));
+    std::vector<const omnidwa::TriangleMesh*> ptrs;
+    for (const auto& m : meshes) ptrs.push_back(&m);
+    return omnidwa::voxelize_triangles(ptrs, p.voxel_size_m, p.voxel_origin_W);
+  }
   std::vector<Vec3> all;
   for (const auto& f : files) {
     const auto pts = omnidwa::densify(load_mesh(f), p.spacing_m);
@@ -102,10 +112,12 @@ class EnvGuard {
 }  // namespace
 
 TEST(MapCache, MissThenHitWithIdenticalPoints) {
+  for (const bool tri : {true, false}) {
+  SCOPED_TRACE(tri ? "from triangles" : "densified");
   Fixture f;
   const std::vector<fs::path> files{f.cube, f.box};
   MapBuildInfo a, b;
-  const auto first = build_static_map(files, coarse(), f.cache, &a);
+  const auto first = build_static_map(files, coarse(tri), f.cache, &a);
   EXPECT_FALSE(a.cache_hit);
   EXPECT_FALSE(a.cache_rebuilt_stale_or_corrupt);
   EXPECT_TRUE(a.cache_write_error.empty()) << a.cache_write_error;
@@ -113,18 +125,21 @@ TEST(MapCache, MissThenHitWithIdenticalPoints) {
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(a.key));
   EXPECT_THAT(a.cache_file.filename().string(), HasSubstr(hex));
-  EXPECT_EQ(a.key, static_map_cache_key(files, coarse()));
+  EXPECT_EQ(a.key, static_map_cache_key(files, coarse(tri)));
   EXPECT_EQ(count_files(f.cache.dir), 1);  // no temp file left behind
-  EXPECT_EQ(first, reference(files, coarse()));
+  EXPECT_EQ(first, reference(files, coarse(tri)));
   // 12 + 12 triangles; areas 6 and 2*(0.4*2 + 0.4*2 + 2*2) = 11.2.
   EXPECT_EQ(a.files, 2u);
   EXPECT_EQ(a.triangles, 24u);
   EXPECT_NEAR(a.surface_area_m2, 17.2, 1e-5);
   EXPECT_EQ(a.voxels, first.size());
-  EXPECT_GT(a.densified_points, a.voxels);  // 0.25 m spacing puts several points per 0.2 m voxel
+  if (tri)
+    EXPECT_EQ(a.densified_points, 0u);  // no densification
+  else
+    EXPECT_GT(a.densified_points, a.voxels);  // 0.25 m spacing puts several points per 0.2 m voxel
   EXPECT_GT(a.voxels, 50u);
 
-  const auto second = build_static_map(files, coarse(), f.cache, &b);
+  const auto second = build_static_map(files, coarse(tri), f.cache, &b);
   EXPECT_TRUE(b.cache_hit);
   EXPECT_FALSE(b.cache_rebuilt_stale_or_corrupt);
   EXPECT_EQ(second, first);  // bit-identical doubles
@@ -132,37 +147,46 @@ TEST(MapCache, MissThenHitWithIdenticalPoints) {
   EXPECT_EQ(b.densified_points, a.densified_points);
   EXPECT_EQ(b.surface_area_m2, a.surface_area_m2);
   EXPECT_EQ(b.cache_file, a.cache_file);
+  }
 }
 
 TEST(MapCache, ChangedParamsOrContentMiss) {
+  for (const bool tri : {true, false}) {
+  SCOPED_TRACE(tri ? "from triangles" : "densified");
   Fixture f;
   const std::vector<fs::path> files{f.cube};
   MapBuildInfo a, b, c, d;
-  build_static_map(files, coarse(), f.cache, &a);
-  StaticMapParams p = coarse();
+  build_static_map(files, coarse(tri), f.cache, &a);
+  StaticMapParams p = coarse(tri);
   p.voxel_size_m = 0.25;
   const auto pts_b = build_static_map(files, p, f.cache, &b);
   EXPECT_FALSE(b.cache_hit);
   EXPECT_NE(b.key, a.key);
   EXPECT_EQ(pts_b, reference(files, p));
-  p = coarse();
+  p = coarse(!tri);  // the other method: other points, another key
+  const auto pts_m = build_static_map(files, p, f.cache, &b);
+  EXPECT_FALSE(b.cache_hit);
+  EXPECT_NE(b.key, a.key);
+  EXPECT_EQ(pts_m, reference(files, p));
+  p = coarse(tri);
   p.voxel_origin_W.z() = 0.05;
   build_static_map(files, p, f.cache, &c);
   EXPECT_FALSE(c.cache_hit);
   EXPECT_NE(c.key, a.key);
   // Same file name, new content: a 2 m cube.
   write_stl_binary(omnidwa::make_box(Vec3(1, 1, 1), Vec3(2, 2, 2)), f.cube);
-  const auto pts_d = build_static_map(files, coarse(), f.cache, &d);
+  const auto pts_d = build_static_map(files, coarse(tri), f.cache, &d);
   EXPECT_FALSE(d.cache_hit);
   EXPECT_NE(d.key, a.key);
-  EXPECT_EQ(pts_d, reference(files, coarse()));
+  EXPECT_EQ(pts_d, reference(files, coarse(tri)));
   EXPECT_NEAR(d.surface_area_m2, 24.0, 1e-9);
   // The content, not the path, is the key: a copy elsewhere hits.
   fs::copy_file(f.cube, f.tmp / "copy.stl");
   MapBuildInfo e;
-  build_static_map({f.tmp / "copy.stl"}, coarse(), f.cache, &e);
+  build_static_map({f.tmp / "copy.stl"}, coarse(tri), f.cache, &e);
   EXPECT_TRUE(e.cache_hit);
   EXPECT_EQ(e.key, d.key);
+  }
 }
 
 TEST(MapCache, CorruptFilesAreDetectedAndRebuilt) {

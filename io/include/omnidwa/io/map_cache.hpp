@@ -27,11 +27,12 @@ struct StaticMapParams {
   //! per thread; the same points bit for bit) instead of every densified point in memory and
   //! then voxelize(). Not part of the cache key (it changes no point).
   bool streamed = true;
-  //! Issue 16, beyond the paper: voxelize_triangles() (triangle_voxeliser.hpp: the area
-  //! centroid of the surface in every voxel it passes through; work and memory proportional to
-  //! the voxels; spacing_m and max_points unused) instead of densification. Part of the cache
-  //! key. false = the paper's densify-then-voxelise.
-  bool from_triangles = false;
+  //! Issue 16, beyond the paper (default): voxelize_triangles() (triangle_voxeliser.hpp: the
+  //! area centroid of the surface in every voxel it passes through; work and memory
+  //! proportional to the voxels; spacing_m and the densification budget unused) instead of
+  //! densification. Part of the cache key. false = the paper's densify-then-voxelise (section
+  //! II-B; the `faithful` profile), streamed or in memory as `streamed` says.
+  bool from_triangles = true;
 
   //! Every problem, naming the field and its value; empty when valid.
   std::vector<std::string> validate() const;

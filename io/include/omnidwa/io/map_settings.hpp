@@ -18,7 +18,7 @@ void describe(StaticMapParams& c, V& v) {
   v.number("max_extent_m", c.max_extent_m, config::Range::in(1e-3, 1e6), "m",
            "plausibility: longest side of one placed known or unknown mesh (longer: an error naming the likely unit)");
   v.flag("from_triangles", c.from_triangles,
-         "beyond the paper: one point per voxel the mesh surface passes through (area centroid), no densification");
+         "beyond the paper: one point per voxel the mesh surface passes through (area centroid), no densification; false = the paper's densify-then-voxelise (II-B)");
   v.flag("streamed", c.streamed,
          "densify and voxelise slab by slab in parallel (the same points, memory of one slab); false = every densified point in memory");
 }
