@@ -54,6 +54,9 @@ std::vector<std::string> EvasionParams::validate() const {
       evasion_duration_s / sample_dt_s > 100000.0)
     p.push_back("evasion.evasion_duration_s / sample_dt_s must be <= 100000, got " +
                 format_number(evasion_duration_s / sample_dt_s));
+  if (std::isfinite(max_duration_s) && std::isfinite(sample_dt_s) && sample_dt_s > 0.0 &&
+      max_duration_s / sample_dt_s > 100000.0)
+    p.push_back("evasion.max_duration_s / sample_dt_s must be <= 100000, got " + format_number(max_duration_s / sample_dt_s));
   return p;
 }
 
@@ -242,11 +245,12 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
     return;
   }
 
-  out.axis_W = evasion_axis(threat.v_W, out.cpa.r_W, params_);
-  const Vec3 e_opt = evasion_direction(threat.v_W, out.cpa.r_W, params_);
-  const int n = candidate_count(params_.candidate_step_rad);
-  const double dt = params_.sample_dt_s;
-  const double T = params_.evasion_duration_s;
+  const EvasionParams params = params_for(out.cpa);
+  out.axis_W = evasion_axis(threat.v_W, out.cpa.r_W, params);
+  const Vec3 e_opt = evasion_direction(threat.v_W, out.cpa.r_W, params);
+  const int n = candidate_count(params.candidate_step_rad);
+  const double dt = params.sample_dt_s;
+  const double T = params.evasion_duration_s;
   const int samples = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
   const Vec3 v0_W = T_W_B.q_W_B * twist_B.v_B;
   const bool check_static = static_map && static_map->size() > 0;
@@ -254,7 +258,7 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
   out.candidates.reserve(static_cast<std::size_t>(n));
   const double keep_n = constraints.keep_along_W.norm();
   const bool keep = keep_n > 0.0 && std::isfinite(keep_n);
-  const bool check_braking = params_.check_braking || constraints.check_braking;
+  const bool check_braking = params.check_braking || constraints.check_braking;
   int undoing = 0;
   bool any_free = false;
 
@@ -269,7 +273,7 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
       out.candidates.push_back(rep);
       continue;
     }
-    const EvasionManoeuvre m = make_evasion_manoeuvre(T_W_B, v0_W, rep.direction_W, vehicle_.limits, params_);
+    const EvasionManoeuvre m = make_evasion_manoeuvre(T_W_B, v0_W, rep.direction_W, vehicle_.limits, params);
     double min_d2 = squared_distance(T_W_B.transform(bounding_.center_B), out.cpa.p_obs_W);
     for (int j = 0; j < samples; ++j) {
       const double t = std::min((j + 1) * dt, T);
@@ -290,7 +294,7 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
     rep.min_threat_distance_m = std::sqrt(min_d2);
     rep.collision_free = rep.first_colliding_sample < 0;
     out.candidates.push_back(rep);
-    if (rep.collision_free && params_.choice == EvasionChoice::Farthest) {
+    if (rep.collision_free && params.choice == EvasionChoice::Farthest) {
       any_free = true;
       continue;  // every candidate is simulated; choose_by_miss picks below
     }
@@ -305,8 +309,8 @@ void EvasionPlanner::plan(const Pose& T_W_B_in, const Twist& twist_B, const Thre
       return;
     }
   }
-  if (any_free && choose_by_miss(T_W_B, twist_B, threat, static_map, unknown, false, out)) return;
-  if (params_.partial_fallback && choose_by_miss(T_W_B, twist_B, threat, static_map, unknown, true, out)) return;
+  if (any_free && choose_by_miss(params, T_W_B, twist_B, threat, static_map, unknown, false, out)) return;
+  if (params.partial_fallback && choose_by_miss(params, T_W_B, twist_B, threat, static_map, unknown, true, out)) return;
   out.status = EvasionPlan::Status::Aborted;
   out.message = "all " + std::to_string(n) + " candidates blocked";
   if (undoing > 0) out.message += " (" + std::to_string(undoing) + " would undo the previous evasion)";
@@ -346,7 +350,15 @@ EvasionPlanner::BrakingTail EvasionPlanner::braking_tail(const Pose& T_W_B, cons
   return tail;
 }
 
-bool EvasionPlanner::choose_by_miss(const Pose& T_W_B, const Twist& twist_B, const ThreatMessage& threat,
+EvasionParams EvasionPlanner::params_for(const CpaResult& cpa) const {
+  EvasionParams p = params_;
+  if (p.through_cpa && std::isfinite(cpa.t_cpa_s))
+    p.evasion_duration_s = std::max(p.evasion_duration_s, std::min(cpa.t_cpa_s + p.cpa_margin_s, p.max_duration_s));
+  return p;
+}
+
+bool EvasionPlanner::choose_by_miss(const EvasionParams& params, const Pose& T_W_B, const Twist& twist_B,
+                                    const ThreatMessage& threat,
                                     const DistanceQuery* static_map, const DistanceQuery* unknown, bool partial,
                                     EvasionPlan& out) const {
   // Miss distance of a manoeuvre: the smallest distance between the bounding-sphere centre and
@@ -357,8 +369,8 @@ bool EvasionPlanner::choose_by_miss(const Pose& T_W_B, const Twist& twist_B, con
   // blocked in full): for each candidate the longest prefix T' = j dt whose poses and braking
   // (from the prefix's end velocity) are free; the largest miss distance wins, if it beats
   // braking where the vehicle is.
-  const double dt = params_.sample_dt_s;
-  const double T = params_.evasion_duration_s;
+  const double dt = params.sample_dt_s;
+  const double T = params.evasion_duration_s;
   const int samples = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
   const bool check_static = static_map && static_map->size() > 0;
   const bool check_unknown = unknown && unknown->size() > 0;
@@ -388,7 +400,7 @@ bool EvasionPlanner::choose_by_miss(const Pose& T_W_B, const Twist& twist_B, con
     return std::min(d, after_stop(tail.p_stop_W + offset, t_end + tail.duration_s));
   };
   // Braking where the vehicle is (j = 0): the reference a partial evasion must beat.
-  const EvasionManoeuvre still = make_evasion_manoeuvre(T_W_B, v0_W, Vec3::UnitX(), vehicle_.limits, params_);
+  const EvasionManoeuvre still = make_evasion_manoeuvre(T_W_B, v0_W, Vec3::UnitX(), vehicle_.limits, params);
   const BrakingTail stop_now = braking_tail(T_W_B, T_W_B, v0_W, static_map, unknown, check_static, check_unknown);
   const double d_stop = miss(still, 0, stop_now);
   int best_k = -1, best_j = 0;
@@ -397,7 +409,7 @@ bool EvasionPlanner::choose_by_miss(const Pose& T_W_B, const Twist& twist_B, con
     const CandidateReport& rep = out.candidates[k];
     if (rep.undoes_previous) continue;
     if (!partial && !rep.collision_free) continue;
-    const EvasionManoeuvre m = make_evasion_manoeuvre(T_W_B, v0_W, rep.direction_W, vehicle_.limits, params_);
+    const EvasionManoeuvre m = make_evasion_manoeuvre(T_W_B, v0_W, rep.direction_W, vehicle_.limits, params);
     const int free_poses = rep.first_colliding_sample < 0 ? samples : std::min(samples, rep.first_colliding_sample);
     for (int j = free_poses; j >= (partial ? 1 : samples); --j) {
       const double Tp = std::min(j * dt, T);
@@ -418,7 +430,7 @@ bool EvasionPlanner::choose_by_miss(const Pose& T_W_B, const Twist& twist_B, con
   out.partial = partial;
   out.chosen = best_k;
   out.direction_W = rep.direction_W;
-  out.manoeuvre = make_evasion_manoeuvre(T_W_B, v0_W, rep.direction_W, vehicle_.limits, params_);
+  out.manoeuvre = make_evasion_manoeuvre(T_W_B, v0_W, rep.direction_W, vehicle_.limits, params);
   out.manoeuvre.duration_s = std::min(best_j * dt, T);
   out.duration_s = out.manoeuvre.duration_s;
   out.trajectory.resize(static_cast<std::size_t>(best_j));

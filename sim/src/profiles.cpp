@@ -17,6 +17,8 @@ const std::vector<std::string_view>& faithful_settings() {
       "facing.rule=paper",                  // eqs. 7-9 over all of O_u
       "evasion.partial_fallback=false",     // all candidates blocked: brake
       "evasion.choice=first",               // e_opt first, then the rotations in order
+      "evasion.through_cpa=false",          // the manoeuvre's fixed duration
+      "evasion.safety_margin_m=0",          // eq. 10: r_bounding + r_obstacle, no margin
       "recovery.enabled=false",             // a stall ends the flight (issue 14's recovery off)
       "robustness.latency_compensation=false",  // issue 15: plan from the odometry as it comes
       "robustness.odometry_loss=continue",      // issue 15: no odometry watchdog

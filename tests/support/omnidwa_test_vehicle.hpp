@@ -39,6 +39,8 @@ inline EvasionParams paper_evasion() {
   EvasionParams p;
   p.choice = EvasionChoice::First;
   p.partial_fallback = false;
+  p.through_cpa = false;
+  p.safety_margin_m = 0.0;
   return p;
 }
 //! The paper's O_u memory (TTL, one frame puts a voxel in O_u) and supervisor (no threat memory).

@@ -47,11 +47,12 @@ class CommandHistory;  // state_prediction.hpp
 struct VehicleState;   // planner.hpp
 
 struct DisturbanceParams {
-  //! Estimate the velocity offset a disturbance causes and subtract it from the command sent.
-  //! Off by default (opt-in, issue 15): on, it removes the gust collisions of
-  //! scenarios/faults/default_gusts_2.yaml (15/20 -> 20/20), but the unfaulted
-  //! safety_corridor_threat_twice fell from 20/20 to 19/20 (1 collision; docs/reliability.md).
-  bool compensation = false;
+  //! Estimate the velocity offset a disturbance causes and subtract it from the command sent
+  //! (issue 15): removes the gust collisions of scenarios/faults/default_gusts_2.yaml (15/20
+  //! -> 20/20). On by default since the evasion changes of round 2 session 5 (through_cpa,
+  //! safety_margin_m) removed the threat collisions its small corrections used to expose
+  //! (docs/reliability.md); false = the paper (the command as planned).
+  bool compensation = true;
   //! tau: the time constant of the vehicle's velocity loop [s] (the simulator's 7/s: 1/7 s).
   double tracking_time_constant_s = 1.0 / 7.0;
   //! The dead band's fixed part [m/s] (the model's error): |D| up to the dead band is not

@@ -78,10 +78,21 @@ enum class EvasionChoice { First, Farthest };
 
 struct EvasionParams {
   double t_cpa_threshold_s = 2.0;        //!< risk only if 0 <= t_cpa <= this
-  double safety_margin_m = 0.0;          //!< added to r_bounding + r_obstacle
+  //! Added to r_bounding + r_obstacle (eq. 10's risk test and the miss distances). Beyond the
+  //! paper (which adds none): 0.2 m, so an evasion starts while there is time to move 0.2 m
+  //! more; a vehicle that path following turns towards a threat's line is caught earlier.
+  double safety_margin_m = 0.2;
   double candidate_step_rad = kPi / 4;  //!< rotation step of the candidates, (0, 2 pi]
   double evasion_speed_mps = 1.0;        //!< speed cap of the manoeuvre
   double evasion_duration_s = 1.0;
+  //! Beyond the paper: the manoeuvre lasts until cpa_margin_s past the threat's CPA (at least
+  //! evasion_duration_s, at most max_duration_s), so it is checked and flown until the threat
+  //! has passed; the supervisor still ends it early once no threat is at risk. false = the
+  //! paper's fixed evasion_duration_s (which can end while the threat is still approaching:
+  //! the re-planned evasion then starts late, with fewer directions left).
+  bool through_cpa = true;
+  double cpa_margin_s = 0.5;
+  double max_duration_s = 3.0;
   double sample_dt_s = 0.05;             //!< collision-check sampling of the manoeuvre
   //! Beyond the paper: also check the braking that must follow the manoeuvre (decelerating
   //! from its final velocity to rest at the acceleration limits), so that a chosen direction
@@ -233,7 +244,10 @@ class EvasionPlanner {
   };
   BrakingTail braking_tail(const Pose& T_W_B, const Pose& P_end, const Vec3& v_end, const DistanceQuery* static_map,
                            const DistanceQuery* unknown, bool check_static, bool check_unknown) const;
-  bool choose_by_miss(const Pose& T_W_B, const Twist& twist_B, const ThreatMessage& threat, const DistanceQuery* static_map,
+  //! params_ with the manoeuvre's duration for this CPA (through_cpa).
+  EvasionParams params_for(const CpaResult& cpa) const;
+  bool choose_by_miss(const EvasionParams& params, const Pose& T_W_B, const Twist& twist_B, const ThreatMessage& threat,
+                      const DistanceQuery* static_map,
                       const DistanceQuery* unknown, bool partial, EvasionPlan& out) const;
 
  public:

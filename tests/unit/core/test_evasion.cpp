@@ -284,6 +284,40 @@ TEST(Evasion, StaticWallBlocksTheFirstCandidate) {
   EXPECT_NEAR((free.direction_W - Vec3(0, 0, 1)).norm(), 0.0, 1e-12);
 }
 
+// Beyond the paper (through_cpa): the manoeuvre lasts until cpa_margin_s past the CPA, within
+// [evasion_duration_s, max_duration_s], and is checked over all of it: a wall the paper's 1 s
+// manoeuvre never reaches blocks the longer one.
+TEST(Evasion, ThroughCpaLastsPastTheCpaAndIsCheckedOverIt) {
+  const VehicleModel v = test::omnicopter();
+  EvasionParams p = test::paper_evasion();
+  p.through_cpa = true;
+  EvasionPlanner planner(v, p);
+  ASSERT_TRUE(planner.problems().empty());
+  // t_cpa = 3 / 2 = 1.5 s: duration 1.5 + 0.5 = 2 s; e_opt = +z as above.
+  const ThreatMessage th = threat({3, -0.2, 0}, {-2, 0, 0});
+  const auto plan = planner.plan(Pose{}, Twist{}, th, 0.0, nullptr, nullptr);
+  ASSERT_EQ(plan.status, EvasionPlan::Status::Evade) << plan.message;
+  EXPECT_NEAR(plan.cpa.t_cpa_s, 1.5, 1e-12);
+  EXPECT_EQ(plan.chosen, 0);
+  EXPECT_DOUBLE_EQ(plan.duration_s, 2.0);
+  ASSERT_EQ(plan.trajectory.size(), 40u);
+  // +z at 1 m/s after a 1 s ramp at 1 m/s^2: 0.5 m at 1 s, 1.5 m at 2 s.
+  EXPECT_NEAR(plan.trajectory.back().p_W.z(), 1.5, 1e-9);
+  // A ceiling at z = 1.5: the 1 s manoeuvre (0.5 m up) and its braking stay clear of it, the
+  // 2 s one does not, so +z is blocked and the level +y candidate is flown instead.
+  KdTreeMap high(ceiling(1.5));
+  EvasionPlanner paper(v, test::paper_evasion());
+  EXPECT_EQ(paper.plan(Pose{}, Twist{}, th, 0.0, &high, nullptr).chosen, 0);
+  const auto blocked = planner.plan(Pose{}, Twist{}, th, 0.0, &high, nullptr);
+  EXPECT_FALSE(blocked.candidates[0].collision_free);
+  EXPECT_GT(blocked.candidates[0].first_colliding_sample, 20);
+  EXPECT_NE(blocked.chosen, 0);
+  // A late threat never shortens the manoeuvre below evasion_duration_s, an early one is capped.
+  EXPECT_DOUBLE_EQ(planner.plan(Pose{}, Twist{}, threat({1.2, -0.2, 0}, {-3, 0, 0}), 0.0, nullptr, nullptr).duration_s, 1.0);
+  p.max_duration_s = 1.2;
+  EXPECT_DOUBLE_EQ(EvasionPlanner(v, p).plan(Pose{}, Twist{}, th, 0.0, nullptr, nullptr).duration_s, 1.2);
+}
+
 TEST(Evasion, AllCandidatesBlockedAborts) {
   const VehicleModel v = test::omnicopter();
   EvasionPlanner planner(v, test::paper_evasion());

@@ -60,6 +60,11 @@ void describe(EvasionParams& c, V& v) {
   v.angle_deg("candidate_step_deg", c.candidate_step_rad, Range::at_least(0.1), "rotation step of the candidates (<= 360)");
   v.number("evasion_speed_mps", c.evasion_speed_mps, Range::positive(), "m/s", "speed cap of the manoeuvre");
   v.number("evasion_duration_s", c.evasion_duration_s, Range::positive_at_most(60.0), "s", "duration of the manoeuvre");
+  v.flag("through_cpa", c.through_cpa,
+         "beyond the paper: the manoeuvre lasts until cpa_margin_s past the threat's CPA (within evasion_duration_s .. "
+         "max_duration_s); false = the fixed evasion_duration_s");
+  v.number("cpa_margin_s", c.cpa_margin_s, Range::in(0.0, 10.0), "s", "through_cpa: how long past the CPA");
+  v.number("max_duration_s", c.max_duration_s, Range::positive_at_most(60.0), "s", "through_cpa: the longest manoeuvre");
   v.number("sample_dt_s", c.sample_dt_s, Range::in(1e-3, 1.0), "s", "collision-check sampling of the manoeuvre");
   v.flag("check_braking", c.check_braking, "also check the braking that must follow the manoeuvre");
   v.number("braking_latency_s", c.braking_latency_s, Range::in(0.0, 10.0), "s",

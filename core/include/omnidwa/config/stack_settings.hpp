@@ -13,7 +13,7 @@ void describe(DisturbanceParams& c, V& v) {
   v.flag("compensation", c.compensation,
          "estimate the velocity offset an external force (wind) causes from the odometry and the commands sent (a "
          "first-order velocity loop), and send the planned command minus it, so the vehicle flies the rollout the "
-         "planner checked (opt-in: docs/reliability.md); off: the paper");
+         "planner checked (docs/reliability.md); off: the paper");
   v.number("tracking_time_constant_s", c.tracking_time_constant_s, Range::in(1e-3, 10.0), "s",
            "the time constant of the vehicle's velocity loop (the simulator's controller: 1/7 s)");
   v.number("deadband_mps", c.deadband_mps, Range::in(0.0, 10.0), "m/s",
