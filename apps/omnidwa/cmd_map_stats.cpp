@@ -19,6 +19,7 @@ struct MapStatsOptions {
   omnidwa::io::StaticMapParams params;
   std::filesystem::path cache_dir;
   bool no_cache = false;
+  bool densify = false;
   omnidwa::io::SdfWorldOptions sdf;
 };
 
@@ -33,7 +34,9 @@ std::function<int()> setup_map_stats(CLI::App& sub) {
                                                      "$GAZEBO_MODEL_PATH)");
   sub.add_option("--plane-size", o->sdf.plane_size_m, "SDF worlds: side of the square a <plane> becomes [m]")
       ->capture_default_str();
-  sub.add_option("--spacing", o->params.spacing_m, "densification spacing [m]")->capture_default_str();
+  sub.add_flag("--densify", o->densify,
+               "the paper's densify-then-voxelise (II-B, map.from_triangles: false) instead of straight from the triangles");
+  sub.add_option("--spacing", o->params.spacing_m, "densification spacing [m] (with --densify)")->capture_default_str();
   sub.add_option("--voxel", o->params.voxel_size_m, "voxel size [m]")->capture_default_str();
   auto* dir = sub.add_option("--cache-dir", o->cache_dir,
                              "cache directory (default: $OMNIDWA_CACHE_DIR, $XDG_CACHE_HOME/omnidwa, ~/.cache/omnidwa)");
@@ -57,6 +60,7 @@ std::function<int()> setup_map_stats(CLI::App& sub) {
                  f.string(), w.models.size(), w.known.size(), w.unknown.size());
       entries.insert(entries.end(), w.known.begin(), w.known.end());
     }
+    o->params.from_triangles = !o->densify;
     const auto points = io::build_static_map_entries(entries, o->params, c, &info);
 
     const double inf = std::numeric_limits<double>::infinity();
@@ -79,7 +83,10 @@ std::function<int()> setup_map_stats(CLI::App& sub) {
     fmt::print("files:            {}\n", info.files);
     fmt::print("triangles:        {} (degenerate dropped: {})\n", info.triangles, info.degenerate_dropped);
     fmt::print("surface area:     {:.4f} m^2\n", info.surface_area_m2);
-    fmt::print("densified points: {} (spacing {} m)\n", info.densified_points, o->params.spacing_m);
+    if (o->params.from_triangles)
+      fmt::print("method:           from the triangles (area centroid per voxel; --densify: the paper's)\n");
+    else
+      fmt::print("densified points: {} (spacing {} m)\n", info.densified_points, o->params.spacing_m);
     fmt::print("voxels |O_obs|:   {} (voxel {} m)\n", info.voxels, o->params.voxel_size_m);
     if (points.empty())
       fmt::print("bounds O_obs:     (empty)\n");

@@ -51,7 +51,14 @@ add_test(NAME make_world.map_stats.hit
   COMMAND $<TARGET_FILE:omnidwa_cli> map-stats ${omnidwa_worlds_dir}/gaps_b.stl --cache-dir ${omnidwa_map_cache})
 set_tests_properties(make_world.map_stats.hit PROPERTIES
   FIXTURES_REQUIRED "make_world_gaps;make_world_cache_filled"
-  PASS_REGULAR_EXPRESSION "triangles: +144 .*voxels \\|O_obs\\|: +[1-9][0-9]* .*cache: +hit")
+  PASS_REGULAR_EXPRESSION "triangles: +144 .*method: +from the triangles.*voxels \\|O_obs\\|: +[1-9][0-9]* .*cache: +hit")
+# --densify: the paper's densify-then-voxelise, another cache key (a miss after the default's
+# miss and hit), and its densified points printed.
+add_test(NAME make_world.map_stats.densify
+  COMMAND $<TARGET_FILE:omnidwa_cli> map-stats ${omnidwa_worlds_dir}/gaps_b.stl --densify --cache-dir ${omnidwa_map_cache})
+set_tests_properties(make_world.map_stats.densify PROPERTIES
+  FIXTURES_REQUIRED "make_world_gaps;make_world_cache_filled" DEPENDS make_world.map_stats.hit
+  PASS_REGULAR_EXPRESSION "densified points: +[1-9][0-9]* .*cache: +miss")
 add_test(NAME make_world.map_stats.bad_file_fails
   COMMAND $<TARGET_FILE:omnidwa_cli> map-stats ${omnidwa_worlds_dir}/does_not_exist.stl --no-cache)
 set_tests_properties(make_world.map_stats.bad_file_fails PROPERTIES WILL_FAIL TRUE)
