@@ -217,6 +217,7 @@ CycleRecord& AutonomyStack::plan(double t_s, const VehicleState& measured, doubl
     record_.facing_axis_W = d;
   }
   const auto c0 = std::chrono::steady_clock::now();
+  if (compensate) supervisor_.set_extra_inflation(disturbance_.margin_m(t_odometry_s));  // the wind margin
   supervisor_.step(t_plan, odometry, path_, obstacles, evasion_obstacles, threats_, rng_, record_.out);
   if (config_.recovery.enabled && path_recovery_) {  // issue 14: stall recovery
     if (config_.unknown_obstacles) observed_.expire(t_s);

@@ -14,6 +14,8 @@ std::vector<std::string> DisturbanceParams::validate() const {
 }
 
 void DisturbanceObserver::reset() {
+  have_peak_ = false;
+  peak_mps_ = 0.0;
   have_previous_ = false;
   have_raw_ = false;
   offset_W_ = Vec3::Zero();
@@ -23,6 +25,27 @@ void DisturbanceObserver::reset() {
 
 void DisturbanceObserver::update(double t_s, const VehicleState& odometry, const CommandHistory& sent, double latency_s) {
   if (!params_.compensation) return;
+  update_estimate(t_s, odometry, sent, latency_s);
+  if (!std::isfinite(t_s)) return;
+  const double c = compensation_W().norm();
+  const bool expired = have_peak_ && !(t_s - peak_t_s_ <= params_.margin_memory_s);
+  if (c > 0.0 && (!have_peak_ || expired || c >= peak_mps_)) {
+    have_peak_ = true;
+    peak_mps_ = c;
+    peak_t_s_ = t_s;
+  } else if (expired) {
+    have_peak_ = false;
+  }
+}
+
+double DisturbanceObserver::margin_m(double t_s) const {
+  if (!params_.compensation || !have_peak_ || !(params_.margin_s > 0.0) || !(t_s - peak_t_s_ <= params_.margin_memory_s))
+    return 0.0;
+  return std::min(params_.margin_max_m, params_.margin_s * peak_mps_);
+}
+
+void DisturbanceObserver::update_estimate(double t_s, const VehicleState& odometry, const CommandHistory& sent,
+                                          double latency_s) {
   if (!(std::isfinite(t_s) && all_finite(odometry.twist_B.v_B) && all_finite(odometry.T_W_B.q_W_B) && std::isfinite(latency_s))) {
     reset();
     return;

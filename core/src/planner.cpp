@@ -313,6 +313,13 @@ void Planner::reset() {
   tracker_ = PathTracker{};
 }
 
+void Planner::set_extra_inflation(double margin_m) {
+  const double m = std::isfinite(margin_m) && margin_m > 0.0 ? margin_m : 0.0;
+  if (m == extra_inflation_m_) return;
+  extra_inflation_m_ = m;
+  impl_->checker.set_inflation(vehicle_.inflation_m + m);
+}
+
 std::vector<std::string> Planner::set_weights(const CostWeights& standard, const CostWeights& agile) {
   std::vector<std::string> p = standard.validate("planner.weights.standard");
   for (auto& e : agile.validate("planner.weights.agile")) p.push_back(std::move(e));
@@ -343,7 +350,7 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   out.command = Twist{};
   out.deadline_hit = false;
   out.margin_recovery = false;
-  out.effective_inflation_m = vehicle_.inflation_m;
+  out.effective_inflation_m = vehicle_.inflation_m + extra_inflation_m_;
   Impl& m = *impl_;
   m.recorded = false;
   m.ran = Impl::Ran::None;

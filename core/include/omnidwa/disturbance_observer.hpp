@@ -67,6 +67,14 @@ struct DisturbanceParams {
   double max_mps = 0.5;
   //! Two odometry messages further apart than this [s] restart the estimate.
   double max_gap_s = 1.0;
+  //! Wind margin (round 2 session 5): with compensation, the DWA's inflation grows by
+  //! margin_s x the largest compensation of the last margin_memory_s (at most margin_max_m).
+  //! The compensation trails a gust's onset by about a cycle; a vehicle that has met gusts
+  //! keeps that much more room, so the next onset beside an obstacle does not reach it.
+  //! 0 = no margin.
+  double margin_s = 1.0;
+  double margin_max_m = 0.1;
+  double margin_memory_s = 10.0;
   std::vector<std::string> validate() const;
 };
 
@@ -89,6 +97,9 @@ class DisturbanceObserver {
   //! compensation in B, each axis clamped to +-limits.velocity_max (a compensation of zero:
   //! the planned twist unchanged, bit for bit).
   Twist compensate(const Twist& planned_B, const Quat& q_W_B, const Limits& limits) const;
+  //! The wind margin at time t_s [m]: margin_s x the largest |compensation_W()| seen by
+  //! update() within the last margin_memory_s, capped at margin_max_m; 0 without compensation.
+  double margin_m(double t_s) const;
 
  private:
   DisturbanceParams params_;
@@ -102,6 +113,12 @@ class DisturbanceObserver {
   bool have_raw_ = false;
   Vec3 raw_previous_W_ = Vec3::Zero();
   double noise_variance_ = 0.0;
+  // The wind margin's memory: the largest compensation [m/s] and when it was seen. A newer
+  // one replaces it when it is at least as large or when the old one has expired.
+  bool have_peak_ = false;
+  double peak_mps_ = 0.0;
+  double peak_t_s_ = 0.0;
+  void update_estimate(double t_odometry_s, const VehicleState& odometry, const CommandHistory& sent, double latency_s);
 };
 
 }  // namespace omnidwa

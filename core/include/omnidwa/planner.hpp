@@ -125,6 +125,11 @@ class Planner {
   //! dynamic_reconfigure server). Returns every problem, naming the field and value (and
   //! changes nothing then); empty when set. Not during plan().
   std::vector<std::string> set_weights(const CostWeights& standard, const CostWeights& agile);
+  //! A margin added to the vehicle's inflation for eq. 1 from the next cycle on (the wind
+  //! margin of DisturbanceParams::margin_s); non-finite or negative counts as 0. With 0 the
+  //! planner is exactly the vehicle's inflation's (no change, bit for bit).
+  void set_extra_inflation(double margin_m);
+  double extra_inflation() const { return extra_inflation_m_; }
 
   const VehicleModel& vehicle() const { return vehicle_; }
   const PlannerConfig& config() const { return config_; }
@@ -141,6 +146,7 @@ class Planner {
   void log_rollouts(std::size_t k, RolloutLog& out) const;
 
  private:
+  double extra_inflation_m_ = 0.0;
   struct Impl;
   VehicleModel vehicle_;
   PlannerConfig config_;

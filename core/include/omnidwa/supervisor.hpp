@@ -174,6 +174,8 @@ class Supervisor {
   std::vector<std::string> set_weights(const CostWeights& standard, const CostWeights& agile) {
     return planner_.set_weights(standard, agile);
   }
+  //! Planner::set_extra_inflation (the DWA's eq. 1; the evasion keeps the vehicle's).
+  void set_extra_inflation(double margin_m) { planner_.set_extra_inflation(margin_m); }
   const EvasionPlanner& evasion_planner() const { return evasion_; }
   const SupervisorParams& params() const { return params_; }
   //! What blocked the vehicle since its path progress last grew (blockage.hpp), at p_W.

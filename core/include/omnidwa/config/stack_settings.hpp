@@ -27,6 +27,11 @@ void describe(DisturbanceParams& c, V& v) {
   v.number("max_mps", c.max_mps, Range::in(0.0, 10.0), "m/s", "the largest compensation");
   v.number("max_gap_s", c.max_gap_s, Range::positive_at_most(1e3), "s",
            "odometry messages further apart than this restart the estimate");
+  v.number("margin_s", c.margin_s, Range::in(0.0, 10.0), "s",
+           "wind margin: the DWA's inflation grows by this times the largest compensation of the last margin_memory_s "
+           "(0 = none)");
+  v.number("margin_max_m", c.margin_max_m, Range::in(0.0, 1.0), "m", "wind margin: at most this");
+  v.number("margin_memory_s", c.margin_memory_s, Range::in(0.0, 1e3), "s", "wind margin: how long a compensation counts");
 }
 
 template <class V>
