@@ -61,6 +61,18 @@ TEST(FaultFlights, DisturbanceCompensationAvoidsTheGustCollision) {
   EXPECT_EQ(comp.collisions, 0);
 }
 
+TEST(FaultFlights, WindMarginAvoidsTheGustOnsetBesideAPillar) {
+  // With the compensation alone, trial 16 of base seed 1 met a gust's onset at 18 s beside the
+  // pillar near x = 9.3 m: the estimate trailed it by a cycle and the vehicle was pushed into
+  // the pillar. It had met three gusts before; the wind margin keeps the room they asked for.
+  const std::uint64_t seed = 37284371365065571ull;
+  const auto none = fly("scenarios/faults/default_gusts_2.yaml", seed, {"robustness.disturbance.margin_s=0"});
+  EXPECT_EQ(none.outcome, sim::Outcome::Collision);
+  const auto with = fly("scenarios/faults/default_gusts_2.yaml", seed, {});
+  EXPECT_EQ(with.outcome, sim::Outcome::Success);
+  EXPECT_EQ(with.collisions, 0);
+}
+
 TEST(FaultFlights, OdometryDropoutsNoiseGustsAndSpikesOnAShortFlight) {
   // The small scenario (1.5 m straight) with every odometry fault, gusts and latency spikes
   // at once: it arrives without contact, with brake and continue alike.

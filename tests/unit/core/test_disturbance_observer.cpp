@@ -7,6 +7,8 @@
 
 #include "omnidwa/autonomy_stack.hpp"
 #include "omnidwa/disturbance_observer.hpp"
+#include "omnidwa/obstacle_map.hpp"
+#include "omnidwa/planner.hpp"
 #include "omnidwa/state_prediction.hpp"
 #include "omnidwa_test_support.hpp"
 #include "omnidwa_test_vehicle.hpp"
@@ -116,6 +118,88 @@ TEST(DisturbanceObserver, NoPushNoCompensationAndRepeatedOrStaleMessagesAddNothi
   // Non-finite odometry: reset, no throw.
   obs.update(10.2, at(Vec3::Zero(), Vec3(std::nan(""), 0, 0)), sent, 0.0);
   EXPECT_EQ(obs.compensation_W(), Vec3::Zero());
+}
+
+// The wind margin: margin_s x the largest compensation of the last margin_memory_s, capped; a
+// smaller compensation later does not lower it until the peak expires; none without a push.
+TEST(DisturbanceObserver, WindMarginRemembersThePeakCompensationForItsMemory) {
+  DisturbanceParams p;
+  p.filter_gain = 1.0;
+  p.margin_s = 1.0;
+  p.margin_max_m = 0.1;
+  p.margin_memory_s = 5.0;
+  DisturbanceObserver obs(p);
+  CommandHistory sent;
+  sent.push(-1.0, Twist{});
+  Vec3 v = Vec3::Zero();
+  // A push that leaves a_d tau = 0.07 m/s, then one of a third of it, then none.
+  auto push_at = [](double t) { return t < 1.0 ? Vec3(0.49, 0, 0) : t < 3.0 ? Vec3(0.49 / 3.0, 0, 0) : Vec3::Zero(); };
+  double peak = 0.0, peak_t = 0.0;
+  for (int k = 0; k <= 60; ++k) {
+    const double t = 0.2 * k;
+    obs.update(t, at(Vec3::Zero(), v), sent, 0.0);
+    const double c = obs.compensation_W().norm();
+    if (c > 0.0 && (c >= peak || t - peak_t > p.margin_memory_s)) peak = c, peak_t = t;
+    const double want = t - peak_t <= p.margin_memory_s ? std::min(p.margin_max_m, p.margin_s * peak) : 0.0;
+    EXPECT_NEAR(obs.margin_m(t), want, 1e-15) << "t " << t;
+    if (t > 3.0 && t < 5.5) EXPECT_GT(obs.margin_m(t), 0.04);  // the first push, remembered after it ended
+    sent.push(t, Twist{});
+    v = first_order(v, Vec3::Zero(), push_at(t), 0.2);
+  }
+  EXPECT_NEAR(peak, 0.07 - p.deadband_mps, 1e-9);                   // the first push's excess
+  EXPECT_EQ(obs.margin_m(12.0), 0.0);                                // expired: no push since 3 s
+  p.margin_max_m = 0.02;  // the cap
+  DisturbanceObserver capped(p);
+  CommandHistory sent2;
+  sent2.push(-1.0, Twist{});
+  v = Vec3::Zero();
+  for (int k = 0; k <= 5; ++k) {
+    capped.update(0.2 * k, at(Vec3::Zero(), v), sent2, 0.0);
+    sent2.push(0.2 * k, Twist{});
+    v = first_order(v, Vec3::Zero(), push_at(0.0), 0.2);
+  }
+  EXPECT_EQ(capped.margin_m(1.0), 0.02);
+  p.compensation = false;  // no compensation: no margin
+  DisturbanceObserver off(p);
+  off.update(0.0, at(Vec3::Zero(), Vec3::Zero()), sent, 0.0);
+  EXPECT_EQ(off.margin_m(0.0), 0.0);
+}
+
+// The planner with an extra inflation: eq. 1 uses the vehicle's inflation plus the margin, and
+// a margin of 0 gives the same result bit for bit as never setting it.
+TEST(DisturbanceObserver, PlannerExtraInflationWidensEquationOne) {
+  const VehicleModel v = test::omnicopter();
+  PlannerConfig c;
+  c.sampler.samples = 300;
+  Planner a(v, c), b(v, c);
+  const GlobalPath path = test::straight_path(0.0, 6.0);
+  std::vector<Vec3> pole;  // a vertical pole beside the path, 0.62 m to its side at x = 1
+  for (int k = 0; k <= 40; ++k) pole.push_back(Vec3(1.0, 0.62, 0.5 + 0.05 * k));
+  KdTreeMap wall(pole);
+  Obstacles obs;
+  obs.static_map = &wall;
+  VehicleState s = at(Vec3(0, 0, 1.5), Vec3(0.5, 0, 0));
+  Rng r1(5), r2(5);
+  b.set_extra_inflation(0.0);
+  const PlanResult ra = a.plan(s, path, obs, r1), rb = b.plan(s, path, obs, r2);
+  EXPECT_EQ(ra.best_index, rb.best_index);
+  EXPECT_TRUE(test::same_bits(ra.best_total, rb.best_total));
+  EXPECT_EQ(ra.effective_inflation_m, v.inflation_m);
+  CollisionChecker bare(v, c.collision);
+  double closest = INFINITY;  // without the margin the chosen rollout passes the pole closer than 0.35 m
+  for (const Pose& pose : ra.best_rollout) closest = std::min(closest, bare.bare_clearance(pose, wall));
+  ASSERT_LT(closest, v.inflation_m + 0.3);
+  b.set_extra_inflation(0.3);
+  EXPECT_EQ(b.extra_inflation(), 0.3);
+  Rng r3(5);
+  const PlanResult rc = b.plan(s, path, obs, r3);
+  EXPECT_DOUBLE_EQ(rc.effective_inflation_m, v.inflation_m + 0.3);
+  // The chosen rollout keeps the wider margin from the pole (bare spheres).
+  for (const Pose& pose : rc.best_rollout) EXPECT_GT(bare.bare_clearance(pose, wall), v.inflation_m + 0.3);
+  b.set_extra_inflation(-1.0);  // negative or non-finite: none
+  EXPECT_EQ(b.extra_inflation(), 0.0);
+  b.set_extra_inflation(std::nan(""));
+  EXPECT_EQ(b.extra_inflation(), 0.0);
 }
 
 TEST(DisturbanceObserver, NoisyOdometryWidensTheDeadBandInsteadOfReachingTheCommand) {
