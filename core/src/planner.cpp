@@ -109,6 +109,7 @@ struct Planner::Impl {
   enum class Ran { None, Chunked, BestFirst } ran = Ran::None;
   std::array<double, kCostTermCount> last_w{};
   std::size_t last_best = 0;
+  const Vec3* tilt_reference = nullptr;  // Planner::set_tilt_reference_B (null: body z)
 
   Impl(const VehicleModel& v, const PlannerConfig& c)
       : checker(v, c.collision), recovery_checker(v, c.collision), terms(make_cost_terms()), arena(c.threads) {}
@@ -226,6 +227,7 @@ struct Planner::Impl {
   // Step 5's safety constraints (beyond the paper): this mode's tilt envelope and the braking rule.
   void set_safety_constraints(const PlannerConfig& config, const VehicleModel& vehicle, const Obstacles& obstacles,
                               const VehicleState& state, PlannerMode mode, CycleContext& c) const {
+    const Vec3* tilt_up_B = tilt_reference;
     double tilt_max = mode == PlannerMode::Agile ? config.tilt_max_agile_rad : config.tilt_max_standard_rad;
     if (vehicle.limits.tilt_max_rad > 0.0 && (tilt_max <= 0.0 || vehicle.limits.tilt_max_rad < tilt_max))
       tilt_max = vehicle.limits.tilt_max_rad;  // the airframe's bound (vehicle file), when tighter
@@ -233,7 +235,10 @@ struct Planner::Impl {
       const Quat& q = state.T_W_B.q_W_B;
       const double z_max = std::cos(tilt_max);
       c.tilt_on = true;
-      c.tilt_start_z = 1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y());
+      c.tilt_ref = tilt_up_B != nullptr;
+      if (c.tilt_ref) c.tilt_up_B = *tilt_up_B;
+      c.tilt_start_z = c.tilt_ref ? CycleContext::up_z(q.w(), q.x(), q.y(), q.z(), c.tilt_up_B)
+                                  : 1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y());
       c.tilt_recover = c.tilt_start_z < z_max;
       c.tilt_floor_z = std::min(z_max, c.tilt_start_z);
     }
@@ -323,6 +328,14 @@ std::vector<std::string> Planner::set_weights(const CostWeights& standard, const
   return p;
 }
 
+bool Planner::set_tilt_reference_B(const Vec3& up_B) {
+  const double n = up_B.norm();
+  if (!std::isfinite(n) || !(n >= 1e-9)) return false;
+  tilt_up_B_ = up_B / n;
+  tilt_reference_ = true;
+  return true;
+}
+
 PlanResult Planner::plan(const VehicleState& state, const GlobalPath& path, const Obstacles& obstacles, Rng& rng) {
   PlanResult r;
   plan(state, path, obstacles, rng, r);
@@ -388,6 +401,7 @@ void Planner::plan(const VehicleState& state_in, const GlobalPath& path, const O
   const std::uint64_t stream_seed = m.sample(config_, out.window, state.twist_B, previous_best_, rng);
 
   // 5. Evaluation: eq. 1 and eq. 2 over the samples (plain, one-pass or best-first).
+  m.tilt_reference = tilt_reference_B();
   CycleContext c = m.begin_cycle(config_, vehicle_, tracker_, path, obstacles, state, out, t0);
   c.previous_best = previous_best_;
   c.stream_seed = stream_seed;

@@ -161,8 +161,25 @@ bool ThrustAllocator::disable_rotor(int i) {
   disabled_[static_cast<std::size_t>(i)] = true;
   any_disabled_ = true;
   A_weighted_ = A_;
+  if (force_priority_) A_weighted_.topRows<3>() = force_weight_ * A_.topRows<3>();
   A_weighted_.bottomRows<3>() *= kTorquePriority;
   return true;
+}
+
+void ThrustAllocator::set_force_priority(const Vec3& dir_B, double weight) {
+  const double n = dir_B.norm();
+  const bool on = std::isfinite(weight) && weight > 0.0 && weight != 1.0 && std::isfinite(n) && n > 1e-9;
+  if (!on && !force_priority_) return;
+  force_priority_ = on;
+  if (on) {
+    const Vec3 d = dir_B / n;
+    force_weight_ = Mat3::Identity() + (weight - 1.0) * d * d.transpose();
+  } else {
+    force_weight_.setIdentity();
+  }
+  if (!any_disabled_) return;
+  if (force_priority_) A_weighted_.topRows<3>() = force_weight_ * A_.topRows<3>();
+  else A_weighted_.topRows<3>() = A_.topRows<3>();
 }
 
 Wrench ThrustAllocator::wrench(std::span<const double> thrusts_N) const {
@@ -177,7 +194,10 @@ AllocationResult ThrustAllocator::allocate(const Wrench& desired_B, std::span<do
   // A rotor out: torque first (disable_rotor); else the plain least squares.
   const AllocationMatrix& A_ = any_disabled_ ? A_weighted_ : this->A_;
   Vec6 w = w_desired;
-  if (any_disabled_) w.tail<3>() *= kTorquePriority;
+  if (any_disabled_) {
+    if (force_priority_) w.head<3>() = force_weight_ * w_desired.head<3>();
+    w.tail<3>() *= kTorquePriority;
+  }
   const int n = n_;
   if (!w.allFinite()) {
     for (int i = 0; i < n; ++i) thrusts_N[static_cast<std::size_t>(i)] = 0.0;
@@ -324,6 +344,11 @@ bool RotorActuator::fail_rotor(int index, bool detected) {
     have_desired_ = false;  // re-allocate at the next apply()
   }
   return true;
+}
+
+void RotorActuator::set_force_priority(const Vec3& dir_B, double weight) {
+  allocator_.set_force_priority(dir_B, weight);
+  have_desired_ = false;  // re-allocate at the next apply()
 }
 
 Wrench RotorActuator::apply(const Wrench& desired_B, double dt_s) {

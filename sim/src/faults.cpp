@@ -1,6 +1,9 @@
 #include "omnidwa/sim/faults.hpp"
 
+#include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "omnidwa/sim/scenario_settings.hpp"
@@ -119,10 +122,142 @@ Vec3 fault_tolerant_up_B(const ThrustAllocator& allocator, double mass_kg, doubl
   return Vec3::UnitZ();
 }
 
-Twist fault_tolerant_command(const Twist& command_B, const Quat& q_W_B, const Vec3& up_B, double gain_per_s) {
+namespace {
+
+// The correction turning world up (u, in B) onto up_B: gain (up_B x u), its norm limited to
+// max_rate when max_rate > 0 (then also well defined at 180 deg).
+Vec3 tilt_correction(const Vec3& u, const Vec3& up_B, double gain_per_s, double max_rate_radps) {
+  const Vec3 c = up_B.cross(u);
+  if (!(max_rate_radps > 0.0)) return gain_per_s * c;
+  const double s = c.norm();
+  const double angle = std::atan2(s, up_B.dot(u));
+  Vec3 axis;
+  if (s > 1e-9) axis = c / s;
+  else if (angle < 1.0) return Vec3::Zero();  // there
+  else axis = up_B.unitOrthogonal();          // opposite: any axis at right angles
+  return std::min(max_rate_radps, gain_per_s * angle) * axis;
+}
+
+// The zonotope {A f : 0 <= f <= f_max} of the usable rotors in coordinates (F, tau / arm):
+// its facet normals (unit) and support values h(n) = sum_i max(0, n . g_i).
+struct Facet {
+  Vec6 n;
+  double h;
+};
+std::vector<Facet> zonotope_facets(const ThrustAllocator& allocator, double torque_arm_m) {
+  std::vector<Vec6> g;
+  for (int i = 0; i < allocator.rotor_count(); ++i) {
+    if (allocator.rotor_disabled(i)) continue;
+    Vec6 c = allocator.matrix().col(i) * allocator.max_thrust_N(i);
+    c.tail<3>() /= torque_arm_m;
+    g.push_back(c);
+  }
+  std::vector<Facet> facets;
+  const int m = static_cast<int>(g.size());
+  if (m < 6) return facets;
+  std::vector<int> pick{0, 1, 2, 3, 4};
+  Eigen::Matrix<double, 6, 5> M;
+  for (;;) {  // every 5-subset of the generators that spans a hyperplane
+    for (int k = 0; k < 5; ++k) M.col(k) = g[static_cast<std::size_t>(pick[static_cast<std::size_t>(k)])];
+    const Eigen::JacobiSVD<Eigen::Matrix<double, 6, 5>> svd(M, Eigen::ComputeFullU);
+    const auto& sv = svd.singularValues();
+    if (sv(4) > 1e-9 * sv(0)) {
+      const Vec6 n = svd.matrixU().col(5);
+      for (double sign : {1.0, -1.0}) {
+        Facet f{sign * n, 0.0};
+        for (const Vec6& gi : g) f.h += std::max(0.0, f.n.dot(gi));
+        facets.push_back(f);
+      }
+    }
+    int k = 4;
+    while (k >= 0 && pick[static_cast<std::size_t>(k)] == m - 5 + k) --k;
+    if (k < 0) break;
+    ++pick[static_cast<std::size_t>(k)];
+    for (int j = k + 1; j < 5; ++j) pick[static_cast<std::size_t>(j)] = pick[static_cast<std::size_t>(j - 1)] + 1;
+  }
+  return facets;
+}
+
+double margin_of(const std::vector<Facet>& facets, const Vec6& y) {
+  if (facets.empty()) return -std::numeric_limits<double>::infinity();
+  double m = std::numeric_limits<double>::infinity();
+  for (const Facet& f : facets) m = std::min(m, f.h - f.n.dot(y));
+  return m;
+}
+
+}  // namespace
+
+double wrench_margin(const ThrustAllocator& allocator, const Wrench& w, double torque_arm_m) {
+  Vec6 y = w.to_vector();
+  y.tail<3>() /= torque_arm_m;
+  return margin_of(zonotope_facets(allocator, torque_arm_m), y);
+}
+
+Vec3 max_margin_up_B(const ThrustAllocator& allocator, double mass_kg, double gravity_mps2, double torque_arm_m) {
+  const std::vector<Facet> facets = zonotope_facets(allocator, torque_arm_m);
+  const double weight_N = mass_kg * gravity_mps2;
+  Vec3 best = Vec3::UnitZ();
+  double best_margin = -std::numeric_limits<double>::infinity();
+  for (int tilt = 0; tilt <= 180; tilt += 2) {
+    const double th = tilt * kDeg;
+    for (int az = 0; az < 360; az += 2) {
+      const double a = az * kDeg;
+      const Vec3 up(std::sin(th) * std::cos(a), std::sin(th) * std::sin(a), std::cos(th));
+      Vec6 y = Vec6::Zero();
+      y.head<3>() = weight_N * up;
+      const double m = margin_of(facets, y);
+      if (m > best_margin) best_margin = m, best = up;
+      if (tilt == 0 || tilt == 180) break;  // the poles: one direction
+    }
+  }
+  return best;
+}
+
+Twist fault_tolerant_command(const Twist& command_B, const Quat& q_W_B, const Vec3& up_B, double gain_per_s,
+                             double max_rate_radps) {
   const Vec3 u = q_W_B.conjugate() * Vec3::UnitZ();  // world up in B
   Twist c = command_B;
-  c.omega_B = command_B.omega_B.dot(u) * u + gain_per_s * up_B.cross(u);
+  c.omega_B = command_B.omega_B.dot(u) * u + tilt_correction(u, up_B, gain_per_s, max_rate_radps);
+  return c;
+}
+
+Quat fault_tolerant_frame(const Vec3& up_B) {
+  const Vec3 z = up_B.normalized();
+  Vec3 x = Vec3::UnitX() - Vec3::UnitX().dot(z) * z;
+  if (x.norm() < 1e-6) x = Vec3::UnitY() - Vec3::UnitY().dot(z) * z;
+  x.normalize();
+  Mat3 R;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  return Quat(R).normalized();
+}
+
+GlobalPath reexpress_path(const GlobalPath& path, const Vec3& up_B) {
+  const Quat q_N_B = fault_tolerant_frame(up_B).conjugate();
+  std::vector<Waypoint> w = path.waypoints();
+  for (Waypoint& p : w) p.q_W_B = (p.q_W_B * q_N_B).normalized();
+  return GlobalPath(std::move(w));
+}
+
+RotorFaultResponse::RotorFaultResponse(const RotorFaultSpec& spec, const Vec3& up_B, const RigidBodyState& at_loss)
+    : spec_(spec), up_B_(up_B.normalized()), z_hold_m_(at_loss.T_W_B.p_W.z()), settled_(!spec.hold_while_turning) {}
+
+Twist RotorFaultResponse::command(const Twist& planner_B, const RigidBodyState& s) {
+  const Quat q = s.T_W_B.q_W_B.normalized();
+  const Vec3 u = q.conjugate() * Vec3::UnitZ();
+  const double max_rate = spec_.turn_rate_deg_s * kDeg;
+  if (!settled_) {
+    const double angle = std::atan2(up_B_.cross(u).norm(), up_B_.dot(u));
+    const Vec3 tilt_rate = s.omega_B - s.omega_B.dot(u) * u;
+    if (angle <= spec_.settle_deg * kDeg && tilt_rate.norm() < kSettleRate_radps) settled_ = true;
+  }
+  if (settled_) return fault_tolerant_command(planner_B, q, up_B_, kTurnGain_per_s, max_rate);
+  // Turning: a hover that climbs back to the loss height (never down), no yaw.
+  const double vz = std::clamp(kHoldGain_per_s * (z_hold_m_ - s.T_W_B.p_W.z()), 0.0, kMaxClimb_mps);
+  Twist c;
+  c.v_B = q.conjugate() * Vec3(0.0, 0.0, vz);
+  c.omega_B = tilt_correction(u, up_B_, kTurnGain_per_s, max_rate);
   return c;
 }
 

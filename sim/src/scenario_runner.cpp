@@ -7,6 +7,7 @@
 #include <deque>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "omnidwa/autonomy_stack.hpp"
@@ -182,8 +183,8 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
   std::deque<Command> spiked;  // faults.latency: commands by the step they take effect
   std::int64_t command_seq = 0, applied_seq = -1;
   bool rotor_lost = false;
-  bool fault_tolerant = false;  // a detected rotor loss: hold a hover-capable attitude
-  Vec3 up_B = Vec3::UnitZ();
+  std::optional<RotorFaultResponse> fault_tolerant;  // a detected rotor loss: hold a hover-capable attitude
+  GlobalPath fault_path;  // the path re-expressed for it (faults.rotor.planner_reference)
   Twist in_effect = vehicle.command();
   std::vector<ThreatMessage> threats;
   double clearance_since_cycle = 1e300;
@@ -316,16 +317,29 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
         throw std::runtime_error("faults.rotor.index " + std::to_string(spec.faults.rotor.rotor) + ": the vehicle has no such rotor");
       std::string what = "rotor " + std::to_string(spec.faults.rotor.rotor) + " lost (" +
                          (spec.faults.rotor.detected ? "detected: the allocation redistributes" : "undetected") + ")";
-      if (spec.faults.rotor.detected)
+      const RotorFaultSpec& rf = spec.faults.rotor;
+      if (rf.detected && rf.attitude != FaultTolerantAttitude::None)
         if (const auto* rotors = dynamic_cast<const RotorActuator*>(&vehicle.actuator())) {
-          fault_tolerant = true;
-          up_B = fault_tolerant_up_B(rotors->allocator(), spec.dynamics.body.mass_kg, spec.dynamics.body.gravity_mps2);
+          const double m = spec.dynamics.body.mass_kg, g = spec.dynamics.body.gravity_mps2;
+          const Vec3 up_B = rf.attitude == FaultTolerantAttitude::MaxMargin ? max_margin_up_B(rotors->allocator(), m, g)
+                                                                           : fault_tolerant_up_B(rotors->allocator(), m, g);
+          fault_tolerant.emplace(rf, up_B, vehicle.state());
+          vehicle.set_vertical_priority(rf.vertical_priority);
+          Wrench hover;
+          hover.force_B = m * g * up_B;
           what += "; holding world up at " + format_vec(up_B) + " in B (" +
-                  format_number(std::acos(std::clamp(up_B.z(), -1.0, 1.0)) * 180.0 / kPi) + " deg tilt)";
+                  format_number(std::acos(std::clamp(up_B.z(), -1.0, 1.0)) * 180.0 / kPi) + " deg tilt, wrench margin " +
+                  format_number(wrench_margin(rotors->allocator(), hover)) + " N)";
+          if (rf.planner_reference) {  // the planner plans for that attitude (issue 15)
+            stack.set_tilt_reference_B(up_B);
+            fault_path = reexpress_path(spec.path, up_B);
+            stack.set_path(fault_path);
+            what += "; planner: tilt envelope and path orientations from it";
+          }
         }
       res.events.push_back({t, what});
     }
-    if (fault_tolerant) vehicle.set_command(fault_tolerant_command(in_effect, vehicle.state().T_W_B.q_W_B, up_B));
+    if (fault_tolerant) vehicle.set_command(fault_tolerant->command(in_effect, vehicle.state()));
     const Vec3 p_before = vehicle.state().T_W_B.p_W;
     vehicle.advance(dt);
     world.advance_to((step + 1) * dt);

@@ -81,6 +81,8 @@ void VehicleSimulator::advance(double duration_s) {
     if (steps_ >= next_controller_step_) {
       const double dt_c = static_cast<double>(steps_ - last_controller_step_) * dt_s_;
       desired_ = controller_.update(state_, command_, dt_c);
+      if (vertical_priority_ != 1.0)
+        actuator_->set_force_priority(state_.T_W_B.q_W_B.conjugate() * Vec3::UnitZ(), vertical_priority_);
       last_controller_step_ = steps_;
       ++controller_ticks_;
       next_controller_step_ =

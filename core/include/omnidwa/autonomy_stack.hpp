@@ -161,6 +161,11 @@ class AutonomyStack {
   std::vector<std::string> set_weights(const CostWeights& standard, const CostWeights& agile) {
     return supervisor_.set_weights(standard, agile);
   }
+  //! The planner's tilt-envelope reference (Planner::set_tilt_reference_B: world up should be
+  //! at up_B in B, e.g. the fault-tolerant attitude after a detected rotor loss); false for a
+  //! non-finite or zero vector. clear_tilt_reference: back to body z.
+  bool set_tilt_reference_B(const Vec3& up_B) { return supervisor_.set_tilt_reference_B(up_B); }
+  void clear_tilt_reference() { supervisor_.clear_tilt_reference(); }
   const UnknownObstacleMap& unknown_obstacles() const { return unknown_; }
   const ThreatTracker& tracker() const { return tracker_; }
   const LocalMap& static_map() const { return *map_; }

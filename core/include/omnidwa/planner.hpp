@@ -125,6 +125,16 @@ class Planner {
   //! dynamic_reconfigure server). Returns every problem, naming the field and value (and
   //! changes nothing then); empty when set. Not during plan().
   std::vector<std::string> set_weights(const CostWeights& standard, const CostWeights& agile);
+  //! The tilt envelope's reference (issue 15, beyond the paper): from the next plan() on the
+  //! envelope (tilt_max_*) measures the angle between world up and R_W_B up_B, the body
+  //! direction that should point up, instead of body z. For a vehicle that must hold a tilted
+  //! attitude (a detected rotor loss: sim's fault-tolerant attitude). up_B is normalised;
+  //! false (nothing changed) when it is not finite or shorter than 1e-9. Not during plan().
+  bool set_tilt_reference_B(const Vec3& up_B);
+  //! Back to body z (the default; the planner is then what it was, bit for bit).
+  void clear_tilt_reference() { tilt_reference_ = false, tilt_up_B_ = Vec3::UnitZ(); }
+  //! The reference set by set_tilt_reference_B, or null (body z).
+  const Vec3* tilt_reference_B() const { return tilt_reference_ ? &tilt_up_B_ : nullptr; }
 
   const VehicleModel& vehicle() const { return vehicle_; }
   const PlannerConfig& config() const { return config_; }
@@ -148,6 +158,8 @@ class Planner {
   PathTracker tracker_;
   std::uint64_t path_id_ = 0;
   Twist previous_best_;
+  bool tilt_reference_ = false;
+  Vec3 tilt_up_B_ = Vec3::UnitZ();
   std::unique_ptr<Impl> impl_;
 };
 

@@ -174,6 +174,9 @@ class Supervisor {
   std::vector<std::string> set_weights(const CostWeights& standard, const CostWeights& agile) {
     return planner_.set_weights(standard, agile);
   }
+  //! Planner::set_tilt_reference_B / clear_tilt_reference (issue 15: a detected rotor loss).
+  bool set_tilt_reference_B(const Vec3& up_B) { return planner_.set_tilt_reference_B(up_B); }
+  void clear_tilt_reference() { planner_.clear_tilt_reference(); }
   const EvasionPlanner& evasion_planner() const { return evasion_; }
   const SupervisorParams& params() const { return params_; }
   //! What blocked the vehicle since its path progress last grew (blockage.hpp), at p_W.

@@ -178,6 +178,15 @@ bool CycleContext::within_tilt(std::size_t i) const {
   const std::size_t j0 = s.rollouts.index(i, 0);
   const double* qx = s.rollouts.qx.data() + j0;
   const double* qy = s.rollouts.qy.data() + j0;
+  if (tilt_ref) {  // measured from the reference direction up_B (Planner::set_tilt_reference_B)
+    const double* qw = s.rollouts.qw.data() + j0;
+    const double* qz = s.rollouts.qz.data() + j0;
+    for (std::size_t k = 0; k < K; ++k)
+      if (up_z(qw[k], qx[k], qy[k], qz[k], tilt_up_B) < tilt_floor_z) return false;
+    if (tilt_recover && !(up_z(qw[K - 1], qx[K - 1], qy[K - 1], qz[K - 1], tilt_up_B) > tilt_start_z + kTiltRecoverEps))
+      return false;
+    return true;
+  }
   for (std::size_t k = 0; k < K; ++k)
     if (1.0 - 2.0 * (qx[k] * qx[k] + qy[k] * qy[k]) < tilt_floor_z) return false;
   if (tilt_recover) {

@@ -142,8 +142,15 @@ struct CycleContext {
   //! Tilt envelope: every pose's body-z world-z component 1 - 2(qx^2 + qy^2) must be >= tilt_floor_z
   //! = min(cos(max tilt), start's); when the start is beyond the envelope (tilt_recover), the end
   //! pose's must also exceed the start's (tilt_start_z) by kTiltRecoverEps.
-  bool tilt_on = false, tilt_recover = false;
+  //! With a reference (tilt_ref, Planner::set_tilt_reference_B) the component is that of
+  //! R up_B instead: up_z(q, tilt_up_B).
+  bool tilt_on = false, tilt_recover = false, tilt_ref = false;
   double tilt_floor_z = -1.0, tilt_start_z = 1.0;
+  Vec3 tilt_up_B = Vec3::UnitZ();
+  //! World-z component of R(q) u: the third row of R dotted with u.
+  static double up_z(double qw, double qx, double qy, double qz, const Vec3& u) {
+    return 2.0 * (qx * qz - qw * qy) * u.x() + 2.0 * (qy * qz + qw * qx) * u.y() + (1.0 - 2.0 * (qx * qx + qy * qy)) * u.z();
+  }
   //! Braking rule: the observed space (null = off), margin (the vehicle's reach), sample spacing
   //! along the stopping segment, latency, linear acceleration limits (body axes).
   const ObservedSpace* observed = nullptr;

@@ -27,14 +27,21 @@
 //   rotor     rotor `rotor` (0-based) stops producing thrust at time_s; with `detected` the
 //             thrust allocation knows it and redistributes the wrench to the remaining rotors
 //             (the octocopter is over-actuated), without it the allocator keeps commanding
-//             the dead rotor. Detected, the vehicle also turns to (and holds) an attitude at
-//             which the remaining rotors can hover (fault_tolerant_up_B below): the
-//             planner's angular rates other than about world up are overridden.
+//             the dead rotor. Detected (and `attitude` not none), the vehicle's fault-tolerant
+//             mode (RotorFaultResponse below) turns it to an attitude at which the remaining
+//             rotors can hover and holds it: the allocation weighs world-up force above the
+//             other force axes, the turn is rate limited and the vehicle holds its height
+//             (climbing back, never descending) until the attitude has settled; then it flies
+//             the planner's linear velocity and rate about world up (the other angular rates
+//             are the attitude hold's). The planner is told (planner_reference): its tilt
+//             envelope is measured from that attitude and the path's orientations are
+//             re-expressed for it (reexpress_path).
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "omnidwa/geometry.hpp"
+#include "omnidwa/global_path.hpp"
 #include "omnidwa/planner.hpp"
 #include "omnidwa/sampler.hpp"  // Rng
 #include "omnidwa/sim/actuators.hpp"
@@ -74,10 +81,24 @@ struct GustFaultSpec {
   bool active() const { return speed_mps > 0.0 && rate_hz > 0.0; }
 };
 
+//! The attitude the fault-tolerant mode holds after a detected rotor loss.
+enum class FaultTolerantAttitude {
+  MaxMargin,  //!< the largest wrench margin around hover (max_margin_up_B): the default
+  MinTilt,    //!< the smallest tilt with 1.1 x the weight (fault_tolerant_up_B; round 2)
+  None,       //!< no fault-tolerant mode: only the allocation's redistribution (torque first)
+};
+
 struct RotorFaultSpec {
   int rotor = -1;         //!< 0-based rotor that fails; -1 = none
   double time_s = 5.0;    //!< when it fails
   bool detected = true;   //!< the allocator knows (redistributes) or keeps commanding it
+  // The fault-tolerant mode (detected only; scenario_settings.hpp has the ranges).
+  FaultTolerantAttitude attitude = FaultTolerantAttitude::MaxMargin;
+  double turn_rate_deg_s = 90.0;    //!< rate limit of the turn to the attitude; 0 = none (round 2)
+  double vertical_priority = 10.0;  //!< allocation weight of world-up force over the other force axes; 1 = none
+  bool hold_while_turning = true;   //!< hold the height (no descent) and ignore the planner until settled
+  double settle_deg = 5.0;          //!< settled: within this of the attitude (and its rate below 0.2 rad/s)
+  bool planner_reference = true;    //!< tell the planner: tilt envelope from the attitude, path re-expressed
   bool active() const { return rotor >= 0; }
 };
 
@@ -101,10 +122,61 @@ struct FaultSpec {
 //! steps; none found: body z). Deterministic; allocates (call it once, at the failure).
 Vec3 fault_tolerant_up_B(const ThrustAllocator& allocator, double mass_kg, double gravity_mps2, double hover_margin = 1.1);
 
+//! The wrench margin of `w` (issue 15): the distance from w to the boundary of the set of
+//! wrenches the allocator's usable rotors (not disabled) can produce with thrusts in
+//! [0, max], in the metric |(dF, dtau / torque_arm_m)| (torque as the force at that arm);
+//! negative: w is outside (by that much). Exact: that set is a zonotope, whose facets are
+//! spanned by 5 of the rotors' scaled columns. Allocates; -inf with fewer than 6 usable rotors
+//! or an allocation matrix of rank < 6.
+double wrench_margin(const ThrustAllocator& allocator, const Wrench& w, double torque_arm_m = 0.45);
+
+//! The fault-tolerant attitude with the largest margin: the direction of world up in B whose
+//! hover wrench (m g up_B, zero torque) has the largest wrench_margin (a grid over the whole
+//! sphere of directions, 2 deg steps, the first maximum). For the omnicopter with rotor 0 out:
+//! 117.7 deg from body z, margin 15.4 N (force alone: 22.6 N, i.e. 7.5 m/s^2 in any direction),
+//! where the smallest hover-capable tilt (fault_tolerant_up_B, 56 deg) has 0.02 N.
+//! Deterministic; allocates (call it once, at the failure).
+Vec3 max_margin_up_B(const ThrustAllocator& allocator, double mass_kg, double gravity_mps2, double torque_arm_m = 0.45);
+
 //! The command the fault-tolerant mode gives the velocity controller: the planner's linear
 //! velocity and its rate about world up, plus a proportional tilt correction that turns the
 //! body until world up is at up_B in B (omega += gain (up_B x u), u = world up in B).
-Twist fault_tolerant_command(const Twist& command_B, const Quat& q_W_B, const Vec3& up_B, double gain_per_s = 3.0);
+//! max_rate_radps > 0 limits the correction's rate (same axis, norm min(max, gain angle)).
+Twist fault_tolerant_command(const Twist& command_B, const Quat& q_W_B, const Vec3& up_B, double gain_per_s = 3.0,
+                             double max_rate_radps = 0.0);
+
+//! The level frame N of the fault-tolerant attitude, as q_B_N: z_N = up_B, x_N = body x
+//! projected off up_B (the camera's horizontal heading; body y if x is along up_B).
+Quat fault_tolerant_frame(const Vec3& up_B);
+
+//! The path with every waypoint orientation q re-expressed for a vehicle that holds up_B up:
+//! q * q_B_N^-1 (fault_tolerant_frame), so a level waypoint asks for the fault-tolerant
+//! attitude with the waypoint's heading on the camera's horizontal direction. Positions kept.
+GlobalPath reexpress_path(const GlobalPath& path, const Vec3& up_B);
+
+//! The vehicle's fault-tolerant mode after a detected rotor loss (issue 15), per physics step:
+//! turns to up_B (rate limited: spec.turn_rate_deg_s, gain 3/s near the end), and while
+//! turning (spec.hold_while_turning, until within settle_deg with a tilt rate below 0.2
+//! rad/s) flies a hover that climbs back to the height of the loss (v_W = (0, 0, min(0.5,
+//! 2 (z0 - z))), never down); after that the planner's linear velocity and its rate about
+//! world up (fault_tolerant_command). No allocation.
+class RotorFaultResponse {
+ public:
+  RotorFaultResponse(const RotorFaultSpec& spec, const Vec3& up_B, const RigidBodyState& at_loss);
+  Twist command(const Twist& planner_B, const RigidBodyState& state);
+  bool settled() const { return settled_; }
+  const Vec3& up_B() const { return up_B_; }
+  static constexpr double kTurnGain_per_s = 3.0;
+  static constexpr double kSettleRate_radps = 0.2;
+  static constexpr double kHoldGain_per_s = 2.0;
+  static constexpr double kMaxClimb_mps = 0.5;
+
+ private:
+  RotorFaultSpec spec_;
+  Vec3 up_B_;
+  double z_hold_m_;
+  bool settled_ = false;
+};
 
 //! The fault generators of one trial. Deterministic for a spec and seed; no allocation per call.
 class FaultInjector {

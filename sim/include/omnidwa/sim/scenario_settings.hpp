@@ -124,6 +124,21 @@ void describe(FaultSpec& f, V& v) {
     r.integer("index", f.rotor.rotor, Range::in(-1, 11), "", "0-based rotor that stops at time_s; -1 = none");
     r.number("time_s", f.rotor.time_s, Range::in(0.0, 1e5), "s", "when it stops");
     r.flag("detected", f.rotor.detected, "the allocation knows and redistributes to the other rotors (else it keeps commanding it)");
+    r.choice("attitude", f.rotor.attitude,
+             {{"max_margin", FaultTolerantAttitude::MaxMargin}, {"min_tilt", FaultTolerantAttitude::MinTilt},
+              {"none", FaultTolerantAttitude::None}},
+             "detected: the attitude the fault-tolerant mode holds: max_margin (largest wrench margin around hover), "
+             "min_tilt (smallest tilt with 1.1 x the weight; round 2), none (no fault-tolerant mode)");
+    r.number("turn_rate_deg_s", f.rotor.turn_rate_deg_s, Range::in(0.0, 720.0), "deg/s",
+             "rate limit of the turn to that attitude; 0 = none (a proportional turn, round 2)");
+    r.number("vertical_priority", f.rotor.vertical_priority, Range::in(1.0, 1000.0), "",
+             "after the loss the allocation weighs world-up force this many times the other force axes; 1 = none");
+    r.flag("hold_while_turning", f.rotor.hold_while_turning,
+           "hold the height (climb back, never descend) and ignore the planner until the attitude has settled");
+    r.number("settle_deg", f.rotor.settle_deg, Range::in(0.1, 90.0), "deg",
+             "settled: within this of the attitude, tilt rate below 0.2 rad/s");
+    r.flag("planner_reference", f.rotor.planner_reference,
+           "tell the planner: tilt envelope measured from the attitude, path orientations re-expressed for it");
   });
 }
 
