@@ -162,14 +162,17 @@ bool ThrustAllocator::disable_rotor(int i) {
   any_disabled_ = true;
   A_weighted_ = A_;
   if (force_priority_) A_weighted_.topRows<3>() = force_weight_ * A_.topRows<3>();
-  A_weighted_.bottomRows<3>() *= kTorquePriority;
+  A_weighted_.bottomRows<3>() *= torque_weight_;
   return true;
 }
 
-void ThrustAllocator::set_force_priority(const Vec3& dir_B, double weight) {
+void ThrustAllocator::set_force_priority(const Vec3& dir_B, double weight, double torque_weight) {
   const double n = dir_B.norm();
   const bool on = std::isfinite(weight) && weight > 0.0 && weight != 1.0 && std::isfinite(n) && n > 1e-9;
-  if (!on && !force_priority_) return;
+  const double tw = std::isfinite(torque_weight) && torque_weight > 0.0 ? torque_weight : kTorquePriority;
+  if (!on && !force_priority_ && tw == torque_weight_) return;
+  if (tw != torque_weight_ && any_disabled_) A_weighted_.bottomRows<3>() = tw * A_.bottomRows<3>();
+  torque_weight_ = tw;
   force_priority_ = on;
   if (on) {
     const Vec3 d = dir_B / n;
@@ -196,7 +199,7 @@ AllocationResult ThrustAllocator::allocate(const Wrench& desired_B, std::span<do
   Vec6 w = w_desired;
   if (any_disabled_) {
     if (force_priority_) w.head<3>() = force_weight_ * w_desired.head<3>();
-    w.tail<3>() *= kTorquePriority;
+    w.tail<3>() *= torque_weight_;
   }
   const int n = n_;
   if (!w.allFinite()) {
@@ -346,8 +349,8 @@ bool RotorActuator::fail_rotor(int index, bool detected) {
   return true;
 }
 
-void RotorActuator::set_force_priority(const Vec3& dir_B, double weight) {
-  allocator_.set_force_priority(dir_B, weight);
+void RotorActuator::set_force_priority(const Vec3& dir_B, double weight, double torque_weight) {
+  allocator_.set_force_priority(dir_B, weight, torque_weight);
   have_desired_ = false;  // re-allocate at the next apply()
 }
 

@@ -69,6 +69,11 @@ VelocityController::VelocityController(const ControllerParams& params, const Rig
   throw_if_invalid(p, "VelocityController");
 }
 
+void VelocityController::set_params(const ControllerParams& params) {
+  throw_if_invalid(params.validate(), "VelocityController::set_params");
+  params_ = params;
+}
+
 void VelocityController::reset() {
   int_v_.setZero();
   int_w_.setZero();

@@ -324,7 +324,11 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
           const Vec3 up_B = rf.attitude == FaultTolerantAttitude::MaxMargin ? max_margin_up_B(rotors->allocator(), m, g)
                                                                            : fault_tolerant_up_B(rotors->allocator(), m, g);
           fault_tolerant.emplace(rf, up_B, vehicle.state());
-          vehicle.set_vertical_priority(rf.vertical_priority);
+          vehicle.set_vertical_priority(rf.vertical_priority, rf.torque_priority);
+          ControllerParams cp = vehicle.params().controller;
+          if (rf.turn_accel_radps2 > 0.0) cp.max_angular_accel_radps2 = rf.turn_accel_radps2;
+          if (rf.turn_rate_gain_per_s > 0.0) cp.kp_angular_per_s = Vec3::Constant(rf.turn_rate_gain_per_s);
+          vehicle.set_controller_params(cp);
           Wrench hover;
           hover.force_B = m * g * up_B;
           what += "; holding world up at " + format_vec(up_B) + " in B (" +

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <stdexcept>
 
 #include "omnidwa/vehicle.hpp"
 
@@ -70,6 +71,14 @@ void VehicleSimulator::reset(const RigidBodyState& state, bool trim) {
   pending_steps_ = 0.0;
 }
 
+void VehicleSimulator::set_controller_params(const ControllerParams& params) {
+  if (params.rate_hz != params_.controller.rate_hz)
+    throw std::invalid_argument("VehicleSimulator::set_controller_params: rate_hz must stay " +
+                                format_number(params_.controller.rate_hz) + ", got " + format_number(params.rate_hz));
+  controller_.set_params(params);
+  params_.controller = params;
+}
+
 void VehicleSimulator::advance(double duration_s) {
   if (!(duration_s > 0.0) || !std::isfinite(duration_s)) return;
   pending_steps_ += duration_s * params_.physics_rate_hz;
@@ -81,8 +90,8 @@ void VehicleSimulator::advance(double duration_s) {
     if (steps_ >= next_controller_step_) {
       const double dt_c = static_cast<double>(steps_ - last_controller_step_) * dt_s_;
       desired_ = controller_.update(state_, command_, dt_c);
-      if (vertical_priority_ != 1.0)
-        actuator_->set_force_priority(state_.T_W_B.q_W_B.conjugate() * Vec3::UnitZ(), vertical_priority_);
+      if (vertical_priority_ != 1.0 || torque_priority_ != ThrustAllocator::kTorquePriority)
+        actuator_->set_force_priority(state_.T_W_B.q_W_B.conjugate() * Vec3::UnitZ(), vertical_priority_, torque_priority_);
       last_controller_step_ = steps_;
       ++controller_ticks_;
       next_controller_step_ =

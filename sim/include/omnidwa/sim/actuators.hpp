@@ -104,16 +104,18 @@ class ThrustAllocator {
   //! in B; the fault-tolerant mode passes world up) also weighs `weight` times the other force
   //! axes in the least squares, so a wrench the remaining rotors cannot produce costs
   //! horizontal force before it costs the vertical force that holds the weight (issue 15).
-  //! weight 1 (or a non-finite / zero dir_B) = no priority. Throws nothing, no allocation.
-  void set_force_priority(const Vec3& dir_B, double weight);
+  //! weight 1 (or a non-finite / zero dir_B) = no priority. torque_weight (> 0) replaces
+  //! kTorquePriority. Throws nothing, no allocation.
+  void set_force_priority(const Vec3& dir_B, double weight, double torque_weight = kTorquePriority);
 
  private:
   AllocationMatrix A_;
   std::array<double, kMaxRotors> hi_{};
   std::array<bool, kMaxRotors> disabled_{};
   bool any_disabled_ = false;
-  AllocationMatrix A_weighted_;  // W A once a rotor is out: W = diag(force_weight_, kTorquePriority I3)
+  AllocationMatrix A_weighted_;  // W A once a rotor is out: W = diag(force_weight_, torque_weight_ I3)
   Mat3 force_weight_ = Mat3::Identity();  // I + (weight - 1) d d^T (set_force_priority)
+  double torque_weight_ = kTorquePriority;
   bool force_priority_ = false;
   AllocatorParams params_;
   int n_ = 0;
@@ -140,7 +142,7 @@ class Actuator {
   //! the allocation knows it and redistributes. False when the actuator has no such rotor.
   virtual bool fail_rotor(int /*index*/, bool /*detected*/) { return false; }
   //! ThrustAllocator::set_force_priority for an actuator with an allocation (else nothing).
-  virtual void set_force_priority(const Vec3& /*dir_B*/, double /*weight*/) {}
+  virtual void set_force_priority(const Vec3& /*dir_B*/, double /*weight*/, double /*torque_weight*/) {}
 };
 
 //! Fixed unidirectional rotors: allocation (ThrustAllocator) of the desired wrench, then a
@@ -159,7 +161,7 @@ class RotorActuator final : public Actuator {
   //! fixes it at 0 (ThrustAllocator::disable_rotor) and re-allocates at the next apply().
   bool fail_rotor(int index, bool detected) override;
   //! Re-allocates at the next apply() when it changes the weighting.
-  void set_force_priority(const Vec3& dir_B, double weight) override;
+  void set_force_priority(const Vec3& dir_B, double weight, double torque_weight) override;
   bool rotor_failed(int index) const { return failed_[static_cast<std::size_t>(index)]; }
 
   //! Rotor thrust commands [N] from the last allocation (within [0, max]).

@@ -50,6 +50,10 @@ class VelocityController {
 
   //! Clears the integrators.
   void reset();
+  //! Replaces the gains and bounds from the next update on (integrators kept; issue 15: the
+  //! fault-tolerant mode's faster attitude turn). Throws std::invalid_argument listing every
+  //! problem of params.validate() (and changes nothing then).
+  void set_params(const ControllerParams& params);
 
   //! The feed-forward-only wrench for a commanded acceleration of zero (trim).
   Wrench trim_wrench(const RigidBodyState& state) const;

@@ -94,8 +94,13 @@ struct RotorFaultSpec {
   bool detected = true;   //!< the allocator knows (redistributes) or keeps commanding it
   // The fault-tolerant mode (detected only; scenario_settings.hpp has the ranges).
   FaultTolerantAttitude attitude = FaultTolerantAttitude::MaxMargin;
-  double turn_rate_deg_s = 90.0;    //!< rate limit of the turn to the attitude; 0 = none (round 2)
-  double vertical_priority = 10.0;  //!< allocation weight of world-up force over the other force axes; 1 = none
+  double turn_rate_deg_s = 360.0;   //!< rate limit of the turn to the attitude; 0 = none (round 2)
+  //! From the loss on, the velocity controller's angular acceleration bound and rate gain
+  //! (ControllerParams max_angular_accel_radps2, kp_angular_per_s); 0 = unchanged (7, 7).
+  double turn_accel_radps2 = 40.0;
+  double turn_rate_gain_per_s = 20.0;
+  double vertical_priority = 1.0;   //!< allocation weight of world-up force over the other force axes; 1 = none
+  double torque_priority = 300.0;   //!< allocation weight of torque over force (ThrustAllocator; round 2: 3)
   bool hold_while_turning = true;   //!< hold the height (no descent) and ignore the planner until settled
   double settle_deg = 5.0;          //!< settled: within this of the attitude (and its rate below 0.2 rad/s)
   bool planner_reference = true;    //!< tell the planner: tilt envelope from the attitude, path re-expressed

@@ -131,8 +131,14 @@ void describe(FaultSpec& f, V& v) {
              "min_tilt (smallest tilt with 1.1 x the weight; round 2), none (no fault-tolerant mode)");
     r.number("turn_rate_deg_s", f.rotor.turn_rate_deg_s, Range::in(0.0, 720.0), "deg/s",
              "rate limit of the turn to that attitude; 0 = none (a proportional turn, round 2)");
+    r.number("turn_accel_radps2", f.rotor.turn_accel_radps2, Range::in(0.0, 1000.0), "rad/s^2",
+             "from the loss on, the velocity controller's angular acceleration bound; 0 = unchanged (7)");
+    r.number("turn_rate_gain_per_s", f.rotor.turn_rate_gain_per_s, Range::in(0.0, 1000.0), "1/s",
+             "from the loss on, the velocity controller's angular rate gain; 0 = unchanged (7)");
     r.number("vertical_priority", f.rotor.vertical_priority, Range::in(1.0, 1000.0), "",
              "after the loss the allocation weighs world-up force this many times the other force axes; 1 = none");
+    r.number("torque_priority", f.rotor.torque_priority, Range::in(0.001, 1e6), "",
+             "after the loss the allocation weighs torque this many times force (round 2: 3)");
     r.flag("hold_while_turning", f.rotor.hold_while_turning,
            "hold the height (climb back, never descend) and ignore the planner until the attitude has settled");
     r.number("settle_deg", f.rotor.settle_deg, Range::in(0.1, 90.0), "deg",

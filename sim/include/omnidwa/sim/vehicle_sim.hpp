@@ -56,10 +56,15 @@ class VehicleSimulator {
   void set_disturbance(const Disturbance& d) { disturbance_ = d; }
   //! A lost rotor (issue 15, Actuator::fail_rotor); false for a wrench-level actuator or a bad index.
   bool fail_rotor(int index, bool detected) { return actuator_->fail_rotor(index, detected); }
+  //! VelocityController::set_params (throws for invalid params; rate_hz must stay the same).
+  void set_controller_params(const ControllerParams& params);
   //! From now on, at every controller update, the allocation weighs the force along world up
   //! `weight` times the other force axes (Actuator::set_force_priority with world up in B;
-  //! effective only with a detected lost rotor). 1 = off (the default).
-  void set_vertical_priority(double weight) { vertical_priority_ = weight; }
+  //! effective only with a detected lost rotor), and the torque `torque_weight` times.
+  //! weight 1 = off (the default).
+  void set_vertical_priority(double weight, double torque_weight = ThrustAllocator::kTorquePriority) {
+    vertical_priority_ = weight, torque_priority_ = torque_weight;
+  }
 
   //! Advances by duration_s [s] in whole physics steps; a remainder below one step carries
   //! over to the next call (so advance(1/physics_rate_hz) is exactly one step). Negative or
@@ -100,6 +105,7 @@ class VehicleSimulator {
   std::int64_t last_controller_step_ = 0;
   double pending_steps_ = 0.0;             // fractional steps carried between advance() calls
   double vertical_priority_ = 1.0;         // set_vertical_priority
+  double torque_priority_ = ThrustAllocator::kTorquePriority;
 };
 
 }  // namespace omnidwa::sim
