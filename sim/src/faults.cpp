@@ -210,6 +210,17 @@ Vec3 max_margin_up_B(const ThrustAllocator& allocator, double mass_kg, double gr
       if (tilt == 0 || tilt == 180) break;  // the poles: one direction
     }
   }
+  // Refined around it: +-2 deg in 0.1 deg steps along two directions at right angles.
+  const Vec3 e1 = best.unitOrthogonal(), e2 = best.cross(e1);
+  const Vec3 coarse = best;
+  for (int i = -20; i <= 20; ++i)
+    for (int j = -20; j <= 20; ++j) {
+      const Vec3 up = (coarse + std::tan(0.1 * i * kDeg) * e1 + std::tan(0.1 * j * kDeg) * e2).normalized();
+      Vec6 y = Vec6::Zero();
+      y.head<3>() = weight_N * up;
+      const double m = margin_of(facets, y);
+      if (m > best_margin) best_margin = m, best = up;
+    }
   return best;
 }
 
@@ -242,6 +253,21 @@ GlobalPath reexpress_path(const GlobalPath& path, const Vec3& up_B) {
 
 RotorFaultResponse::RotorFaultResponse(const RotorFaultSpec& spec, const Vec3& up_B, const RigidBodyState& at_loss)
     : spec_(spec), up_B_(up_B.normalized()), z_hold_m_(at_loss.T_W_B.p_W.z()), settled_(!spec.hold_while_turning) {}
+
+std::optional<RotorFaultResponse> RotorFaultResponse::engage(VehicleSimulator& vehicle, const RotorFaultSpec& rf) {
+  if (!rf.detected || rf.attitude == FaultTolerantAttitude::None) return std::nullopt;
+  const auto* rotors = dynamic_cast<const RotorActuator*>(&vehicle.actuator());
+  if (!rotors) return std::nullopt;
+  const double m = vehicle.params().body.mass_kg, g = vehicle.params().body.gravity_mps2;
+  const Vec3 up_B = rf.attitude == FaultTolerantAttitude::MaxMargin ? max_margin_up_B(rotors->allocator(), m, g)
+                                                                   : fault_tolerant_up_B(rotors->allocator(), m, g);
+  vehicle.set_vertical_priority(rf.vertical_priority, rf.torque_priority);
+  ControllerParams cp = vehicle.params().controller;
+  if (rf.turn_accel_radps2 > 0.0) cp.max_angular_accel_radps2 = rf.turn_accel_radps2;
+  if (rf.turn_rate_gain_per_s > 0.0) cp.kp_angular_per_s = Vec3::Constant(rf.turn_rate_gain_per_s);
+  vehicle.set_controller_params(cp);
+  return RotorFaultResponse(rf, up_B, vehicle.state());
+}
 
 Twist RotorFaultResponse::command(const Twist& planner_B, const RigidBodyState& s) {
   const Quat q = s.T_W_B.q_W_B.normalized();

@@ -318,29 +318,22 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
       std::string what = "rotor " + std::to_string(spec.faults.rotor.rotor) + " lost (" +
                          (spec.faults.rotor.detected ? "detected: the allocation redistributes" : "undetected") + ")";
       const RotorFaultSpec& rf = spec.faults.rotor;
-      if (rf.detected && rf.attitude != FaultTolerantAttitude::None)
-        if (const auto* rotors = dynamic_cast<const RotorActuator*>(&vehicle.actuator())) {
-          const double m = spec.dynamics.body.mass_kg, g = spec.dynamics.body.gravity_mps2;
-          const Vec3 up_B = rf.attitude == FaultTolerantAttitude::MaxMargin ? max_margin_up_B(rotors->allocator(), m, g)
-                                                                           : fault_tolerant_up_B(rotors->allocator(), m, g);
-          fault_tolerant.emplace(rf, up_B, vehicle.state());
-          vehicle.set_vertical_priority(rf.vertical_priority, rf.torque_priority);
-          ControllerParams cp = vehicle.params().controller;
-          if (rf.turn_accel_radps2 > 0.0) cp.max_angular_accel_radps2 = rf.turn_accel_radps2;
-          if (rf.turn_rate_gain_per_s > 0.0) cp.kp_angular_per_s = Vec3::Constant(rf.turn_rate_gain_per_s);
-          vehicle.set_controller_params(cp);
-          Wrench hover;
-          hover.force_B = m * g * up_B;
-          what += "; holding world up at " + format_vec(up_B) + " in B (" +
-                  format_number(std::acos(std::clamp(up_B.z(), -1.0, 1.0)) * 180.0 / kPi) + " deg tilt, wrench margin " +
-                  format_number(wrench_margin(rotors->allocator(), hover)) + " N)";
-          if (rf.planner_reference) {  // the planner plans for that attitude (issue 15)
-            stack.set_tilt_reference_B(up_B);
-            fault_path = reexpress_path(spec.path, up_B);
-            stack.set_path(fault_path);
-            what += "; planner: tilt envelope and path orientations from it";
-          }
+      fault_tolerant = RotorFaultResponse::engage(vehicle, rf);
+      if (fault_tolerant) {
+        const auto& rotors = dynamic_cast<const RotorActuator&>(vehicle.actuator());
+        const Vec3& up_B = fault_tolerant->up_B();
+        Wrench hover;
+        hover.force_B = spec.dynamics.body.mass_kg * spec.dynamics.body.gravity_mps2 * up_B;
+        what += "; holding world up at " + format_vec(up_B) + " in B (" +
+                format_number(std::acos(std::clamp(up_B.z(), -1.0, 1.0)) * 180.0 / kPi) + " deg tilt, wrench margin " +
+                format_number(wrench_margin(rotors.allocator(), hover)) + " N)";
+        if (rf.planner_reference) {  // the planner plans for that attitude (issue 15)
+          stack.set_tilt_reference_B(up_B);
+          fault_path = reexpress_path(spec.path, up_B);
+          stack.set_path(fault_path);
+          what += "; planner: tilt envelope and path orientations from it";
         }
+      }
       res.events.push_back({t, what});
     }
     if (fault_tolerant) vehicle.set_command(fault_tolerant->command(in_effect, vehicle.state()));

@@ -8,7 +8,10 @@
 #include "omnidwa/io/yaml_util.hpp"
 #include "omnidwa/sim/actuators.hpp"
 #include "omnidwa/sim/faults.hpp"
+#include "omnidwa/planner.hpp"
+#include "omnidwa/sim/omnicopter.hpp"
 #include "omnidwa/sim/scenario_io.hpp"
+#include "omnidwa/sim/vehicle_sim.hpp"
 #include "omnidwa_test_support.hpp"
 
 using namespace omnidwa;
@@ -250,5 +253,188 @@ TEST(Faults, AFailedRotorStopsAtOnceDetectedOrNot) {
   }
   BoxWrenchActuator box;
   EXPECT_FALSE(box.fail_rotor(0, true));
+}
+
+// Issue 15, rotor loss: the margin of a wrench is exact (the allocation produces a wrench with
+// a positive margin, and none with a negative one), and the max-margin attitude is the best of
+// every direction, far better than the smallest hover-capable tilt.
+TEST(Faults, TheMaxMarginAttitudeHasTheLargestWrenchMargin) {
+  ThrustAllocator a(omnicopter_rotors());
+  const double weight = 3.0 * 9.81;
+  Wrench level;
+  level.force_B = Vec3(0, 0, weight);
+  EXPECT_GT(wrench_margin(a, level), 5.0);  // intact: level hover with room
+  ASSERT_TRUE(a.disable_rotor(0));
+  EXPECT_LT(wrench_margin(a, level), -1.0);  // 7 rotors: not level
+  // Exactness against the allocator, on seeded random wrenches (force up to 60 N, torque 6 N m).
+  Rng rng(15);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::array<double, 8> f{};
+  int inside = 0, outside = 0;
+  for (int k = 0; k < 400; ++k) {
+    Wrench w;
+    w.force_B = 60.0 * Vec3(u(rng), u(rng), u(rng));
+    w.torque_B = 6.0 * Vec3(u(rng), u(rng), u(rng));
+    const double m = wrench_margin(a, w);
+    if (std::abs(m) < 1e-3) continue;
+    const AllocationResult r = a.allocate(w, f);
+    EXPECT_EQ(r.saturated, m < 0.0) << "margin " << m << " residual " << r.residual_norm;
+    (m > 0.0 ? inside : outside) += 1;
+  }
+  EXPECT_GT(inside, 10);
+  EXPECT_GT(outside, 10);
+  const Vec3 best = max_margin_up_B(a, 3.0, 9.81);
+  const Vec3 min_tilt = fault_tolerant_up_B(a, 3.0, 9.81);
+  auto margin_at = [&](const Vec3& up) {
+    Wrench h;
+    h.force_B = weight * up;
+    return wrench_margin(a, h);
+  };
+  const double m_best = margin_at(best);
+  EXPECT_NEAR(best.norm(), 1.0, 1e-12);
+  EXPECT_NEAR(std::acos(best.z()) * 180.0 / kPi, 118.6, 0.3);  // docs/reliability.md "Rotor loss"
+  EXPECT_NEAR(m_best, 15.62, 0.02);
+  EXPECT_LT(margin_at(min_tilt), 0.1);  // round 2's attitude: hover, but barely
+  for (int k = 0; k < 2000; ++k) {  // no direction is better by more than the 2 deg grid allows
+    const Vec3 d = Vec3(u(rng), u(rng), u(rng));
+    if (d.norm() < 0.1 || d.norm() > 1.0) continue;
+    EXPECT_LE(margin_at(d.normalized()), m_best + 0.05);
+  }
+  // The attitude holds the weight exactly, rotor 0 at 0.
+  Wrench hover;
+  hover.force_B = weight * best;
+  EXPECT_FALSE(a.allocate(hover, f).saturated);
+  EXPECT_EQ(f[0], 0.0);
+}
+
+// With a rotor out, the allocation's weights decide what an infeasible wrench costs: more
+// torque weight, less torque error; a world-up priority, less vertical force error. Before a
+// rotor is out the priority changes nothing.
+TEST(Faults, TheAllocationWeighsTorqueAndWorldUpForceWhenARotorIsOut) {
+  Wrench w;  // level hover plus a turning torque: infeasible with rotor 0 out
+  w.force_B = Vec3(0, 0, 3.0 * 9.81);
+  w.torque_B = Vec3(0.5, -0.3, 0.2);
+  std::array<double, 8> f0{}, f1{};
+  ThrustAllocator intact(omnicopter_rotors()), prioritised(omnicopter_rotors());
+  prioritised.set_force_priority(Vec3::UnitZ(), 10.0, 300.0);
+  intact.allocate(w, f0);
+  prioritised.allocate(w, f1);
+  EXPECT_EQ(f0, f1);  // no rotor out: bit for bit the same
+  auto errors = [&](double up_weight, double torque_weight) {
+    ThrustAllocator a(omnicopter_rotors());
+    a.disable_rotor(0);
+    a.set_force_priority(Vec3::UnitZ(), up_weight, torque_weight);
+    std::array<double, 8> f{};
+    a.allocate(w, f);
+    const Wrench got = a.wrench(f);
+    return std::pair{std::abs(got.force_B.z() - w.force_B.z()), (got.torque_B - w.torque_B).norm()};
+  };
+  const auto round2 = errors(1.0, ThrustAllocator::kTorquePriority);
+  const auto torque_first = errors(1.0, 300.0);
+  const auto up_first = errors(10.0, ThrustAllocator::kTorquePriority);
+  EXPECT_LT(torque_first.second, 0.1 * round2.second);
+  EXPECT_LT(torque_first.second, 1e-3);
+  EXPECT_LT(up_first.first, 0.5 * round2.first);
+}
+
+// The fault-tolerant mode from a hover at 1.5 m, rotor 0 lost: the defaults turn to the
+// max-margin attitude within 1.5 s, losing < 0.2 m of height and drifting < 0.6 m, and then
+// hold it; round 2's mode (proportional turn at 7 rad/s^2 to the smallest tilt, torque weight
+// 3) loses control of the attitude and falls.
+TEST(Faults, TheFaultTolerantTurnKeepsTheVehicleInTheAir) {
+  auto fly = [](const RotorFaultSpec& spec, double& min_z, double& drift, double& max_rate) {
+    VehicleSimulator v(VehicleSimParams::omnicopter_default());
+    RigidBodyState s0;
+    s0.T_W_B.p_W = Vec3(0, 0, 1.5);
+    v.reset(s0);
+    v.advance(0.2);
+    EXPECT_TRUE(v.fail_rotor(spec.rotor, true));
+    auto mode = RotorFaultResponse::engage(v, spec);
+    EXPECT_TRUE(mode.has_value());
+    min_z = 1.5, drift = 0.0, max_rate = 0.0;
+    double settled_at = -1.0;
+    for (int k = 0; k < 2500; ++k) {
+      v.set_command(mode->command(Twist{}, v.state()));
+      v.advance(1e-3);
+      const RigidBodyState& s = v.state();
+      min_z = std::min(min_z, s.T_W_B.p_W.z());
+      drift = std::max(drift, s.T_W_B.p_W.head<2>().norm());
+      max_rate = std::max(max_rate, s.omega_B.norm());
+      if (settled_at < 0.0 && mode->settled()) settled_at = v.time_s();
+    }
+    const Vec3 u = v.state().T_W_B.q_W_B.conjugate() * Vec3::UnitZ();
+    return std::pair{settled_at, std::acos(std::clamp(u.dot(mode->up_B()), -1.0, 1.0))};
+  };
+  RotorFaultSpec spec;
+  spec.rotor = 0;
+  double min_z, drift, max_rate;
+  const auto [settled_at, off] = fly(spec, min_z, drift, max_rate);
+  EXPECT_GT(settled_at, 0.0);
+  EXPECT_LT(settled_at, 0.2 + 1.5);
+  EXPECT_LT(off, 2.0 * kPi / 180.0);
+  EXPECT_GT(min_z, 1.3);
+  EXPECT_LT(drift, 0.6);
+  EXPECT_LT(max_rate, spec.turn_rate_deg_s * kPi / 180.0 + 0.5);
+  RotorFaultSpec round2 = spec;
+  round2.attitude = FaultTolerantAttitude::MinTilt;
+  round2.turn_rate_deg_s = 0.0;
+  round2.turn_accel_radps2 = 0.0;
+  round2.turn_rate_gain_per_s = 0.0;
+  round2.torque_priority = ThrustAllocator::kTorquePriority;
+  round2.hold_while_turning = false;
+  double min_z2, drift2, max_rate2;
+  (void)fly(round2, min_z2, drift2, max_rate2);
+  EXPECT_LT(min_z2, 1.0);
+  EXPECT_GT(max_rate2, 5.0);  // tumbling
+}
+
+// The planner's tilt-envelope reference: a vehicle that holds world up at up_B (118 deg from
+// body z) is beyond a 35 deg envelope measured from body z, so only rollouts that turn back
+// toward level pass; measured from up_B it is inside, and every chosen pose stays within 35
+// deg of it. The reference e_z is the plain envelope bit for bit.
+TEST(Faults, ThePlannersTiltEnvelopeIsMeasuredFromTheReference) {
+  ThrustAllocator a(omnicopter_rotors());
+  a.disable_rotor(0);
+  const Vec3 up_B = max_margin_up_B(a, 3.0, 9.81);
+  const VehicleModel vehicle = omnicopter::planner_model();
+  PlannerConfig cfg;
+  cfg.sampler.samples = 400;
+  cfg.prune_by_cost_bound = false;  // every rollout evaluated (and counted)
+  std::vector<Waypoint> w;
+  for (int i = 0; i <= 60; ++i) w.push_back({Vec3(0.1 * i, 0, 1.5), Quat::Identity()});
+  const GlobalPath level(w);
+  const GlobalPath path = reexpress_path(level, up_B);
+  VehicleState s;
+  s.T_W_B.p_W = Vec3(0, 0, 1.5);
+  s.T_W_B.q_W_B = path.waypoints().front().q_W_B;  // the fault-tolerant attitude, heading +x
+  ASSERT_NEAR((s.T_W_B.q_W_B * up_B - Vec3::UnitZ()).norm(), 0.0, 1e-12);
+  const Vec3 camera_W = s.T_W_B.q_W_B * Vec3::UnitX();  // camera (body x): heading +x, tilted up
+  EXPECT_NEAR(camera_W.y(), 0.0, 1e-12);
+  EXPECT_GT(camera_W.x(), 0.9);
+  Planner plain(vehicle, cfg);
+  Rng r0(4);
+  const PlanResult p0 = plain.plan(s, path, {}, r0);
+  Planner referenced(vehicle, cfg);
+  ASSERT_TRUE(referenced.set_tilt_reference_B(2.0 * up_B));  // normalised
+  EXPECT_FALSE(referenced.set_tilt_reference_B(Vec3::Zero()));
+  EXPECT_FALSE(referenced.set_tilt_reference_B(Vec3(NAN, 0, 1)));
+  Rng r1(4);
+  const PlanResult p1 = referenced.plan(s, path, {}, r1);
+  ASSERT_EQ(p1.status, PlanStatus::Ok);
+  EXPECT_GT(p0.counts.rejected_tilt, 4 * p1.counts.rejected_tilt + 100);
+  for (const Pose& T : p1.best_rollout)
+    EXPECT_LE(std::acos(std::clamp((T.q_W_B * up_B).z(), -1.0, 1.0)), cfg.tilt_max_standard_rad + 1e-12);
+  // Body z as the reference: the plain planner's decision, bit for bit.
+  VehicleState level_state;
+  level_state.T_W_B.p_W = Vec3(0, 0, 1.5);
+  Planner a0(vehicle, cfg), a1(vehicle, cfg);
+  ASSERT_TRUE(a1.set_tilt_reference_B(Vec3::UnitZ()));
+  Rng q0(5), q1(5);
+  const PlanResult b0 = a0.plan(level_state, level, {}, q0), b1 = a1.plan(level_state, level, {}, q1);
+  EXPECT_EQ(b0.command.v_B, b1.command.v_B);
+  EXPECT_EQ(b0.command.omega_B, b1.command.omega_B);
+  EXPECT_EQ(b0.counts.rejected_tilt, b1.counts.rejected_tilt);
+  a1.clear_tilt_reference();
+  EXPECT_EQ(a1.tilt_reference_B(), nullptr);
 }
 }  // namespace OMNIDWA_UNITY_ID

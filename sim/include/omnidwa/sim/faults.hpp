@@ -37,6 +37,7 @@
 //             envelope is measured from that attitude and the path's orientations are
 //             re-expressed for it (reexpress_path).
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,7 @@
 #include "omnidwa/sampler.hpp"  // Rng
 #include "omnidwa/sim/actuators.hpp"
 #include "omnidwa/sim/rigid_body.hpp"
+#include "omnidwa/sim/vehicle_sim.hpp"
 
 namespace omnidwa::sim {
 
@@ -137,9 +139,10 @@ double wrench_margin(const ThrustAllocator& allocator, const Wrench& w, double t
 
 //! The fault-tolerant attitude with the largest margin: the direction of world up in B whose
 //! hover wrench (m g up_B, zero torque) has the largest wrench_margin (a grid over the whole
-//! sphere of directions, 2 deg steps, the first maximum). For the omnicopter with rotor 0 out:
-//! 117.7 deg from body z, margin 15.4 N (force alone: 22.6 N, i.e. 7.5 m/s^2 in any direction),
-//! where the smallest hover-capable tilt (fault_tolerant_up_B, 56 deg) has 0.02 N.
+//! sphere of directions, 2 deg steps, then +-2 deg around the best in 0.1 deg steps; the first
+//! maximum). For the omnicopter with rotor 0 out: 118.6 deg from body z, margin 15.6 N (force
+//! alone: 22.9 N, i.e. 7.6 m/s^2 in any direction), where the smallest hover-capable tilt
+//! (fault_tolerant_up_B, 56 deg) has 0.02 N.
 //! Deterministic; allocates (call it once, at the failure).
 Vec3 max_margin_up_B(const ThrustAllocator& allocator, double mass_kg, double gravity_mps2, double torque_arm_m = 0.45);
 
@@ -175,6 +178,12 @@ class RotorFaultResponse {
   static constexpr double kSettleRate_radps = 0.2;
   static constexpr double kHoldGain_per_s = 2.0;
   static constexpr double kMaxClimb_mps = 0.5;
+
+  //! Starts the mode on `vehicle` just after its rotor spec.rotor failed (detected): picks the
+  //! attitude (spec.attitude; null for None or a wrench-level actuator), sets the allocation's
+  //! priorities (vertical_priority, torque_priority) and the controller's turn gains
+  //! (turn_accel_radps2, turn_rate_gain_per_s). The caller sends command() every physics step.
+  static std::optional<RotorFaultResponse> engage(VehicleSimulator& vehicle, const RotorFaultSpec& spec);
 
  private:
   RotorFaultSpec spec_;
