@@ -22,6 +22,7 @@ const std::vector<std::string_view>& faithful_settings() {
       "robustness.odometry_loss=continue",      // issue 15: no odometry watchdog
       "perception.unknown.confirm_frames=1",    // issue 15: one frame puts a voxel in O_u
       "robustness.disturbance.compensation=false",  // issue 15: the command is sent as planned
+      "faults.rotor.planner_reference=false",       // issue 15: the planner is not told of a lost rotor
   };
   return s;
 }

@@ -61,6 +61,29 @@ TEST(FaultFlights, DisturbanceCompensationAvoidsTheGustCollision) {
   EXPECT_EQ(comp.collisions, 0);
 }
 
+TEST(FaultFlights, ALostRotorIsSurvivedAtTheMaxMarginAttitude) {
+  // Rotor 0 lost at 3 s (detected). The fault-tolerant mode (faults.rotor defaults) turns
+  // fast and torque first to the max-margin attitude (118.6 deg), the planner plans for it:
+  // both scenarios arrive. Round 2's mode (a proportional turn to the 56 deg attitude, torque
+  // weight 3) lost ~1 m of height and hit the floor; without telling the planner the start
+  // pose is beyond its tilt envelope every cycle and e6 does not arrive.
+  const std::uint64_t seed = 1227844342346046657ull;  // trial 0 of `omnidwa trials` (base seed 1)
+  const auto def = fly("scenarios/faults/default_rotor_loss.yaml", seed);
+  EXPECT_EQ(def.outcome, sim::Outcome::Success);
+  EXPECT_EQ(def.collisions, 0);
+  const auto round2 = fly("scenarios/faults/default_rotor_loss.yaml", seed,
+                          {"faults.rotor.attitude=min_tilt", "faults.rotor.turn_rate_deg_s=0", "faults.rotor.turn_accel_radps2=0",
+                           "faults.rotor.turn_rate_gain_per_s=0", "faults.rotor.torque_priority=3",
+                           "faults.rotor.hold_while_turning=false", "faults.rotor.planner_reference=false"});
+  EXPECT_EQ(round2.outcome, sim::Outcome::Collision);
+  const auto e6 = fly("scenarios/faults/e6_offcentre_rotor_loss.yaml", seed);
+  EXPECT_EQ(e6.outcome, sim::Outcome::Success);
+  EXPECT_EQ(e6.collisions, 0);
+  const auto untold = fly("scenarios/faults/e6_offcentre_rotor_loss.yaml", seed, {"faults.rotor.planner_reference=false"});
+  EXPECT_NE(untold.outcome, sim::Outcome::Success);
+  EXPECT_EQ(untold.collisions, 0);
+}
+
 TEST(FaultFlights, OdometryDropoutsNoiseGustsAndSpikesOnAShortFlight) {
   // The small scenario (1.5 m straight) with every odometry fault, gusts and latency spikes
   // at once: it arrives without contact, with brake and continue alike.
