@@ -193,34 +193,55 @@ double wrench_margin(const ThrustAllocator& allocator, const Wrench& w, double t
   return margin_of(zonotope_facets(allocator, torque_arm_m), y);
 }
 
-Vec3 max_margin_up_B(const ThrustAllocator& allocator, double mass_kg, double gravity_mps2, double torque_arm_m) {
-  const std::vector<Facet> facets = zonotope_facets(allocator, torque_arm_m);
-  const double weight_N = mass_kg * gravity_mps2;
-  Vec3 best = Vec3::UnitZ();
+namespace {
+template <class Allowed>
+bool search_max_margin(const std::vector<Facet>& facets, double weight_N, const Allowed& allowed, Vec3& best) {
+  best = Vec3::UnitZ();
   double best_margin = -std::numeric_limits<double>::infinity();
+  bool found = false;
   for (int tilt = 0; tilt <= 180; tilt += 2) {
     const double th = tilt * kDeg;
     for (int az = 0; az < 360; az += 2) {
       const double a = az * kDeg;
       const Vec3 up(std::sin(th) * std::cos(a), std::sin(th) * std::sin(a), std::cos(th));
-      Vec6 y = Vec6::Zero();
-      y.head<3>() = weight_N * up;
-      const double m = margin_of(facets, y);
-      if (m > best_margin) best_margin = m, best = up;
+      if (allowed(up)) {
+        Vec6 y = Vec6::Zero();
+        y.head<3>() = weight_N * up;
+        const double m = margin_of(facets, y);
+        if (m > best_margin) best_margin = m, best = up, found = true;
+      }
       if (tilt == 0 || tilt == 180) break;  // the poles: one direction
     }
   }
+  if (!found) return false;
   // Refined around it: +-2 deg in 0.1 deg steps along two directions at right angles.
   const Vec3 e1 = best.unitOrthogonal(), e2 = best.cross(e1);
   const Vec3 coarse = best;
   for (int i = -20; i <= 20; ++i)
     for (int j = -20; j <= 20; ++j) {
       const Vec3 up = (coarse + std::tan(0.1 * i * kDeg) * e1 + std::tan(0.1 * j * kDeg) * e2).normalized();
+      if (!allowed(up)) continue;
       Vec6 y = Vec6::Zero();
       y.head<3>() = weight_N * up;
       const double m = margin_of(facets, y);
       if (m > best_margin) best_margin = m, best = up;
     }
+  return true;
+}
+}  // namespace
+
+Vec3 max_margin_up_B(const ThrustAllocator& allocator, double mass_kg, double gravity_mps2, double torque_arm_m,
+                     const Vec3* camera_axis_B, double camera_elevation_max_rad) {
+  if (camera_axis_B) {  // constrained first; nothing allowed: unconstrained
+    const Vec3 c = camera_axis_B->normalized();
+    const double limit = std::sin(std::clamp(camera_elevation_max_rad, 0.0, kPi / 2));
+    const auto allowed = [&](const Vec3& up) { return std::abs(up.dot(c)) <= limit; };
+    const std::vector<Facet> facets = zonotope_facets(allocator, torque_arm_m);
+    Vec3 best;
+    if (search_max_margin(facets, mass_kg * gravity_mps2, allowed, best)) return best;
+  }
+  Vec3 best;
+  search_max_margin(zonotope_facets(allocator, torque_arm_m), mass_kg * gravity_mps2, [](const Vec3&) { return true; }, best);
   return best;
 }
 
@@ -254,13 +275,15 @@ GlobalPath reexpress_path(const GlobalPath& path, const Vec3& up_B) {
 RotorFaultResponse::RotorFaultResponse(const RotorFaultSpec& spec, const Vec3& up_B, const RigidBodyState& at_loss)
     : spec_(spec), up_B_(up_B.normalized()), z_hold_m_(at_loss.T_W_B.p_W.z()), settled_(!spec.hold_while_turning) {}
 
-std::optional<RotorFaultResponse> RotorFaultResponse::engage(VehicleSimulator& vehicle, const RotorFaultSpec& rf) {
+std::optional<RotorFaultResponse> RotorFaultResponse::engage(VehicleSimulator& vehicle, const RotorFaultSpec& rf,
+                                                             const Vec3* camera_axis_B) {
   if (!rf.detected || rf.attitude == FaultTolerantAttitude::None) return std::nullopt;
   const auto* rotors = dynamic_cast<const RotorActuator*>(&vehicle.actuator());
   if (!rotors) return std::nullopt;
   const double m = vehicle.params().body.mass_kg, g = vehicle.params().body.gravity_mps2;
-  const Vec3 up_B = rf.attitude == FaultTolerantAttitude::MaxMargin ? max_margin_up_B(rotors->allocator(), m, g)
-                                                                   : fault_tolerant_up_B(rotors->allocator(), m, g);
+  const Vec3 up_B = rf.attitude == FaultTolerantAttitude::MaxMargin
+                        ? max_margin_up_B(rotors->allocator(), m, g, 0.45, camera_axis_B, rf.camera_elevation_max_deg * kDeg)
+                        : fault_tolerant_up_B(rotors->allocator(), m, g);
   vehicle.set_vertical_priority(rf.vertical_priority, rf.torque_priority);
   ControllerParams cp = vehicle.params().controller;
   if (rf.turn_accel_radps2 > 0.0) cp.max_angular_accel_radps2 = rf.turn_accel_radps2;

@@ -318,7 +318,7 @@ TrialResult run_trial(const ScenarioSpec& spec, std::uint64_t seed, const TrialO
       std::string what = "rotor " + std::to_string(spec.faults.rotor.rotor) + " lost (" +
                          (spec.faults.rotor.detected ? "detected: the allocation redistributes" : "undetected") + ")";
       const RotorFaultSpec& rf = spec.faults.rotor;
-      fault_tolerant = RotorFaultResponse::engage(vehicle, rf);
+      fault_tolerant = RotorFaultResponse::engage(vehicle, rf, spec.perception.camera ? &camera_axis_B : nullptr);
       if (fault_tolerant) {
         const auto& rotors = dynamic_cast<const RotorActuator&>(vehicle.actuator());
         const Vec3& up_B = fault_tolerant->up_B();

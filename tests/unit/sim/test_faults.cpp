@@ -305,6 +305,20 @@ TEST(Faults, TheMaxMarginAttitudeHasTheLargestWrenchMargin) {
   hover.force_B = weight * best;
   EXPECT_FALSE(a.allocate(hover, f).saturated);
   EXPECT_EQ(f[0], 0.0);
+  // Rotor 1 out: the best attitude points the forward camera (body x) 54 deg off the horizon;
+  // kept within 20 deg the margin is 10 N (still 3.3 m/s^2 in any direction).
+  ThrustAllocator b(omnicopter_rotors());
+  ASSERT_TRUE(b.disable_rotor(1));
+  const Vec3 free_up = max_margin_up_B(b, 3.0, 9.81);
+  EXPECT_NEAR(std::abs(std::asin(free_up.x())) * 180.0 / kPi, 54.5, 1.0);
+  const Vec3 camera_B = Vec3::UnitX();
+  const Vec3 seeing = max_margin_up_B(b, 3.0, 9.81, 0.45, &camera_B, 20.0 * kPi / 180.0);
+  EXPECT_LE(std::abs(seeing.x()), std::sin(20.0 * kPi / 180.0) + 1e-12);
+  Wrench h1;
+  h1.force_B = weight * seeing;
+  EXPECT_GT(wrench_margin(b, h1), 9.5);
+  // Rotor 0's best is within 20 deg already: the same attitude.
+  EXPECT_EQ(max_margin_up_B(a, 3.0, 9.81, 0.45, &camera_B, 20.0 * kPi / 180.0), best);
 }
 
 // With a rotor out, the allocation's weights decide what an infeasible wrench costs: more

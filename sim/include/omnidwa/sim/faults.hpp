@@ -105,6 +105,8 @@ struct RotorFaultSpec {
   double torque_priority = 300.0;   //!< allocation weight of torque over force (ThrustAllocator; round 2: 3)
   bool hold_while_turning = true;   //!< hold the height (no descent) and ignore the planner until settled
   double settle_deg = 5.0;          //!< settled: within this of the attitude (and its rate below 0.2 rad/s)
+  //! max_margin with a depth camera: the optical axis at most this far from the horizon.
+  double camera_elevation_max_deg = 20.0;
   bool planner_reference = true;    //!< tell the planner: tilt envelope from the attitude, path re-expressed
   bool active() const { return rotor >= 0; }
 };
@@ -143,8 +145,12 @@ double wrench_margin(const ThrustAllocator& allocator, const Wrench& w, double t
 //! maximum). For the omnicopter with rotor 0 out: 118.6 deg from body z, margin 15.6 N (force
 //! alone: 22.9 N, i.e. 7.6 m/s^2 in any direction), where the smallest hover-capable tilt
 //! (fault_tolerant_up_B, 56 deg) has 0.02 N.
+//! With camera_axis_B (unit, in B) only attitudes that keep it within camera_elevation_max_rad
+//! of the horizon are searched (a forward depth camera must still see ahead: with rotor 1, 2,
+//! 5 or 6 out the unconstrained best points it 54 deg up or down); none of them: unconstrained.
 //! Deterministic; allocates (call it once, at the failure).
-Vec3 max_margin_up_B(const ThrustAllocator& allocator, double mass_kg, double gravity_mps2, double torque_arm_m = 0.45);
+Vec3 max_margin_up_B(const ThrustAllocator& allocator, double mass_kg, double gravity_mps2, double torque_arm_m = 0.45,
+                     const Vec3* camera_axis_B = nullptr, double camera_elevation_max_rad = kPi / 2);
 
 //! The command the fault-tolerant mode gives the velocity controller: the planner's linear
 //! velocity and its rate about world up, plus a proportional tilt correction that turns the
@@ -182,8 +188,11 @@ class RotorFaultResponse {
   //! Starts the mode on `vehicle` just after its rotor spec.rotor failed (detected): picks the
   //! attitude (spec.attitude; null for None or a wrench-level actuator), sets the allocation's
   //! priorities (vertical_priority, torque_priority) and the controller's turn gains
-  //! (turn_accel_radps2, turn_rate_gain_per_s). The caller sends command() every physics step.
-  static std::optional<RotorFaultResponse> engage(VehicleSimulator& vehicle, const RotorFaultSpec& spec);
+  //! (turn_accel_radps2, turn_rate_gain_per_s). camera_axis_B: the depth camera's optical axis
+  //! in B, if the vehicle flies with one (spec.camera_elevation_max_deg). The caller sends
+  //! command() every physics step.
+  static std::optional<RotorFaultResponse> engage(VehicleSimulator& vehicle, const RotorFaultSpec& spec,
+                                                  const Vec3* camera_axis_B = nullptr);
 
  private:
   RotorFaultSpec spec_;

@@ -143,6 +143,8 @@ void describe(FaultSpec& f, V& v) {
            "hold the height (climb back, never descend) and ignore the planner until the attitude has settled");
     r.number("settle_deg", f.rotor.settle_deg, Range::in(0.1, 90.0), "deg",
              "settled: within this of the attitude, tilt rate below 0.2 rad/s");
+    r.number("camera_elevation_max_deg", f.rotor.camera_elevation_max_deg, Range::in(0.0, 90.0), "deg",
+             "max_margin with the depth camera on: its optical axis at most this far from the horizon (90 = any)");
     r.flag("planner_reference", f.rotor.planner_reference,
            "tell the planner: tilt envelope measured from the attitude, path orientations re-expressed for it");
   });
