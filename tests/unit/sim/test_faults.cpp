@@ -193,6 +193,22 @@ TEST(Faults, ScenarioBlockIsReadAndRangeChecked) {
   EXPECT_THAT(error_of(base_text() + "faults: {rotor: {index: 8}}\n"), HasSubstr("faults.rotor.index must be < the vehicle's rotor count 8"));
   EXPECT_THAT(error_of(base_text() + "faults: {gusts: {speed_mps: .nan}}\n"), HasSubstr("faults.gusts.speed_mps"));
   EXPECT_THAT(error_of(base_text() + "faults: {odometry: {typo: 1}}\n"), HasSubstr("typo"));
+  // The fault-tolerant mode's settings (rotor loss).
+  const auto r = parse_scenario_yaml(base_text() + "faults: {rotor: {index: 0, attitude: min_tilt, turn_rate_deg_s: 90, "
+                                                   "torque_priority: 3, planner_reference: false}}\n",
+                                     "t.yaml", ".");
+  EXPECT_EQ(r.faults.rotor.attitude, FaultTolerantAttitude::MinTilt);
+  EXPECT_EQ(r.faults.rotor.turn_rate_deg_s, 90.0);
+  EXPECT_EQ(r.faults.rotor.torque_priority, 3.0);
+  EXPECT_FALSE(r.faults.rotor.planner_reference);
+  EXPECT_EQ(s.faults.rotor.attitude, FaultTolerantAttitude::MaxMargin);  // the defaults
+  EXPECT_TRUE(s.faults.rotor.planner_reference);
+  EXPECT_THAT(error_of(base_text() + "faults: {rotor: {attitude: sideways}}\n"), HasSubstr("faults.rotor.attitude"));
+  EXPECT_THAT(error_of(base_text() + "faults: {rotor: {turn_rate_deg_s: -1}}\n"),
+              HasSubstr("faults.rotor.turn_rate_deg_s must be in [0, 720], got -1"));
+  EXPECT_THAT(error_of(base_text() + "faults: {rotor: {vertical_priority: 0.5}}\n"), HasSubstr("faults.rotor.vertical_priority"));
+  EXPECT_THAT(error_of(base_text() + "faults: {rotor: {camera_elevation_max_deg: 91}}\n"),
+              HasSubstr("faults.rotor.camera_elevation_max_deg"));
 }
 
 TEST(Faults, ALostRotorIsRedistributedAndTheVehicleTurnsToAnAttitudeItCanHoverIn) {
