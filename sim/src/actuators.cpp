@@ -161,8 +161,28 @@ bool ThrustAllocator::disable_rotor(int i) {
   disabled_[static_cast<std::size_t>(i)] = true;
   any_disabled_ = true;
   A_weighted_ = A_;
-  A_weighted_.bottomRows<3>() *= kTorquePriority;
+  if (force_priority_) A_weighted_.topRows<3>() = force_weight_ * A_.topRows<3>();
+  A_weighted_.bottomRows<3>() *= torque_weight_;
   return true;
+}
+
+void ThrustAllocator::set_force_priority(const Vec3& dir_B, double weight, double torque_weight) {
+  const double n = dir_B.norm();
+  const bool on = std::isfinite(weight) && weight > 0.0 && weight != 1.0 && std::isfinite(n) && n > 1e-9;
+  const double tw = std::isfinite(torque_weight) && torque_weight > 0.0 ? torque_weight : kTorquePriority;
+  if (!on && !force_priority_ && tw == torque_weight_) return;
+  if (tw != torque_weight_ && any_disabled_) A_weighted_.bottomRows<3>() = tw * A_.bottomRows<3>();
+  torque_weight_ = tw;
+  force_priority_ = on;
+  if (on) {
+    const Vec3 d = dir_B / n;
+    force_weight_ = Mat3::Identity() + (weight - 1.0) * d * d.transpose();
+  } else {
+    force_weight_.setIdentity();
+  }
+  if (!any_disabled_) return;
+  if (force_priority_) A_weighted_.topRows<3>() = force_weight_ * A_.topRows<3>();
+  else A_weighted_.topRows<3>() = A_.topRows<3>();
 }
 
 Wrench ThrustAllocator::wrench(std::span<const double> thrusts_N) const {
@@ -177,7 +197,10 @@ AllocationResult ThrustAllocator::allocate(const Wrench& desired_B, std::span<do
   // A rotor out: torque first (disable_rotor); else the plain least squares.
   const AllocationMatrix& A_ = any_disabled_ ? A_weighted_ : this->A_;
   Vec6 w = w_desired;
-  if (any_disabled_) w.tail<3>() *= kTorquePriority;
+  if (any_disabled_) {
+    if (force_priority_) w.head<3>() = force_weight_ * w_desired.head<3>();
+    w.tail<3>() *= torque_weight_;
+  }
   const int n = n_;
   if (!w.allFinite()) {
     for (int i = 0; i < n; ++i) thrusts_N[static_cast<std::size_t>(i)] = 0.0;
@@ -324,6 +347,11 @@ bool RotorActuator::fail_rotor(int index, bool detected) {
     have_desired_ = false;  // re-allocate at the next apply()
   }
   return true;
+}
+
+void RotorActuator::set_force_priority(const Vec3& dir_B, double weight, double torque_weight) {
+  allocator_.set_force_priority(dir_B, weight, torque_weight);
+  have_desired_ = false;  // re-allocate at the next apply()
 }
 
 Wrench RotorActuator::apply(const Wrench& desired_B, double dt_s) {

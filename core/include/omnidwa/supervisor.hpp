@@ -176,6 +176,9 @@ class Supervisor {
   }
   //! Planner::set_extra_inflation (the DWA's eq. 1; the evasion keeps the vehicle's).
   void set_extra_inflation(double margin_m) { planner_.set_extra_inflation(margin_m); }
+  //! Planner::set_tilt_reference_B / clear_tilt_reference (issue 15: a detected rotor loss).
+  bool set_tilt_reference_B(const Vec3& up_B) { return planner_.set_tilt_reference_B(up_B); }
+  void clear_tilt_reference() { planner_.clear_tilt_reference(); }
   const EvasionPlanner& evasion_planner() const { return evasion_; }
   const SupervisorParams& params() const { return params_; }
   //! What blocked the vehicle since its path progress last grew (blockage.hpp), at p_W.
