@@ -18,6 +18,7 @@
 #include <mutex>
 #include <random>
 #include <stdexcept>
+#include <type_traits>
 
 namespace omnidwa::experiments {
 
@@ -56,10 +57,27 @@ io::Json pose_json(const Pose& T) {
   return j;
 }
 
+// Reading a metric back from JSON: an integer metric (samples, planning_cycles) out of its
+// type's range is an error naming it (found by fuzz_sweep_json: 1.2e30 cast to size_t is UB).
+template <class T>
+T metric_from_json(const char* name, double v) {
+  if constexpr (std::is_integral_v<T>) {
+    if (!(v >= 0.0 && v <= 9007199254740992.0))  // 2^53: every such double is an exact integer value
+      throw std::runtime_error(std::string("trial record: metrics.") + name + " must be in [0, 2^53], got " +
+                               format_number(v));
+    return static_cast<T>(v);
+  } else {
+    return static_cast<T>(v);
+  }
+}
+
 #define OMNIDWA_METRIC(NAME, DET)                                                          \
   TrialMetricField {                                                                       \
     #NAME, [](const TrialRecord& r) { return static_cast<double>(r.result.metrics.NAME); }, \
-        [](TrialRecord& r, double v) { r.result.metrics.NAME = static_cast<decltype(r.result.metrics.NAME)>(v); }, DET \
+        [](TrialRecord& r, double v) {                                                     \
+          r.result.metrics.NAME = metric_from_json<decltype(r.result.metrics.NAME)>(#NAME, v); \
+        },                                                                                 \
+        DET                                                                                \
   }
 
 }  // namespace

@@ -71,6 +71,8 @@ void check_ply_header(const std::filesystem::path& file, std::string_view head, 
     std::string name;
     std::uint64_t count = 0;
     std::uint64_t min_bytes = 0;  // per element: binary sizes, ascii 2 per property ("0 ")
+    int properties = 0;
+    bool first_is_list = false;
   };
   std::vector<Element> elements;
   bool ascii = false, ended = false;
@@ -106,6 +108,7 @@ void check_ply_header(const std::filesystem::path& file, std::string_view head, 
     } else if (word == "property" && !elements.empty()) {
       std::string type;
       ss >> type;
+      if (elements.back().properties++ == 0) elements.back().first_is_list = type == "list";
       std::uint64_t b = 0;
       if (type == "list") {
         std::string count_type;
@@ -121,6 +124,13 @@ void check_ply_header(const std::filesystem::path& file, std::string_view head, 
   if (!ended)
     throw MeshFileError(file, "malformed PLY header: no 'end_header' line in the first " + std::to_string(head.size()) +
                                   " bytes");
+  // Found by fuzz_mesh_loader (round 2 session 5): a face element whose first property is not
+  // the list of vertex indices makes assimp 5.2's triangulation abort the process (ai_assert in
+  // TriangulateProcess.cpp). Every exporter writes the list first.
+  for (const auto& e : elements)
+    if (e.name == "face" && e.properties > 0 && !e.first_is_list)
+      throw MeshFileError(file, "PLY header: the first property of element 'face' is not a list (the vertex indices); "
+                                "this reader needs 'property list <count type> <index type> vertex_indices' first");
   const std::uint64_t body = file_bytes > header_bytes ? file_bytes - header_bytes : 0;
   long double need = 0;
   for (const auto& e : elements) {

@@ -99,6 +99,31 @@ TEST(BadInputs, SweepFileMustBeOneConsistentShard) {
   EXPECT_THAT(read_error(r), HasSubstr("trials_per_config must be >= 1, got 0"));
 }
 
+// Found by fuzz_sweep_json (round 2 session 5): an integer metric beyond its type's range
+// (planning_cycles 1.2e30 cast to size_t: undefined behaviour, caught by UBSan) is an error
+// naming the metric; the largest exact integer still reads.
+TEST(BadInputs, IntegerMetricOutOfRangeIsNamed) {
+  const std::string good = sweep_json(shard_one()).dump();
+  auto with_cycles = [&](const std::string& v) {
+    std::string t = good;
+    const std::string key = "\"planning_cycles\":";
+    const std::size_t at = t.find(key);
+    EXPECT_NE(at, std::string::npos);
+    const std::size_t end = t.find_first_of(",}", at);
+    t.replace(at + key.size(), end - at - key.size(), v);
+    try {
+      sweep_from_json(io::Json::parse(t, "s.json"), "s.json");
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_THAT(with_cycles("1.17778e+30"), HasSubstr("metrics.planning_cycles must be in [0, 2^53], got 1.17778e+30"));
+  EXPECT_THAT(with_cycles("-3"), HasSubstr("metrics.planning_cycles must be in [0, 2^53]"));
+  EXPECT_EQ(with_cycles("9007199254740992"), "");
+  EXPECT_EQ(with_cycles("120"), "");
+}
+
 // Issue #15 "Interrupted work": a stop (SIGINT in the CLI) keeps the finished trials; a run
 // cut mid-trial leaves that trial unfinished (no trial.json); resume runs only the rest and
 // gives the same trials.json as an uninterrupted run.

@@ -207,4 +207,20 @@ TEST(BadInputs, PlyHeaderWithoutEndHeaderIsRefused) {
                                 "property float y\nproperty float z\nelement face 1\nproperty list uchar int vert 0\n0 1 0\n3 0 1 2\n");
   EXPECT_THAT(error_of([&] { load_mesh(dir / "open.ply"); }), HasSubstr("open.ply: malformed PLY header: no 'end_header' line"));
 }
+
+// Found by fuzz_mesh_loader (round 2 session 5): a face element whose first property is not
+// the vertex-index list made assimp abort the process (ai_assert in its triangulation). It is a
+// named error now; a list first, with more properties after it, still loads.
+TEST(BadInputs, PlyFaceWithoutItsIndexListFirstIsRefused) {
+  test::ScopedTempDir dir;
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                           "element face 1\n";
+  write_bytes(dir / "float_first.ply",
+              head + "property float y\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_THAT(error_of([&] { load_mesh(dir / "float_first.ply"); }),
+              HasSubstr("float_first.ply: PLY header: the first property of element 'face' is not a list"));
+  write_bytes(dir / "list_first.ply",
+              head + "property list uchar int vertex_indices\nproperty float y\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 5.0\n");
+  EXPECT_EQ(load_mesh(dir / "list_first.ply").size(), 1u);
+}
 }  // namespace OMNIDWA_UNITY_ID
