@@ -1,6 +1,7 @@
 #include "omnidwa/io/mesh_budget.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <fstream>
 #include <set>
@@ -66,7 +67,14 @@ std::uint64_t check_mesh_file(const std::filesystem::path& file, const MeshBudge
 
 void check_ply_header(const std::filesystem::path& file, std::string_view head, std::uint64_t file_bytes,
                       const MeshBudget& budget) {
-  if (head.substr(0, 3) != "ply") return;
+  if (head.size() < 3) return;
+  const auto lower = [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); };
+  if (!(lower(head[0]) == 'p' && lower(head[1]) == 'l' && lower(head[2]) == 'y')) return;
+  // Found by fuzz_mesh_loader (round 2 session 5): assimp 5.2 reads a PLY whose magic is "plY"
+  // (any case) and hung on it; the format says "ply", so anything else is refused here.
+  if (head.substr(0, 3) != "ply")
+    throw MeshFileError(file, "malformed PLY header: the file starts with '" + std::string(head.substr(0, 3)) +
+                                  "', a PLY file starts with 'ply'");
   struct Element {
     std::string name;
     std::uint64_t count = 0;

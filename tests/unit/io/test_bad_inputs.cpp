@@ -223,4 +223,19 @@ TEST(BadInputs, PlyFaceWithoutItsIndexListFirstIsRefused) {
               head + "property list uchar int vertex_indices\nproperty float y\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 5.0\n");
   EXPECT_EQ(load_mesh(dir / "list_first.ply").size(), 1u);
 }
+
+// Found by fuzz_mesh_loader (round 2 session 5): assimp took a "plY" magic for PLY and hung
+// (over 60 s) on the header after it; only "ply" is a PLY file.
+TEST(BadInputs, PlyMagicInAnotherCaseIsRefused) {
+  test::ScopedTempDir dir;
+  const std::string rest = "\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                           "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  for (const char* magic : {"plY", "PLY", "Ply"}) {
+    write_bytes(dir / "m.ply", std::string(magic) + rest);
+    EXPECT_THAT(error_of([&] { load_mesh(dir / "m.ply"); }),
+                HasSubstr("m.ply: malformed PLY header: the file starts with '" + std::string(magic) + "'"));
+  }
+  write_bytes(dir / "m.ply", "ply" + rest);
+  EXPECT_EQ(load_mesh(dir / "m.ply").size(), 1u);
+}
 }  // namespace OMNIDWA_UNITY_ID
