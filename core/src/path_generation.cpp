@@ -1,5 +1,7 @@
 #include "omnidwa/path_generation.hpp"
 
+#include "omnidwa/validation.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -28,8 +30,16 @@ GlobalPath make_spline_path(const std::vector<Vec3>& cp, const PathGenerationPar
   if (!params.roll_rad.empty() && params.roll_rad.size() != cp.size())
     throw std::invalid_argument("path generation: roll profile has " + std::to_string(params.roll_rad.size()) +
                                 " values for " + std::to_string(cp.size()) + " control points");
-  for (std::size_t i = 0; i < cp.size(); ++i)
+  // Found by fuzz_scenario_yaml (round 2 session 5): a finite but huge coordinate (7.8e33)
+  // overflowed the spline's arc length to NaN, and the waypoint count's cast was undefined.
+  constexpr double kMaxCoordinate_m = 1e6;
+  constexpr double kMaxWaypoints = 1e7;
+  for (std::size_t i = 0; i < cp.size(); ++i) {
     if (!cp[i].allFinite()) throw std::invalid_argument("path generation: control point " + std::to_string(i) + " is not finite");
+    if (cp[i].cwiseAbs().maxCoeff() > kMaxCoordinate_m)
+      throw std::invalid_argument("path generation: control point " + std::to_string(i) + " has a coordinate beyond 1e6 m (" +
+                                  format_number(cp[i].cwiseAbs().maxCoeff()) + ")");
+  }
   for (std::size_t i = 1; i < cp.size(); ++i)
     if ((cp[i] - cp[i - 1]).norm() < 1e-9)
       throw std::invalid_argument("path generation: control points " + std::to_string(i - 1) + " and " + std::to_string(i) + " coincide");
@@ -54,6 +64,9 @@ GlobalPath make_spline_path(const std::vector<Vec3>& cp, const PathGenerationPar
   std::vector<double> arc(dense.size(), 0.0);
   for (std::size_t i = 1; i < dense.size(); ++i) arc[i] = arc[i - 1] + (dense[i] - dense[i - 1]).norm();
   const double total = arc.back();
+  if (!(total / params.step_m <= kMaxWaypoints))
+    throw std::invalid_argument("path generation: the spline is " + format_number(total) + " m long, more than 1e7 waypoints of step_m " +
+                                format_number(params.step_m) + " m");
   const int n = std::max(1, static_cast<int>(std::ceil(total / params.step_m - 1e-9)));
 
   std::vector<Waypoint> w;

@@ -118,13 +118,21 @@ void check_ply_header(const std::filesystem::path& file, std::string_view head, 
       ss >> type;
       if (elements.back().properties++ == 0) elements.back().first_is_list = type == "list";
       std::uint64_t b = 0;
+      std::string bad;  // a type that is not one of PLY's (found by fuzz_mesh_loader: assimp aborted)
       if (type == "list") {
-        std::string count_type;
-        ss >> count_type;
+        std::string count_type, index_type;
+        ss >> count_type >> index_type;
         b = ply_type_bytes(count_type);  // a list holds at least its count
+        if (b == 0) bad = count_type;
+        else if (ply_type_bytes(index_type) == 0) bad = index_type;
       } else {
         b = ply_type_bytes(type);
+        if (b == 0) bad = type;
       }
+      if (!bad.empty())
+        throw MeshFileError(file, "PLY header: property type '" + bad.substr(0, 40) + "' of element '" + elements.back().name +
+                                      "' is not a PLY type (char, uchar, short, ushort, int, uint, float, double or their "
+                                      "sized names)");
       elements.back().min_bytes += ascii ? 2 : std::max<std::uint64_t>(b, 1);
     }
   }

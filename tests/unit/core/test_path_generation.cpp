@@ -2,6 +2,9 @@
 
 #include "omnidwa/path_generation.hpp"
 
+#include <string>
+#include <vector>
+
 using namespace omnidwa;
 // Unique per file in a unity build (tests/CMakeLists.txt): helpers of the same name in two
 // files of one test executable do not clash.
@@ -46,5 +49,26 @@ TEST(PathGeneration, RejectsBadInput) {
   PathGenerationParams g;
   g.roll_rad = {0.1};
   EXPECT_THROW(make_spline_path({Vec3::Zero(), Vec3(1, 0, 0)}, g), std::invalid_argument);
+}
+
+// Found by fuzz_scenario_yaml (round 2 session 5): a finite but huge control point overflowed
+// the arc length to NaN and the waypoint count's cast to int was undefined. Both bounds are
+// named errors now; a 1 km path still builds.
+TEST(PathGeneration, HugeControlPointsAndWaypointCountsAreNamedErrors) {
+  auto error_of = [](const std::vector<Vec3>& cp, double step) {
+    PathGenerationParams g;
+    g.step_m = step;
+    try {
+      make_spline_path(cp, g);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of({Vec3(1, 0, 7.7e33), Vec3(4, 0.85, 1.5), Vec3(7, 0, 1.5)}, 0.1)
+                .find("control point 0 has a coordinate beyond 1e6 m"),
+            std::string::npos);
+  EXPECT_NE(error_of({Vec3::Zero(), Vec3(5e5, 0, 0), Vec3(1e6, 0, 0)}, 0.01).find("more than 1e7 waypoints"), std::string::npos);
+  EXPECT_EQ(error_of({Vec3::Zero(), Vec3(500, 0, 0), Vec3(1000, 0, 0)}, 0.1), "");
 }
 }  // namespace OMNIDWA_UNITY_ID

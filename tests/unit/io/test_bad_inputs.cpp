@@ -224,6 +224,20 @@ TEST(BadInputs, PlyFaceWithoutItsIndexListFirstIsRefused) {
   EXPECT_EQ(load_mesh(dir / "list_first.ply").size(), 1u);
 }
 
+// Found by fuzz_mesh_loader (round 2 session 5): a property type that is not PLY's ("ferty")
+// made assimp abort the process in its triangulation; it is a named error.
+TEST(BadInputs, PlyPropertyTypeNotOfPlyIsRefused) {
+  test::ScopedTempDir dir;
+  write_bytes(dir / "t.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty ferty float x\n"
+                             "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                             "end_header\n0 0 0 0\n1 0 0 0\n0 1 0 0\n3 0 1 2\n");
+  EXPECT_THAT(error_of([&] { load_mesh(dir / "t.ply"); }),
+              HasSubstr("t.ply: PLY header: property type 'ferty' of element 'vertex' is not a PLY type"));
+  write_bytes(dir / "l.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                             "element face 1\nproperty list uchar inx vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_THAT(error_of([&] { load_mesh(dir / "l.ply"); }), HasSubstr("property type 'inx' of element 'face'"));
+}
+
 // Found by fuzz_mesh_loader (round 2 session 5): assimp took a "plY" magic for PLY and hung
 // (over 60 s) on the header after it; only "ply" is a PLY file.
 TEST(BadInputs, PlyMagicInAnotherCaseIsRefused) {
