@@ -86,6 +86,8 @@ void check_ply_header(const std::filesystem::path& file, std::string_view head, 
   bool ascii = false, ended = false;
   std::uint64_t header_bytes = 0;
   std::size_t pos = 0;
+  int line_no = 0;
+  std::string bad_line;
   while (pos < head.size()) {
     std::size_t end = head.find('\n', pos);
     if (end == std::string_view::npos) break;
@@ -95,6 +97,17 @@ void check_ply_header(const std::filesystem::path& file, std::string_view head, 
     std::istringstream ss(line);
     std::string word;
     ss >> word;
+    ++line_no;
+    // Found by fuzz_mesh_loader (round 2 session 5): header lines that are none of the format's
+    // keywords, or a second element of one name, led assimp 5.2's triangulation to abort the
+    // process. The PLY header has these keywords only (empty lines are let through).
+    // (Reported after the scan, so that a header without end_header is named as such first.)
+    if (bad_line.empty() && !word.empty() && word != "ply" && word != "format" && word != "comment" &&
+        word != "obj_info" && word != "element" && word != "property" && word != "end_header")
+      bad_line = "PLY header: line " + std::to_string(line_no) + " starts with '" + word.substr(0, 40) +
+                 "', not a PLY header keyword (format, comment, obj_info, element, property, end_header)";
+    if (bad_line.empty() && word == "ply" && line_no != 1)
+      bad_line = "PLY header: line " + std::to_string(line_no) + " repeats 'ply'";
     if (word == "end_header") {
       ended = true;
       header_bytes = pos;
@@ -112,6 +125,9 @@ void check_ply_header(const std::filesystem::path& file, std::string_view head, 
       if (r.ec != std::errc() || r.ptr != n.data() + n.size())
         throw MeshFileError(file, "PLY header: element '" + e.name + "' has a count that is not a non-negative integer: '" +
                                       n.substr(0, 40) + "'");
+      for (const auto& other : elements)
+        if (other.name == e.name)
+          throw MeshFileError(file, "PLY header: element '" + e.name.substr(0, 40) + "' is declared twice");
       elements.push_back(e);
     } else if (word == "property" && !elements.empty()) {
       std::string type;
@@ -140,6 +156,7 @@ void check_ply_header(const std::filesystem::path& file, std::string_view head, 
   if (!ended)
     throw MeshFileError(file, "malformed PLY header: no 'end_header' line in the first " + std::to_string(head.size()) +
                                   " bytes");
+  if (!bad_line.empty()) throw MeshFileError(file, bad_line);
   // Found by fuzz_mesh_loader (round 2 session 5): a face element whose first property is not
   // the list of vertex indices makes assimp 5.2's triangulation abort the process (ai_assert in
   // TriangulateProcess.cpp). Every exporter writes the list first.

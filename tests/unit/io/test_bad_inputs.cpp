@@ -238,6 +238,23 @@ TEST(BadInputs, PlyPropertyTypeNotOfPlyIsRefused) {
   EXPECT_THAT(error_of([&] { load_mesh(dir / "l.ply"); }), HasSubstr("property type 'inx' of element 'face'"));
 }
 
+// Found by fuzz_mesh_loader (round 2 session 5): a header line that is no PLY keyword, and a
+// second element of one name, led assimp to abort; both are named errors, comments still load.
+TEST(BadInputs, PlyHeaderLinesMustBeKeywordsAndElementsUnique) {
+  test::ScopedTempDir dir;
+  const std::string v = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string f = "element face 1\nproperty list uchar int vertex_indices\n";
+  const std::string body = "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  write_bytes(dir / "g.ply", v + "?mat.name solid facet\n" + f + body);
+  EXPECT_THAT(error_of([&] { load_mesh(dir / "g.ply"); }),
+              HasSubstr("g.ply: PLY header: line 7 starts with '?mat.name', not a PLY header keyword"));
+  write_bytes(dir / "d.ply", v + f + f + body + "3 0 1 2\n");
+  EXPECT_THAT(error_of([&] { load_mesh(dir / "d.ply"); }), HasSubstr("d.ply: PLY header: element 'face' is declared twice"));
+  write_bytes(dir / "c.ply", "ply\nformat ascii 1.0\ncomment made by hand\nobj_info test\nelement vertex 3\nproperty float x\n"
+                             "property float y\nproperty float z\n" + f + body);
+  EXPECT_EQ(load_mesh(dir / "c.ply").size(), 1u);
+}
+
 // Found by fuzz_mesh_loader (round 2 session 5): assimp took a "plY" magic for PLY and hung
 // (over 60 s) on the header after it; only "ply" is a PLY file.
 TEST(BadInputs, PlyMagicInAnotherCaseIsRefused) {
