@@ -225,6 +225,15 @@ std::string validate_stl(const std::filesystem::path& file, std::string_view byt
   fail(file, "binary STL triangle count does not match the file size: " + counts);
 }
 
+// The file's first three bytes are "ply" in any case (what assimp takes for PLY content).
+bool starts_with_ply(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  char b[3] = {0, 0, 0};
+  if (!in.read(b, 3)) return false;
+  return std::tolower(static_cast<unsigned char>(b[0])) == 'p' && std::tolower(static_cast<unsigned char>(b[1])) == 'l' &&
+         std::tolower(static_cast<unsigned char>(b[2])) == 'y';
+}
+
 bool has_extension(const std::filesystem::path& file, std::string_view want) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -305,13 +314,15 @@ TriangleMesh convert_scene(const std::filesystem::path& file, const aiScene& sce
     if (mesh == nullptr) continue;
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) {
+      if (face.mNumIndices < 3 || face.mIndices == nullptr) {
         ++st.non_triangles_dropped;
         continue;
       }
+      // A polygon (PLY is read without assimp's triangulation, below) is split as a fan.
+      for (unsigned t = 0; t + 2 < face.mNumIndices; ++t) {
       std::array<Vec3, 3> p;
       for (int k = 0; k < 3; ++k) {
-        const unsigned idx = face.mIndices[k];
+        const unsigned idx = face.mIndices[k == 0 ? 0 : t + static_cast<unsigned>(k)];
         if (idx >= mesh->mNumVertices)
           fail(file, "vertex index " + std::to_string(idx) + " out of range in triangle " +
                          std::to_string(st.triangles_read));
@@ -326,6 +337,7 @@ TriangleMesh convert_scene(const std::filesystem::path& file, const aiScene& sce
         continue;
       }
       out.triangles.push_back({weld(p[0]), weld(p[1]), weld(p[2])});
+      }
     }
   }
   if (st.triangles_read == 0) fail(file, "contains no triangles (not a mesh?)");
@@ -377,7 +389,12 @@ TriangleMesh load_mesh(const std::filesystem::path& file, MeshLoadStats* stats, 
     importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);  // to_z_up below
     st.up_axis = collada_up_axis(file);
   }
-  const unsigned flags = aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
+  // PLY without assimp's triangulation (convert_scene splits polygons as fans): found by
+  // fuzz_mesh_loader (round 2 session 5), malformed PLY headers and bodies made assimp 5.2's
+  // TriangulateProcess abort the process (ai_assert numOut != mNumFaces) instead of failing.
+  const bool ply = has_extension(file, ".ply") || starts_with_ply(file);
+  const unsigned flags =
+      (ply ? 0u : static_cast<unsigned>(aiProcess_Triangulate)) | aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
   const aiScene* scene = nullptr;
   std::string bytes;
   if (has_stl_extension(file)) {

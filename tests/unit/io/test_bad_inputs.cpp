@@ -255,6 +255,21 @@ TEST(BadInputs, PlyHeaderLinesMustBeKeywordsAndElementsUnique) {
   EXPECT_EQ(load_mesh(dir / "c.ply").size(), 1u);
 }
 
+// Found by fuzz_mesh_loader (round 2 session 5): a clean header with binary garbage in its
+// ASCII body made assimp's triangulation abort the process. PLY is now read without it (our
+// fan split of polygons): the garbage is a named error, and a quad still gives two triangles.
+TEST(BadInputs, PlyBodyGarbageIsAnErrorAndPolygonsAreSplit) {
+  test::ScopedTempDir dir;
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                           "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  write_bytes(dir / "g.ply", head + std::string("0 0 0\b1 \0\0\0\x80\0\0\x80?33\x83@\0\0@\xc0" "2\n", 25));
+  EXPECT_THAT(error_of([&] { load_mesh(dir / "g.ply"); }), HasSubstr("g.ply: "));
+  write_bytes(dir / "q.ply", head + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  const auto quad = load_mesh(dir / "q.ply");
+  ASSERT_EQ(quad.size(), 2u);
+  EXPECT_NEAR(quad.area(), 1.0, 1e-12);
+}
+
 // Found by fuzz_mesh_loader (round 2 session 5): assimp took a "plY" magic for PLY and hung
 // (over 60 s) on the header after it; only "ply" is a PLY file.
 TEST(BadInputs, PlyMagicInAnotherCaseIsRefused) {
