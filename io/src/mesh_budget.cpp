@@ -65,11 +65,14 @@ std::uint64_t check_mesh_file(const std::filesystem::path& file, const MeshBudge
   return size;
 }
 
+bool has_ply_magic(std::string_view head) {
+  const auto lower = [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); };
+  return head.size() >= 3 && lower(head[0]) == 'p' && lower(head[1]) == 'l' && lower(head[2]) == 'y';
+}
+
 void check_ply_header(const std::filesystem::path& file, std::string_view head, std::uint64_t file_bytes,
                       const MeshBudget& budget) {
-  if (head.size() < 3) return;
-  const auto lower = [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); };
-  if (!(lower(head[0]) == 'p' && lower(head[1]) == 'l' && lower(head[2]) == 'y')) return;
+  if (!has_ply_magic(head)) return;
   // Found by fuzz_mesh_loader (round 2 session 5): assimp 5.2 reads a PLY whose magic is "plY"
   // (any case) and hung on it; the format says "ply", so anything else is refused here.
   if (head.substr(0, 3) != "ply")

@@ -225,13 +225,11 @@ std::string validate_stl(const std::filesystem::path& file, std::string_view byt
   fail(file, "binary STL triangle count does not match the file size: " + counts);
 }
 
-// The file's first three bytes are "ply" in any case (what assimp takes for PLY content).
+// The file's first three bytes are "ply" in any case (has_ply_magic: what assimp takes for PLY).
 bool starts_with_ply(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   char b[3] = {0, 0, 0};
-  if (!in.read(b, 3)) return false;
-  return std::tolower(static_cast<unsigned char>(b[0])) == 'p' && std::tolower(static_cast<unsigned char>(b[1])) == 'l' &&
-         std::tolower(static_cast<unsigned char>(b[2])) == 'y';
+  return static_cast<bool>(in.read(b, 3)) && has_ply_magic(std::string_view(b, 3));
 }
 
 bool has_extension(const std::filesystem::path& file, std::string_view want) {

@@ -29,6 +29,10 @@ struct MeshBudget {
 //! first 64 KiB. Returns the file size.
 std::uint64_t check_mesh_file(const std::filesystem::path& file, const MeshBudget& budget = {});
 
+//! True when `head` starts with "ply" in any case: what assimp takes for PLY content (only
+//! "ply" itself is a valid PLY; check_ply_header refuses the other cases).
+bool has_ply_magic(std::string_view head);
+
 //! The PLY part of check_mesh_file on the file's bytes (or its first part), for tests and
 //! fuzzing; `file_bytes` is the whole file's size. Not a PLY (no "ply" line): no check; a PLY header without end_header is refused.
 void check_ply_header(const std::filesystem::path& file, std::string_view head, std::uint64_t file_bytes,
